@@ -31,6 +31,8 @@
 //! ```
 
 use serde::{Deserialize, Serialize};
+use dea_numerics::ParameterError;
+use dea_numerics::check::{at_least, positive};
 use thiserror::Error;
 
 #[cfg(feature = "proptest")]
@@ -41,15 +43,9 @@ pub mod strategies;
 #[non_exhaustive]
 pub enum GeometryError {
     /// A parameter is not finite or lies outside its valid range.
-    #[error("invalid geometry parameter {name} = {value}: must be {requirement}")]
-    InvalidParameter {
-        /// Name of the parameter, as in the scene files (`block_radius`, ...).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The condition it must meet, in words.
-        requirement: &'static str,
-    },
+    /// Its name is as in the scene files' `[actuator]` table (`block_radius`, ...).
+    #[error(transparent)]
+    InvalidParameter(#[from] ParameterError),
     /// The block radius is not smaller than the frame radius, so there is no film between them.
     #[error("block_radius = {block_radius} must be smaller than frame_radius = {frame_radius}")]
     BlockLargerThanFrame {
@@ -119,22 +115,6 @@ impl From<Geometry> for GeometryParameters {
     }
 }
 
-fn check(
-    name: &'static str,
-    value: f64,
-    ok: bool,
-    requirement: &'static str,
-) -> Result<f64, GeometryError> {
-    if value.is_finite() && ok {
-        Ok(value)
-    } else {
-        Err(GeometryError::InvalidParameter {
-            name,
-            value,
-            requirement,
-        })
-    }
-}
 
 /// The state of one film's cone at a given height.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -158,18 +138,18 @@ impl Geometry {
     /// # Example
     /// ```
     /// use dea_geometry::{Geometry, GeometryError, GeometryParameters};
+    /// use dea_numerics::ParameterError;
     /// let mut p: GeometryParameters = Geometry::paper().into();
     /// p.support_length = -0.01;
     /// assert!(matches!(
     ///     Geometry::new(p),
-    ///     Err(GeometryError::InvalidParameter { name: "support_length", .. })
+    ///     Err(GeometryError::InvalidParameter(ParameterError { name: "support_length", .. }))
     /// ));
     /// ```
     pub fn new(p: GeometryParameters) -> Result<Self, GeometryError> {
-        const POS: &str = "finite and greater than zero";
         const PRE: &str = "finite and at least 1 (a film cannot be pre-compressed)";
-        let a = check("block_radius", p.block_radius, p.block_radius > 0.0, POS)?;
-        let b = check("frame_radius", p.frame_radius, p.frame_radius > 0.0, POS)?;
+        let a = positive("block_radius", p.block_radius)?;
+        let b = positive("frame_radius", p.frame_radius)?;
         if a >= b {
             return Err(GeometryError::BlockLargerThanFrame {
                 block_radius: a,
@@ -178,29 +158,16 @@ impl Geometry {
         }
         // B − A must itself be a positive number (it is not when A and B differ by less than
         // their rounding).
-        check("frame_radius", b, b - a > 0.0, "larger than block_radius")?;
+        if b - a <= 0.0 {
+            return Err(ParameterError::new("frame_radius", b, "larger than block_radius").into());
+        }
         Ok(Self {
             block_radius: a,
             frame_radius: b,
-            support_length: check(
-                "support_length",
-                p.support_length,
-                p.support_length > 0.0,
-                POS,
-            )?,
-            thickness: check("thickness", p.thickness, p.thickness > 0.0, POS)?,
-            active_prestretch: check(
-                "active_prestretch",
-                p.active_prestretch,
-                p.active_prestretch >= 1.0,
-                PRE,
-            )?,
-            passive_prestretch: check(
-                "passive_prestretch",
-                p.passive_prestretch,
-                p.passive_prestretch >= 1.0,
-                PRE,
-            )?,
+            support_length: positive("support_length", p.support_length)?,
+            thickness: positive("thickness", p.thickness)?,
+            active_prestretch: at_least("active_prestretch", p.active_prestretch, 1.0, PRE)?,
+            passive_prestretch: at_least("passive_prestretch", p.passive_prestretch, 1.0, PRE)?,
         })
     }
 

@@ -8,6 +8,7 @@
     missing_docs
 )]
 
+use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_geometry::strategies::{extreme_geometry, geometry};
 use dea_geometry::{Geometry, GeometryError, GeometryParameters};
@@ -122,13 +123,7 @@ fn invalid_geometries_name_the_parameter() {
         let mut p = base;
         edit(&mut p);
         match Geometry::new(p) {
-            Err(e @ GeometryError::InvalidParameter { .. }) => {
-                let GeometryError::InvalidParameter {
-                    name: n, value: v, ..
-                } = e.clone()
-                else {
-                    unreachable!()
-                };
+            Err(e @ GeometryError::InvalidParameter(ParameterError { name: n, value: v, .. })) => {
                 assert_eq!(n, name);
                 assert_eq!(v.to_bits(), value.to_bits());
                 assert!(e.to_string().contains(name), "{e}");
@@ -146,6 +141,25 @@ fn invalid_geometries_name_the_parameter() {
 
 #[test]
 fn serde_rejects_invalid_geometry() {
-    let p: GeometryParameters = Geometry::paper().into();
-    assert_eq!(Geometry::try_from(p).unwrap(), Geometry::paper());
+    // The paper's design round-trips through JSON.
+    let text = serde_json::to_string(&Geometry::paper()).unwrap();
+    assert_eq!(serde_json::from_str::<Geometry>(&text).unwrap(), Geometry::paper());
+    // Each invalid value is refused while deserializing, with the key named in the message.
+    for (key, bad) in [
+        ("block_radius", "-0.015"),
+        ("support_length", "0.0"),
+        ("thickness", "-0.0001"),
+        ("active_prestretch", "0.5"),
+        ("passive_prestretch", "0.99"),
+    ] {
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v[key] = serde_json::from_str(bad).unwrap();
+        let err = serde_json::from_value::<Geometry>(v).unwrap_err().to_string();
+        assert!(err.contains(key) && err.contains(bad.trim_end_matches(".0")), "{key}: {err}");
+    }
+    // A block as wide as the frame.
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    v["block_radius"] = serde_json::json!(0.035);
+    let err = serde_json::from_value::<Geometry>(v).unwrap_err().to_string();
+    assert!(err.contains("block"), "{err}");
 }

@@ -121,15 +121,7 @@ impl From<Gent> for GentParameters {
 
 /// Checks that a modulus is finite and positive.
 pub(crate) fn check_positive(name: &'static str, value: f64) -> Result<f64, MaterialError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(MaterialError::InvalidParameter {
-            name,
-            value,
-            requirement: "finite and greater than zero",
-        })
-    }
+    Ok(dea_numerics::check::positive(name, value)?)
 }
 
 impl Gent {

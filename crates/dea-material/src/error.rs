@@ -1,5 +1,6 @@
 //! The error type of this crate.
 
+use dea_numerics::ParameterError;
 use thiserror::Error;
 
 /// What can go wrong in a material evaluation or when building a material.
@@ -7,15 +8,9 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum MaterialError {
     /// A material parameter is not finite or lies outside its valid range.
-    #[error("invalid material parameter {name} = {value}: must be {requirement}")]
-    InvalidParameter {
-        /// Name of the parameter, as in the scene files (`shear_modulus`, ...).
-        name: &'static str,
-        /// The value that was given.
-        value: f64,
-        /// The condition it must meet, in words.
-        requirement: &'static str,
-    },
+    /// Its name is as in the scene files' `[material]` table (`shear_modulus`, ...).
+    #[error(transparent)]
+    InvalidParameter(#[from] ParameterError),
     /// A stretch or field handed to a material law is not finite or not positive.
     #[error("invalid {name} = {value}: must be finite and positive")]
     InvalidState {

@@ -65,13 +65,7 @@ impl BreakdownLaw {
     /// exponent n (`breakdown_exponent`, finite; the paper's 0.52 for OPPO Band 8003).
     pub fn new(strength: f64, exponent: f64) -> Result<Self, MaterialError> {
         check_positive("breakdown_strength", strength)?;
-        if !exponent.is_finite() {
-            return Err(MaterialError::InvalidParameter {
-                name: "breakdown_exponent",
-                value: exponent,
-                requirement: "finite",
-            });
-        }
+        dea_numerics::check::finite("breakdown_exponent", exponent)?;
         Ok(Self { strength, exponent })
     }
 
@@ -171,13 +165,12 @@ impl Material {
         relative_permittivity: f64,
         breakdown: BreakdownLaw,
     ) -> Result<Self, MaterialError> {
-        if !(relative_permittivity.is_finite() && relative_permittivity >= 1.0) {
-            return Err(MaterialError::InvalidParameter {
-                name: "relative_permittivity",
-                value: relative_permittivity,
-                requirement: "finite and at least 1",
-            });
-        }
+        dea_numerics::check::at_least(
+            "relative_permittivity",
+            relative_permittivity,
+            1.0,
+            "finite and at least 1",
+        )?;
         Ok(Self {
             elastic,
             relative_permittivity,

@@ -8,6 +8,7 @@
     missing_docs
 )]
 
+use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_material::strategies::{elastic_model, gent, log_uniform, material};
 use dea_material::{ElasticModel, Gent, Material, MaterialError, NeoHookean, StrainEnergy};
@@ -212,18 +213,10 @@ fn invalid_parameters_name_themselves() {
     ];
     for (result, name, value) in cases {
         match result {
-            Err(MaterialError::InvalidParameter {
-                name: n, value: v, ..
-            }) => {
+            Err(e @ MaterialError::InvalidParameter(ParameterError { name: n, value: v, .. })) => {
                 assert_eq!(n, name);
                 assert!(v.to_bits() == value.to_bits(), "{name}: {v} vs {value}");
-                let text = MaterialError::InvalidParameter {
-                    name: n,
-                    value: v,
-                    requirement: "",
-                }
-                .to_string();
-                assert!(text.contains(name));
+                assert!(e.to_string().contains(name), "{e}");
             }
             other => panic!("{name}: expected InvalidParameter, got {other:?}"),
         }
@@ -267,9 +260,34 @@ fn bad_states_are_errors_not_nan() {
 #[test]
 fn presets_round_trip_through_serde() {
     for m in [Material::oppo_band_8003(), Material::vhb_4910()] {
-        let p: dea_material::material::MaterialParameters = m.into();
-        let back = Material::try_from(p).unwrap();
-        assert_eq!(back, m);
+        let text = serde_json::to_string(&m).unwrap();
+        assert_eq!(serde_json::from_str::<Material>(&text).unwrap(), m);
+    }
+}
+
+#[test]
+fn serde_rejects_invalid_materials() {
+    let text = serde_json::to_string(&Material::oppo_band_8003()).unwrap();
+    let base: serde_json::Value = serde_json::from_str(&text).unwrap();
+    // Each invalid value is refused while deserializing, the key named in the message.
+    let mut cases: Vec<(&str, serde_json::Value)> = Vec::new();
+    let mut v = base.clone();
+    v["relative_permittivity"] = serde_json::json!(0.5);
+    cases.push(("relative_permittivity", v));
+    let mut v = base.clone();
+    v["breakdown_strength"] = serde_json::json!(-1.0);
+    cases.push(("breakdown_strength", v));
+    let elastic = base["elastic"].as_object().unwrap();
+    let (law, params) = elastic.iter().next().unwrap();
+    for key in ["shear_modulus", "limiting_stretch"] {
+        let mut v = base.clone();
+        v["elastic"][law.as_str()][key] = serde_json::json!(0.0);
+        assert!(params.get(key).is_some(), "{law} has no {key}: {params}");
+        cases.push((key, v));
+    }
+    for (key, v) in cases {
+        let err = serde_json::from_value::<Material>(v).unwrap_err().to_string();
+        assert!(err.contains(key), "{key}: {err}");
     }
 }
 
