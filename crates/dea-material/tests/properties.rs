@@ -277,12 +277,10 @@ fn serde_rejects_invalid_materials() {
     let mut v = base.clone();
     v["breakdown_strength"] = serde_json::json!(-1.0);
     cases.push(("breakdown_strength", v));
-    let elastic = base["elastic"].as_object().unwrap();
-    let (law, params) = elastic.iter().next().unwrap();
     for key in ["shear_modulus", "limiting_stretch"] {
         let mut v = base.clone();
-        v["elastic"][law.as_str()][key] = serde_json::json!(0.0);
-        assert!(params.get(key).is_some(), "{law} has no {key}: {params}");
+        assert!(v["elastic"].get(key).is_some(), "no {key} in {base}");
+        v["elastic"][key] = serde_json::json!(0.0);
         cases.push((key, v));
     }
     for (key, v) in cases {
