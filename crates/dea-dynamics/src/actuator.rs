@@ -28,6 +28,8 @@ use dea_geometry::{Cone, Geometry};
 use dea_material::{Material, MaterialError, StrainEnergy};
 use serde::{Deserialize, Serialize};
 
+use dea_numerics::roots::newton_bracketed;
+
 use crate::DynamicsError;
 
 /// A push-pull actuator: geometry and film material, with its admissible travel and reference
@@ -280,47 +282,57 @@ impl Actuator {
 
     /// D0 by a safeguarded Newton iteration on r0 inside the admissible travel, where r0 < 0 at
     /// the lower end (the passive film pulls the block up) and r0 > 0 at the upper end.
+    ///
+    /// Bisection halves the bracket when Newton's step is refused: 200 iterations shrink any
+    /// travel below the tolerance.
     fn find_reference_position(&self) -> Result<f64, DynamicsError> {
-        let (mut lo, mut hi) = self.travel;
         let tol = POSITION_TOLERANCE * self.geometry.support_length();
-        let mut d = 0.5 * (lo + hi);
-        for _ in 0..200 {
-            let s = self.split(d)?;
-            let (r, dr) = (s.mechanical, s.d_mechanical);
-            if r < 0.0 {
-                lo = d;
-            } else {
-                hi = d;
-            }
-            let newton = d - r / dr;
-            if dr > 0.0 && newton > lo && newton < hi {
-                if (newton - d).abs() <= tol {
-                    return Ok(newton);
-                }
-                d = newton;
-            } else {
-                d = 0.5 * (lo + hi);
-            }
-            if hi - lo <= tol {
-                return Ok(0.5 * (lo + hi));
-            }
-        }
-        // Bisection halves the bracket each time: 200 iterations shrink any travel below the
-        // tolerance, so this is reached only if the force is not monotone across the bracket.
-        Ok(d)
+        newton_bracketed(
+            |d| {
+                let s = self.split(d)?;
+                Ok((s.mechanical, s.d_mechanical))
+            },
+            self.travel,
+            tol,
+            200,
+        )
+    }
+
+    /// The critical voltages of the active film with the block at D (`position`, m): loss of
+    /// tension (Eq. 9) and electrical breakdown (Eq. 10). The one place that evaluates them
+    /// along a path, for the failure walk, the ODE's failure events and the failure check of a
+    /// periodic orbit.
+    pub fn critical_voltages(&self, position: f64) -> Result<CriticalVoltages, DynamicsError> {
+        let c = self.geometry.active_cone(position)?;
+        let h0 = self.geometry.thickness();
+        let m = &self.material;
+        Ok(CriticalVoltages {
+            loss_of_tension: m.loss_of_tension_voltage(h0, c.radial_stretch, c.hoop_stretch)?,
+            breakdown: m.breakdown_voltage(h0, c.radial_stretch, c.hoop_stretch)?,
+        })
+    }
+}
+
+/// The active film's critical voltages at one block position, in V.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CriticalVoltages {
+    /// Φ_LT, where the hoop stress vanishes (Eq. 9).
+    pub loss_of_tension: f64,
+    /// Φ_EB, where the field reaches the breakdown law (Eq. 10).
+    pub breakdown: f64,
+}
+
+impl CriticalVoltages {
+    /// Whether a voltage of magnitude |Φ| (`voltage`, V) reaches either.
+    #[must_use]
+    pub fn reached_by(&self, voltage: f64) -> bool {
+        let v = voltage.abs();
+        v >= self.loss_of_tension || v >= self.breakdown
     }
 }
 
 fn check_voltage(voltage: f64) -> Result<f64, DynamicsError> {
-    if voltage.is_finite() {
-        Ok(voltage)
-    } else {
-        Err(DynamicsError::InvalidParameter {
-            name: "voltage",
-            value: voltage,
-            requirement: "finite",
-        })
-    }
+    Ok(dea_numerics::check::finite("voltage", voltage)?)
 }
 
 /// The positions in [0, L0] at which neither film is at or past lock-up.

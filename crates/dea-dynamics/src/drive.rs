@@ -15,6 +15,7 @@
 //! fixed frequencies, and a sweep at 1 Hz/s is slow next to the block's response time, so the
 //! damping at each instant is taken to be that of the steady drive at the frequency then.
 
+use dea_numerics::{ParameterError, check};
 use std::fmt;
 use std::sync::Arc;
 
@@ -96,15 +97,8 @@ impl fmt::Debug for Drive {
 }
 
 fn finite(name: &'static str, value: f64) -> Result<(), DynamicsError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(DynamicsError::InvalidParameter {
-            name,
-            value,
-            requirement: "finite",
-        })
-    }
+    check::finite(name, value)?;
+    Ok(())
 }
 
 impl Drive {
@@ -142,15 +136,8 @@ impl Drive {
             } => {
                 finite("bias", bias)?;
                 finite("amplitude", amplitude)?;
-                if frequency.is_finite() && frequency > 0.0 {
-                    Ok(())
-                } else {
-                    Err(DynamicsError::InvalidParameter {
-                        name: "frequency",
-                        value: frequency,
-                        requirement: "finite and greater than zero",
-                    })
-                }
+                check::positive("frequency", frequency)?;
+                Ok(())
             }
             Self::Sweep {
                 bias,
@@ -161,15 +148,8 @@ impl Drive {
                 finite("bias", bias)?;
                 finite("amplitude", amplitude)?;
                 finite("rate", rate)?;
-                if start_frequency.is_finite() && start_frequency >= 0.0 {
-                    Ok(())
-                } else {
-                    Err(DynamicsError::InvalidParameter {
-                        name: "start_frequency",
-                        value: start_frequency,
-                        requirement: "finite and at least zero",
-                    })
-                }
+                check::non_negative("start_frequency", start_frequency)?;
+                Ok(())
             }
             Self::Custom(_) => Ok(()),
         }
@@ -250,23 +230,17 @@ impl Damping {
     pub fn validate(&self) -> Result<(), DynamicsError> {
         match self {
             Self::Constant(z) => {
-                if z.is_finite() && *z >= 0.0 {
-                    Ok(())
-                } else {
-                    Err(DynamicsError::InvalidParameter {
-                        name: "damping.coefficient",
-                        value: *z,
-                        requirement: "finite and at least zero",
-                    })
-                }
+                check::non_negative("damping.coefficient", *z)?;
+                Ok(())
             }
             Self::Polynomial(c) => {
                 if c.is_empty() {
-                    return Err(DynamicsError::InvalidParameter {
-                        name: "damping.polynomial",
-                        value: 0.0,
-                        requirement: "at least one coefficient",
-                    });
+                    return Err(ParameterError::count(
+                        "damping.polynomial",
+                        0,
+                        "a list of at least one coefficient (the value given is its length)",
+                    )
+                    .into());
                 }
                 for &x in c {
                     finite("damping.polynomial", x)?;

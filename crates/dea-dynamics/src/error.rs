@@ -2,6 +2,7 @@
 
 use dea_geometry::GeometryError;
 use dea_material::MaterialError;
+use dea_numerics::ParameterError;
 use thiserror::Error;
 
 /// What can go wrong in the force balance, the ODE or the damping fit.
@@ -14,16 +15,16 @@ pub enum DynamicsError {
     /// The geometry is invalid or a position lies outside the travel.
     #[error(transparent)]
     Geometry(#[from] GeometryError),
-    /// A parameter of this crate's own types is not finite or out of range.
-    #[error("invalid parameter {name} = {value}: must be {requirement}")]
-    InvalidParameter {
-        /// Name of the parameter (`mass`, `frequency`, `rtol`, ...).
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The condition it must meet.
-        requirement: &'static str,
-    },
+    /// A parameter of this crate's own types is not finite or out of range (`mass`,
+    /// `frequency`, `rtol`, ...).
+    #[error(transparent)]
+    InvalidParameter(#[from] ParameterError),
+    /// A damping law that depends on the drive frequency, used with a drive that has none
+    /// (a constant or custom drive).
+    #[error(
+        "the damping law damping.polynomial depends on the drive frequency, but this drive has none (use a sine or sweep drive, or a constant damping.coefficient)"
+    )]
+    DampingNeedsFrequency,
     /// A film is at or past the Gent lock-up already flat, at its pre-stretch: no position of
     /// the block is admissible.
     #[error(

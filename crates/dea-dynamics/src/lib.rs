@@ -8,10 +8,14 @@
 //!   Static work needs only this module: no mass, no damping, no ODE solver.
 //! - [`drive`]: voltage drives Φ(t) (constant, sine with bias, linear sweep, any function) and
 //!   damping laws (constant, ζ(f) polynomial such as Eq. 12).
-//! - [`ode`]: the equation of motion (Eq. 7, Eq. 11) on diffsol with the method the user
-//!   chooses (Tsit45, BDF, ESDIRK34, TR-BDF2), sampled output, run statistics, and events for
-//!   failure of the film or a block that reaches a frame; the flow map with its Jacobian for
-//!   shooting.
+//! - [`model`]: the [`Model`], an actuator with its block mass and damping law.
+//! - [`options`]: the ODE method the user chooses (Tsit45, BDF, ESDIRK34, TR-BDF2), its
+//!   tolerances, and which events stop a run.
+//! - [`ode`]: the equation of motion (Eq. 7, Eq. 11) on diffsol: [`simulate`] and the flow map
+//!   with its Jacobian for shooting ([`flow_map`]); the right-hand sides live in a private
+//!   `system` module.
+//! - [`trajectory`]: sample times, the sampled trajectory and the run's cost.
+//! - [`events`]: failure of the film or a block that reaches a frame, as root functions.
 //! - [`fit`]: the least-squares polynomial fit of ζ against f behind Eq. 12.
 //!
 //! **dea-dynamics knows nothing of failure maps, resonance curves or figures**; it depends only
@@ -36,16 +40,22 @@
 pub mod actuator;
 pub mod drive;
 mod error;
+pub mod events;
 pub mod fit;
+pub mod model;
 pub mod ode;
+pub mod options;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+mod system;
+pub mod trajectory;
 
-pub use actuator::{Actuator, ForceSplit};
+pub use actuator::{Actuator, CriticalVoltages, ForceSplit};
 pub use drive::{Damping, Drive};
 pub use error::DynamicsError;
+pub use events::{Event, EventKind};
 pub use fit::{PolynomialFit, fit_polynomial};
-pub use ode::{
-    Event, EventKind, Events, FlowMap, Method, Model, RunStats, Sampling, SimulationOptions,
-    SolverOptions, Trajectory, flow_map, simulate,
-};
+pub use model::Model;
+pub use ode::{FlowMap, flow_map, simulate};
+pub use options::{Events, Method, SimulationOptions, SolverOptions};
+pub use trajectory::{RunStats, Sampling, Trajectory};

@@ -20,489 +20,23 @@
 //! the step size; the step cap is raised to [`SolverOptions::max_steps`] so that long runs
 //! complete. The cost of every run is returned in [`RunStats`].
 
-use std::cell::Cell;
-
 use diffsol::{
     NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
     OdeSolverProblem, OdeSolverStopReason, Vector,
 };
+use dea_numerics::{ParameterError, check};
 use serde::{Deserialize, Serialize};
 
-use crate::{Actuator, Damping, Drive, DynamicsError};
+use crate::events::ROOTS;
+use crate::system::{ForceField, System, Variational};
+use crate::{
+    Drive, DynamicsError, Event, Events, Method, Model, RunStats, Sampling, SimulationOptions,
+    SolverOptions, Trajectory,
+};
 
 type Mat = NalgebraMat<f64>;
 type Lu = NalgebraLU<f64>;
 type Vec64 = NalgebraVec<f64>;
-
-/// The ODE methods of diffsol that this crate offers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// Tsitouras 5(4), explicit. The default: the actuator's ODE is not stiff at the paper's
-    /// damping, and an explicit method needs no Jacobian or linear solve (see
-    /// docs/performance.md for the measured trade).
-    #[default]
-    Tsit45,
-    /// Variable-order BDF (NDF), implicit, for stiff cases (large ζ/M).
-    Bdf,
-    /// ESDIRK3(4), implicit, L-stable.
-    Esdirk34,
-    /// TR-BDF2, implicit, L-stable, second order.
-    #[serde(rename = "tr-bdf2")]
-    TrBdf2,
-}
-
-impl Method {
-    /// Every method, in a fixed order.
-    pub const ALL: [Method; 4] = [
-        Method::Tsit45,
-        Method::Bdf,
-        Method::Esdirk34,
-        Method::TrBdf2,
-    ];
-
-    /// The name used in scene files and on the command line.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Method::Tsit45 => "tsit45",
-            Method::Bdf => "bdf",
-            Method::Esdirk34 => "esdirk34",
-            Method::TrBdf2 => "tr-bdf2",
-        }
-    }
-}
-
-/// Solver settings: method, tolerances, step cap.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct SolverOptions {
-    /// The method.
-    pub method: Method,
-    /// Relative tolerance.
-    pub rtol: f64,
-    /// Absolute tolerance, in the state's units (m and m/s).
-    pub atol: f64,
-    /// The largest number of steps one run may take before it stops with an error.
-    pub max_steps: usize,
-}
-
-impl Default for SolverOptions {
-    fn default() -> Self {
-        Self {
-            method: Method::Tsit45,
-            rtol: 1e-8,
-            atol: 1e-12,
-            max_steps: 20_000_000,
-        }
-    }
-}
-
-impl SolverOptions {
-    /// The default options with another method.
-    #[must_use]
-    pub fn with_method(method: Method) -> Self {
-        Self {
-            method,
-            ..Self::default()
-        }
-    }
-
-    /// Checks the tolerances: finite, positive, rtol below 1.
-    pub fn validate(&self) -> Result<(), DynamicsError> {
-        if !(self.rtol.is_finite() && self.rtol > 0.0 && self.rtol < 1.0) {
-            return Err(DynamicsError::InvalidParameter {
-                name: "rtol",
-                value: self.rtol,
-                requirement: "finite, greater than zero and less than one",
-            });
-        }
-        if !(self.atol.is_finite() && self.atol > 0.0) {
-            return Err(DynamicsError::InvalidParameter {
-                name: "atol",
-                value: self.atol,
-                requirement: "finite and greater than zero",
-            });
-        }
-        Ok(())
-    }
-}
-
-/// An actuator with what its motion needs: the block mass and a damping law.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Model {
-    actuator: Actuator,
-    mass: f64,
-    damping: Damping,
-}
-
-impl Model {
-    /// A model of `actuator` with block mass M (`mass`, kg, finite and positive) and a damping
-    /// law.
-    pub fn new(actuator: Actuator, mass: f64, damping: Damping) -> Result<Self, DynamicsError> {
-        if !(mass.is_finite() && mass > 0.0) {
-            return Err(DynamicsError::InvalidParameter {
-                name: "mass",
-                value: mass,
-                requirement: "finite and greater than zero",
-            });
-        }
-        damping.validate()?;
-        Ok(Self {
-            actuator,
-            mass,
-            damping,
-        })
-    }
-
-    /// The paper's actuator with its 15.16 g block and the damping of its Fig. 6,
-    /// ζ = 0.181 N s/m.
-    #[must_use]
-    pub fn paper() -> Self {
-        Self {
-            actuator: Actuator::paper(),
-            mass: 0.01516,
-            damping: Damping::Constant(0.181),
-        }
-    }
-
-    /// The same model with another damping law.
-    pub fn with_damping(&self, damping: Damping) -> Result<Self, DynamicsError> {
-        Self::new(self.actuator, self.mass, damping)
-    }
-
-    /// The actuator.
-    #[must_use]
-    pub fn actuator(&self) -> &Actuator {
-        &self.actuator
-    }
-
-    /// M, the block mass, in kg.
-    #[must_use]
-    pub fn mass(&self) -> f64 {
-        self.mass
-    }
-
-    /// The damping law.
-    #[must_use]
-    pub fn damping(&self) -> &Damping {
-        &self.damping
-    }
-
-    /// The small-signal natural frequency √((∂R/∂D)/M) / 2π in Hz at position D (`position`,
-    /// m) under the constant voltage Φ (`voltage`, V); `None` where the stiffness is not
-    /// positive (an unstable point has no natural frequency).
-    pub fn natural_frequency_at(
-        &self,
-        position: f64,
-        voltage: f64,
-    ) -> Result<Option<f64>, DynamicsError> {
-        let k = self.actuator.stiffness(position, voltage)?;
-        Ok((k > 0.0).then(|| (k / self.mass).sqrt() / std::f64::consts::TAU))
-    }
-}
-
-/// Which events stop a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(default, deny_unknown_fields)]
-pub struct Events {
-    /// Stop when the block reaches a frame (D = 0 or D = L0).
-    pub frames: bool,
-    /// Stop when the active film reaches loss of tension or breakdown.
-    pub failure: bool,
-}
-
-impl Default for Events {
-    fn default() -> Self {
-        Self {
-            frames: true,
-            failure: true,
-        }
-    }
-}
-
-/// How a run is set up, besides the model and the drive.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
-#[serde(default, deny_unknown_fields)]
-pub struct SimulationOptions {
-    /// Solver settings.
-    pub solver: SolverOptions,
-    /// The initial state (D in m, Ḋ in m/s) at t = 0; by default the reference position at
-    /// rest.
-    pub initial: Option<[f64; 2]>,
-    /// Which events stop the run.
-    pub events: Events,
-}
-
-/// When to record the state.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Sampling {
-    /// At t = k / rate for k = 0, 1, ... up to the duration (both in SI units: Hz and s).
-    Rate {
-        /// Samples per second, in Hz.
-        rate: f64,
-        /// The run's length, in s.
-        duration: f64,
-    },
-    /// At the given times (s), which must be finite, non-negative and increasing; the run ends
-    /// at the last.
-    Times(Vec<f64>),
-}
-
-impl Sampling {
-    /// The sample times.
-    pub fn times(&self) -> Result<Vec<f64>, DynamicsError> {
-        match *self {
-            Sampling::Rate { rate, duration } => {
-                positive("sample_rate", rate)?;
-                positive("duration", duration)?;
-                let n = (duration * rate * (1.0 + 1e-12)).floor();
-                if n > 1e9 {
-                    return Err(DynamicsError::InvalidParameter {
-                        name: "sample_rate",
-                        value: rate,
-                        requirement: "at most 1e9 samples over the duration",
-                    });
-                }
-                // n ≤ 1e9 was checked, so the conversion is exact.
-                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-                let n = n as u64;
-                Ok((0..=n).map(|k| k as f64 / rate).collect())
-            }
-            Sampling::Times(ref t) => {
-                if t.is_empty() {
-                    return Err(DynamicsError::InvalidParameter {
-                        name: "times",
-                        value: 0.0,
-                        requirement: "at least one sample time",
-                    });
-                }
-                let mut last = 0.0;
-                for &x in t {
-                    if !(x.is_finite() && x >= last) {
-                        return Err(DynamicsError::InvalidParameter {
-                            name: "times",
-                            value: x,
-                            requirement: "finite, non-negative and non-decreasing",
-                        });
-                    }
-                    last = x;
-                }
-                Ok(t.clone())
-            }
-        }
-    }
-}
-
-fn positive(name: &'static str, value: f64) -> Result<f64, DynamicsError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(DynamicsError::InvalidParameter {
-            name,
-            value,
-            requirement: "finite and greater than zero",
-        })
-    }
-}
-
-/// The cost of a run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-pub struct RunStats {
-    /// Accepted steps.
-    pub steps: usize,
-    /// Steps rejected by the error test.
-    pub rejected_steps: usize,
-    /// Evaluations of the force balance for the right-hand side (each gives R and ∂R/∂D).
-    pub force_evaluations: u64,
-    /// Jacobian–vector products (implicit methods only).
-    pub jacobian_evaluations: u64,
-    /// Newton iterations (implicit methods only).
-    pub newton_iterations: usize,
-    /// LU factorisations (implicit methods only).
-    pub factorisations: usize,
-}
-
-impl std::ops::Add for RunStats {
-    type Output = RunStats;
-    /// The sum of two runs' costs.
-    fn add(self, other: RunStats) -> RunStats {
-        RunStats {
-            steps: self.steps + other.steps,
-            rejected_steps: self.rejected_steps + other.rejected_steps,
-            force_evaluations: self.force_evaluations + other.force_evaluations,
-            jacobian_evaluations: self.jacobian_evaluations + other.jacobian_evaluations,
-            newton_iterations: self.newton_iterations + other.newton_iterations,
-            factorisations: self.factorisations + other.factorisations,
-        }
-    }
-}
-
-/// What stopped a run early.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum EventKind {
-    /// The hoop stress of the active film reached zero (Eq. 9).
-    LossOfTension,
-    /// The field in the active film reached the breakdown law (Eq. 10).
-    ElectricalBreakdown,
-    /// The block reached the active film's frame plane, D = 0.
-    LowerFrame,
-    /// The block reached the passive film's frame plane, D = L0.
-    UpperFrame,
-}
-
-/// An event that stopped a run, with the state there.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct Event {
-    /// What happened.
-    pub kind: EventKind,
-    /// When, in s.
-    pub time: f64,
-    /// D then, in m.
-    pub position: f64,
-    /// Ḋ then, in m/s.
-    pub velocity: f64,
-    /// Φ then, in V.
-    pub voltage: f64,
-}
-
-/// A sampled trajectory.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Trajectory {
-    /// Sample times, in s.
-    pub time: Vec<f64>,
-    /// D at each sample, in m.
-    pub position: Vec<f64>,
-    /// Ḋ at each sample, in m/s.
-    pub velocity: Vec<f64>,
-    /// The event that stopped the run before its last sample time, if any; samples stop there.
-    pub event: Option<Event>,
-    /// The run's cost.
-    pub stats: RunStats,
-}
-
-/// The force and stiffness of the actuator at any D, continued linearly past the admissible
-/// travel, and counting its evaluations; failures are kept to be reported after the step.
-struct ForceField<'a> {
-    model: &'a Model,
-    drive: &'a Drive,
-    /// The admissible travel, nudged inside where an end is a lock-up.
-    inner: (f64, f64),
-    /// D0: the ODE's state is the displacement D − D0, so that the relative tolerance applies
-    /// to the motion rather than to the block's distance from the frame (a 10⁻⁸ tolerance on
-    /// D = 14 mm would be 10⁻⁵ of a 10 µm response).
-    origin: f64,
-    evaluations: Cell<u64>,
-    jacobians: Cell<u64>,
-    failure: Cell<Option<DynamicsError>>,
-}
-
-impl<'a> ForceField<'a> {
-    fn new(model: &'a Model, drive: &'a Drive) -> Self {
-        Self {
-            model,
-            drive,
-            inner: model.actuator.evaluable_travel(),
-            origin: model.actuator.reference_position(),
-            evaluations: Cell::new(0),
-            jacobians: Cell::new(0),
-            failure: Cell::new(None),
-        }
-    }
-
-    fn fail(&self, e: DynamicsError) {
-        // Keep the first failure: it is the cause.
-        let first = self.failure.take().unwrap_or(e);
-        self.failure.set(Some(first));
-    }
-
-    /// (R, ∂R/∂D) at (D, t), in N and N/m.
-    fn force(&self, position: f64, time: f64) -> (f64, f64) {
-        let phi = self.drive.voltage(time);
-        if !phi.is_finite() {
-            self.fail(DynamicsError::InvalidParameter {
-                name: "drive voltage",
-                value: phi,
-                requirement: "finite at every time",
-            });
-            return (0.0, 0.0);
-        }
-        let clamped = position.clamp(self.inner.0, self.inner.1);
-        match self.model.actuator.split(clamped) {
-            Ok(s) => {
-                let k = s.stiffness(phi);
-                (s.restoring_force(phi) + k * (position - clamped), k)
-            }
-            Err(e) => {
-                self.fail(e);
-                (0.0, 0.0)
-            }
-        }
-    }
-
-    /// ζ(t), in N s/m.
-    fn damping(&self, time: f64) -> f64 {
-        let f = self.drive.frequency(time).unwrap_or(0.0);
-        self.model.damping.at_frequency(f)
-    }
-
-    /// dx/dt for x = (D − D0, Ḋ).
-    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
-        self.evaluations.set(self.evaluations.get() + 1);
-        let (r, _) = self.force(self.origin + x[0], t);
-        y[0] = x[1];
-        y[1] = -(r + self.damping(t) * x[1]) / self.model.mass;
-    }
-
-    /// J v for x = (D − D0, Ḋ).
-    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
-        self.jacobians.set(self.jacobians.get() + 1);
-        let (_, k) = self.force(self.origin + x[0], t);
-        y[0] = v[1];
-        y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass;
-    }
-
-    /// The event functions, each positive while the run may go on.
-    fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
-        let l0 = self.model.actuator.geometry().support_length();
-        let d = self.origin + x[0];
-        if events.frames {
-            g[0] = d / l0;
-            g[1] = 1.0 - d / l0;
-        } else {
-            g[0] = 1.0;
-            g[1] = 1.0;
-        }
-        g[2] = 1.0;
-        g[3] = 1.0;
-        if events.failure {
-            let phi = self.drive.voltage(t);
-            if let Some([lt, eb]) = self.failure_margins(d.clamp(self.inner.0, self.inner.1), phi) {
-                g[2] = lt;
-                g[3] = eb;
-            }
-        }
-    }
-
-    /// (Φ_LT² − Φ², Φ_EB² − Φ²) / Φ_EB², positive while the film holds.
-    fn failure_margins(&self, position: f64, voltage: f64) -> Option<[f64; 2]> {
-        let a = &self.model.actuator;
-        let c = a.geometry().active_cone(position).ok()?;
-        let h0 = a.geometry().thickness();
-        let m = a.material();
-        let lt = m
-            .loss_of_tension_voltage(h0, c.radial_stretch, c.hoop_stretch)
-            .ok()?;
-        let eb = m
-            .breakdown_voltage(h0, c.radial_stretch, c.hoop_stretch)
-            .ok()?;
-        let p2 = voltage * voltage;
-        let s = eb * eb;
-        Some([(lt * lt - p2) / s, (eb * eb - p2) / s])
-    }
-}
 
 /// Integrates a model under a drive and samples the trajectory.
 ///
@@ -579,20 +113,10 @@ pub fn flow_map(
     duration: f64,
     solver: &SolverOptions,
 ) -> Result<FlowMap, DynamicsError> {
-    positive("duration", duration)?;
+    check::positive("duration", duration)?;
     check_run(model, drive, solver, start_time, start_time + duration)?;
-    for (name, v) in [
-        ("initial position", start[0]),
-        ("initial velocity", start[1]),
-    ] {
-        if !v.is_finite() {
-            return Err(DynamicsError::InvalidParameter {
-                name,
-                value: v,
-                requirement: "finite",
-            });
-        }
-    }
+    check::finite("initial position", start[0])?;
+    check::finite("initial velocity", start[1])?;
     let field = ForceField::new(model, drive);
     let variational = Variational(&field);
     let x0 = [start[0] - field.origin, start[1], 1.0, 0.0, 0.0, 1.0];
@@ -643,15 +167,8 @@ fn initial_state(model: &Model, initial: Option<[f64; 2]>) -> Result<[f64; 2], D
         Some([d, v]) => {
             // The position must be one where the force balance holds.
             a.split(d)?;
-            if v.is_finite() {
-                Ok([d, v])
-            } else {
-                Err(DynamicsError::InvalidParameter {
-                    name: "initial velocity",
-                    value: v,
-                    requirement: "finite",
-                })
-            }
+            check::finite("initial velocity", v)?;
+            Ok([d, v])
         }
     }
 }
@@ -669,82 +186,19 @@ fn check_run(
     solver.validate()?;
     if model.damping.depends_on_frequency() {
         let (Some(f0), Some(f1)) = (drive.frequency(t0), drive.frequency(t1)) else {
-            return Err(DynamicsError::InvalidParameter {
-                name: "damping.polynomial",
-                value: f64::NAN,
-                requirement: "used with a drive that has a frequency (sine or sweep)",
-            });
+            return Err(DynamicsError::DampingNeedsFrequency);
         };
         let zmin = model.damping.minimum_over(f0.min(f1), f0.max(f1));
         if zmin.is_nan() || zmin < 0.0 {
-            return Err(DynamicsError::InvalidParameter {
-                name: "damping.polynomial",
-                value: zmin,
-                requirement: "non-negative over the run's drive frequencies",
-            });
+            return Err(ParameterError::new(
+                "damping.polynomial",
+                zmin,
+                "a law whose smallest value over the run's drive frequencies is at least zero",
+            )
+            .into());
         }
     }
     Ok(())
-}
-
-/// A state-space system that diffsol integrates: the plain (D, Ḋ) system or its variational
-/// extension.
-trait System {
-    const N: usize;
-    fn field(&self) -> &ForceField<'_>;
-    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
-    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);
-}
-
-impl<'a> System for ForceField<'a> {
-    const N: usize = 2;
-    fn field(&self) -> &ForceField<'_> {
-        self
-    }
-    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
-        ForceField::rhs(self, x, t, y);
-    }
-    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
-        ForceField::jacobian(self, x, t, v, y);
-    }
-}
-
-/// The state (D, Ḋ) with the two columns of ∂x/∂x0, six states in all: each column obeys
-/// dY/dt = A(t) Y with A the Jacobian of the plain system.
-struct Variational<'f, 'a>(&'f ForceField<'a>);
-
-impl System for Variational<'_, '_> {
-    const N: usize = 6;
-    fn field(&self) -> &ForceField<'_> {
-        self.0
-    }
-    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
-        let f = self.0;
-        f.evaluations.set(f.evaluations.get() + 1);
-        let (r, k) = f.force(f.origin + x[0], t);
-        let z = f.damping(t);
-        let m = f.model.mass;
-        y[0] = x[1];
-        y[1] = -(r + z * x[1]) / m;
-        for c in [2, 4] {
-            y[c] = x[c + 1];
-            y[c + 1] = -(k * x[c] + z * x[c + 1]) / m;
-        }
-    }
-    /// The Jacobian of the six-state system, without the terms in ∂²R/∂D² that couple the
-    /// columns back to the state: an inexact Newton Jacobian, which the implicit methods accept
-    /// (it changes their convergence rate, not their answer).
-    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
-        let f = self.0;
-        f.jacobians.set(f.jacobians.get() + 1);
-        let (_, k) = f.force(f.origin + x[0], t);
-        let z = f.damping(t);
-        let m = f.model.mass;
-        for c in [0, 2, 4] {
-            y[c] = v[c + 1];
-            y[c + 1] = -(k * v[c] + z * v[c + 1]) / m;
-        }
-    }
 }
 
 /// A sampler: called after each step with the time reached and an interpolant valid up to it.
@@ -778,7 +232,7 @@ fn run<S: System, const N: usize>(
         )
         .root(
             |x: &[f64], _p: &[f64], t: f64, g: &mut [f64]| field.roots(x, t, events, g),
-            4,
+            ROOTS.len(),
         )
         .build();
     let mut problem = build.map_err(|e| solver_error(so.method, t0, &e))?;
@@ -864,7 +318,7 @@ where
         return Ok((None, stats(&solver)));
     }
     // An event may already hold at the start.
-    let mut g = [0.0; 4];
+    let mut g = [0.0; ROOTS.len()];
     field.roots(&x0, t0, events, &mut g);
     if let Some(i) = g.iter().position(|&v| v <= 0.0) {
         return Ok((Some(event(field, i, t0, x0[0], x0[1])), stats(&solver)));
@@ -915,14 +369,8 @@ fn event(
     velocity: f64,
 ) -> Event {
     let position = field.origin + displacement;
-    let kind = match index {
-        0 => EventKind::LowerFrame,
-        1 => EventKind::UpperFrame,
-        2 => EventKind::LossOfTension,
-        _ => EventKind::ElectricalBreakdown,
-    };
     Event {
-        kind,
+        kind: ROOTS[index],
         time,
         position,
         velocity,

@@ -9,6 +9,7 @@
     missing_docs
 )]
 
+use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_dynamics::strategies::{actuator, extreme_actuator};
 use dea_dynamics::{Actuator, DynamicsError};
@@ -93,9 +94,12 @@ proptest! {
         prop_assert!(phi.is_finite() && phi >= 0.0);
         let r = a.restoring_force(d, phi).unwrap();
         prop_assert!(r.abs() <= 1e-9 * force_scale(&a, d, phi), "R = {r} at D = {d}, phi = {phi}");
-        if d < d0 * (1.0 - 1e-9) {
-            prop_assert!(false, "d below d0");
-        }
+        // Below D0 no voltage holds the block: Φ² would be negative.
+        let below = d0 - u.max(1e-3) * 0.999 * (d0 - lo);
+        prop_assert!(
+            matches!(a.static_voltage(below), Err(DynamicsError::BelowReference { .. })),
+            "{:?} at D = {below}", a.static_voltage(below)
+        );
     }
 
     /// Below the reference position no voltage holds the block: a typed error with both numbers.
@@ -244,9 +248,9 @@ fn voltage_far_past_failure_is_finite_and_non_finite_voltage_is_an_error() {
     assert!(r.is_finite() && r < 0.0);
     assert!(matches!(
         a.restoring_force(0.02, f64::NAN),
-        Err(DynamicsError::InvalidParameter {
+        Err(DynamicsError::InvalidParameter(ParameterError {
             name: "voltage",
             ..
-        })
+        }))
     ));
 }

@@ -9,6 +9,7 @@
     missing_docs
 )]
 
+use dea_numerics::ParameterError;
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
@@ -59,7 +60,8 @@ fn energy_is_conserved_over_1000_periods() {
         .potential(d_eq, phi)
         .unwrap()
         .min(a.potential(a.reference_position(), phi).unwrap());
-    let period = 1.0 / model.natural_frequency_at(d_eq, phi).unwrap().unwrap();
+    // The small-signal period 2π √(M / (∂R/∂D)) near the equilibrium.
+    let period = std::f64::consts::TAU * (model.mass() / a.stiffness(d_eq, phi).unwrap()).sqrt();
     let duration = 1000.0 * period;
     for (method, rtol, bound) in [
         (Method::Tsit45, 1e-10, 1e-4),
@@ -105,7 +107,9 @@ proptest! {
         // A start well inside the travel on both sides of D0; a very asymmetric potential may
         // still carry the block to a frame, which ends the run with an event (checked below).
         let start = d0 + u * 0.25 * (hi - d0).min(d0 - lo);
-        let Some(fr) = model.natural_frequency_at(d0, 0.0).unwrap() else { return Ok(()) };
+        let k0 = a.stiffness(d0, 0.0).unwrap();
+        if k0 <= 0.0 { return Ok(()) }
+        let fr = (k0 / mass).sqrt() / std::f64::consts::TAU;
         let mut opts = options(Method::Tsit45, 1e-10, 1e-14 * (hi - lo));
         opts.initial = Some([start, 0.0]);
         let run = simulate(
@@ -448,7 +452,7 @@ fn bad_input_is_a_named_error() {
     };
     let o = SimulationOptions::default();
     let name = |r: Result<dea_dynamics::Trajectory, DynamicsError>| match r {
-        Err(DynamicsError::InvalidParameter { name, .. }) => name,
+        Err(DynamicsError::InvalidParameter(ParameterError { name, .. })) => name,
         other => panic!("expected InvalidParameter, got {other:?}"),
     };
     assert_eq!(
@@ -488,10 +492,10 @@ fn bad_input_is_a_named_error() {
     );
     // Frequency-dependent damping needs a drive with a frequency.
     let m12 = m.with_damping(Damping::paper_eq12()).unwrap();
-    assert_eq!(
-        name(simulate(&m12, &Drive::Constant { voltage: 1.0 }, &s, &o)),
-        "damping.polynomial"
-    );
+    assert!(matches!(
+        simulate(&m12, &Drive::Constant { voltage: 1.0 }, &s, &o),
+        Err(DynamicsError::DampingNeedsFrequency)
+    ));
     // A law that turns negative over the run's frequencies.
     let neg = m
         .with_damping(Damping::Polynomial(vec![1.0, -1.0]))
@@ -502,14 +506,14 @@ fn bad_input_is_a_named_error() {
     );
     assert!(matches!(
         Model::new(*m.actuator(), 0.0, Damping::Constant(0.1)),
-        Err(DynamicsError::InvalidParameter { name: "mass", .. })
+        Err(DynamicsError::InvalidParameter(ParameterError { name: "mass", .. }))
     ));
     assert!(matches!(
         Model::new(*m.actuator(), 1.0, Damping::Constant(-0.1)),
-        Err(DynamicsError::InvalidParameter {
+        Err(DynamicsError::InvalidParameter(ParameterError {
             name: "damping.coefficient",
             ..
-        })
+        }))
     ));
     // A custom drive that returns NaN is caught, not integrated.
     let nan = Drive::Custom(Arc::new(|t| if t > 0.01 { f64::NAN } else { 0.0 }));

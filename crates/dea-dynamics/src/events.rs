@@ -1,0 +1,80 @@
+//! The events that stop a run: the block at a frame, the active film at loss of tension or
+//! breakdown. Each is a root function, positive while the run may go on, that diffsol
+//! locates between steps; [`ROOTS`] ties each root function's index to its kind.
+
+use serde::{Deserialize, Serialize};
+
+use crate::{Actuator, Events};
+
+/// What stopped a run early.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum EventKind {
+    /// The hoop stress of the active film reached zero (Eq. 9).
+    LossOfTension,
+    /// The field in the active film reached the breakdown law (Eq. 10).
+    ElectricalBreakdown,
+    /// The block reached the active film's frame plane, D = 0.
+    LowerFrame,
+    /// The block reached the passive film's frame plane, D = L0.
+    UpperFrame,
+}
+
+/// An event that stopped a run, with the state there.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Event {
+    /// What happened.
+    pub kind: EventKind,
+    /// When, in s.
+    pub time: f64,
+    /// D then, in m.
+    pub position: f64,
+    /// Ḋ then, in m/s.
+    pub velocity: f64,
+    /// Φ then, in V.
+    pub voltage: f64,
+}
+
+/// The root functions diffsol watches, by index: the kind of event each one signals.
+pub(crate) const ROOTS: [EventKind; 4] = [
+    EventKind::LowerFrame,
+    EventKind::UpperFrame,
+    EventKind::LossOfTension,
+    EventKind::ElectricalBreakdown,
+];
+
+/// The value of each root function of [`ROOTS`] with the block at D (`position`, m, which must
+/// lie in the admissible travel for the failure margins) under Φ (`voltage`, V). Events that
+/// `events` does not ask for, and failure margins that cannot be evaluated, stay at 1.
+pub(crate) fn root_values(
+    actuator: &Actuator,
+    events: Events,
+    position: f64,
+    evaluable: f64,
+    voltage: f64,
+    g: &mut [f64],
+) {
+    let l0 = actuator.geometry().support_length();
+    // (Φ_LT² − Φ², Φ_EB² − Φ²) / Φ_EB², positive while the film holds.
+    let margins = if events.failure {
+        actuator.critical_voltages(evaluable).ok().map(|c| {
+            let p2 = voltage * voltage;
+            let s = c.breakdown * c.breakdown;
+            [
+                (c.loss_of_tension * c.loss_of_tension - p2) / s,
+                (c.breakdown * c.breakdown - p2) / s,
+            ]
+        })
+    } else {
+        None
+    };
+    for (gi, kind) in g.iter_mut().zip(ROOTS) {
+        *gi = match kind {
+            EventKind::LowerFrame if events.frames => position / l0,
+            EventKind::UpperFrame if events.frames => 1.0 - position / l0,
+            EventKind::LossOfTension => margins.map_or(1.0, |m| m[0]),
+            EventKind::ElectricalBreakdown => margins.map_or(1.0, |m| m[1]),
+            _ => 1.0,
+        };
+    }
+}

@@ -1,0 +1,121 @@
+//! The options of a run: the ODE method and its tolerances, and which events stop it.
+
+use dea_numerics::check;
+use serde::{Deserialize, Serialize};
+
+use crate::DynamicsError;
+
+/// The ODE methods of diffsol that this crate offers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum Method {
+    /// Tsitouras 5(4), explicit. The default: the actuator's ODE is not stiff at the paper's
+    /// damping, and an explicit method needs no Jacobian or linear solve (see
+    /// docs/performance.md for the measured trade).
+    #[default]
+    Tsit45,
+    /// Variable-order BDF (NDF), implicit, for stiff cases (large ζ/M).
+    Bdf,
+    /// ESDIRK3(4), implicit, L-stable.
+    Esdirk34,
+    /// TR-BDF2, implicit, L-stable, second order.
+    #[serde(rename = "tr-bdf2")]
+    TrBdf2,
+}
+
+impl Method {
+    /// Every method, in a fixed order.
+    pub const ALL: [Method; 4] = [
+        Method::Tsit45,
+        Method::Bdf,
+        Method::Esdirk34,
+        Method::TrBdf2,
+    ];
+
+    /// The name used in scene files and on the command line.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Tsit45 => "tsit45",
+            Method::Bdf => "bdf",
+            Method::Esdirk34 => "esdirk34",
+            Method::TrBdf2 => "tr-bdf2",
+        }
+    }
+}
+
+/// Solver settings: method, tolerances, step cap.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SolverOptions {
+    /// The method.
+    pub method: Method,
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance, in the state's units (m and m/s).
+    pub atol: f64,
+    /// The largest number of steps one run may take before it stops with an error.
+    pub max_steps: usize,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        Self {
+            method: Method::Tsit45,
+            rtol: 1e-8,
+            atol: 1e-12,
+            max_steps: 20_000_000,
+        }
+    }
+}
+
+impl SolverOptions {
+    /// The default options with another method.
+    #[must_use]
+    pub fn with_method(method: Method) -> Self {
+        Self {
+            method,
+            ..Self::default()
+        }
+    }
+
+    /// Checks the options: rtol in (0, 1), atol finite and positive, at least one step.
+    pub fn validate(&self) -> Result<(), DynamicsError> {
+        check::fraction("rtol", self.rtol)?;
+        check::positive("atol", self.atol)?;
+        check::count("max_steps", self.max_steps, 1, usize::MAX, "at least 1")?;
+        Ok(())
+    }
+}
+
+/// Which events stop a run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Events {
+    /// Stop when the block reaches a frame (D = 0 or D = L0).
+    pub frames: bool,
+    /// Stop when the active film reaches loss of tension or breakdown.
+    pub failure: bool,
+}
+
+impl Default for Events {
+    fn default() -> Self {
+        Self {
+            frames: true,
+            failure: true,
+        }
+    }
+}
+
+/// How a run is set up, besides the model and the drive.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, Default)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimulationOptions {
+    /// Solver settings.
+    pub solver: SolverOptions,
+    /// The initial state (D in m, Ḋ in m/s) at t = 0; by default the reference position at
+    /// rest.
+    pub initial: Option<[f64; 2]>,
+    /// Which events stop the run.
+    pub events: Events,
+}

@@ -1,0 +1,163 @@
+//! The state-space systems that diffsol integrates: the plain (D − D0, Ḋ) system of Eq. 7/11
+//! with its analytic Jacobian, and its variational extension for the flow map's Jacobian.
+//! Nothing here allocates; a failure inside a right-hand side (lock-up, a drive that returns
+//! NaN) is kept in the [`ForceField`] and returned after the step.
+
+use std::cell::Cell;
+
+use dea_numerics::ParameterError;
+
+use crate::events::root_values;
+use crate::{Drive, DynamicsError, Events, Model};
+
+/// The force and stiffness of the actuator at any D, continued linearly past the admissible
+/// travel, and counting its evaluations; failures are kept to be reported after the step.
+pub(crate) struct ForceField<'a> {
+    pub(crate) model: &'a Model,
+    pub(crate) drive: &'a Drive,
+    /// The admissible travel, nudged inside where an end is a lock-up.
+    inner: (f64, f64),
+    /// D0: the ODE's state is the displacement D − D0, so that the relative tolerance applies
+    /// to the motion rather than to the block's distance from the frame (a 10⁻⁸ tolerance on
+    /// D = 14 mm would be 10⁻⁵ of a 10 µm response).
+    pub(crate) origin: f64,
+    pub(crate) evaluations: Cell<u64>,
+    pub(crate) jacobians: Cell<u64>,
+    pub(crate) failure: Cell<Option<DynamicsError>>,
+}
+
+impl<'a> ForceField<'a> {
+    pub(crate) fn new(model: &'a Model, drive: &'a Drive) -> Self {
+        Self {
+            model,
+            drive,
+            inner: model.actuator.evaluable_travel(),
+            origin: model.actuator.reference_position(),
+            evaluations: Cell::new(0),
+            jacobians: Cell::new(0),
+            failure: Cell::new(None),
+        }
+    }
+
+    fn fail(&self, e: DynamicsError) {
+        // Keep the first failure: it is the cause.
+        let first = self.failure.take().unwrap_or(e);
+        self.failure.set(Some(first));
+    }
+
+    /// (R, ∂R/∂D) at (D, t), in N and N/m.
+    fn force(&self, position: f64, time: f64) -> (f64, f64) {
+        let phi = self.drive.voltage(time);
+        if !phi.is_finite() {
+            self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
+            return (0.0, 0.0);
+        }
+        let clamped = position.clamp(self.inner.0, self.inner.1);
+        match self.model.actuator.split(clamped) {
+            Ok(s) => {
+                let k = s.stiffness(phi);
+                (s.restoring_force(phi) + k * (position - clamped), k)
+            }
+            Err(e) => {
+                self.fail(e);
+                (0.0, 0.0)
+            }
+        }
+    }
+
+    /// ζ(t), in N s/m.
+    fn damping(&self, time: f64) -> f64 {
+        let f = self.drive.frequency(time).unwrap_or(0.0);
+        self.model.damping.at_frequency(f)
+    }
+
+    /// dx/dt for x = (D − D0, Ḋ).
+    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
+        self.evaluations.set(self.evaluations.get() + 1);
+        let (r, _) = self.force(self.origin + x[0], t);
+        y[0] = x[1];
+        y[1] = -(r + self.damping(t) * x[1]) / self.model.mass;
+    }
+
+    /// J v for x = (D − D0, Ḋ).
+    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
+        self.jacobians.set(self.jacobians.get() + 1);
+        let (_, k) = self.force(self.origin + x[0], t);
+        y[0] = v[1];
+        y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass;
+    }
+
+    /// The event functions of [`crate::events::ROOTS`], each positive while the run may go on.
+    pub(crate) fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
+        let d = self.origin + x[0];
+        let phi = if events.failure { self.drive.voltage(t) } else { 0.0 };
+        root_values(
+            &self.model.actuator,
+            events,
+            d,
+            d.clamp(self.inner.0, self.inner.1),
+            phi,
+            g,
+        );
+    }
+}
+
+/// A state-space system that diffsol integrates: the plain (D, Ḋ) system or its variational
+/// extension.
+pub(crate) trait System {
+    const N: usize;
+    fn field(&self) -> &ForceField<'_>;
+    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
+    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);
+}
+
+impl<'a> System for ForceField<'a> {
+    const N: usize = 2;
+    fn field(&self) -> &ForceField<'_> {
+        self
+    }
+    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
+        ForceField::rhs(self, x, t, y);
+    }
+    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
+        ForceField::jacobian(self, x, t, v, y);
+    }
+}
+
+/// The state (D, Ḋ) with the two columns of ∂x/∂x0, six states in all: each column obeys
+/// dY/dt = A(t) Y with A the Jacobian of the plain system.
+pub(crate) struct Variational<'f, 'a>(pub(crate) &'f ForceField<'a>);
+
+impl System for Variational<'_, '_> {
+    const N: usize = 6;
+    fn field(&self) -> &ForceField<'_> {
+        self.0
+    }
+    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
+        let f = self.0;
+        f.evaluations.set(f.evaluations.get() + 1);
+        let (r, k) = f.force(f.origin + x[0], t);
+        let z = f.damping(t);
+        let m = f.model.mass;
+        y[0] = x[1];
+        y[1] = -(r + z * x[1]) / m;
+        for c in [2, 4] {
+            y[c] = x[c + 1];
+            y[c + 1] = -(k * x[c] + z * x[c + 1]) / m;
+        }
+    }
+    /// The Jacobian of the six-state system, without the terms in ∂²R/∂D² that couple the
+    /// columns back to the state: an inexact Newton Jacobian, which the implicit methods accept
+    /// (it changes their convergence rate, not their answer).
+    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
+        let f = self.0;
+        f.jacobians.set(f.jacobians.get() + 1);
+        let (_, k) = f.force(f.origin + x[0], t);
+        let z = f.damping(t);
+        let m = f.model.mass;
+        for c in [0, 2, 4] {
+            y[c] = v[c + 1];
+            y[c + 1] = -(k * v[c] + z * v[c + 1]) / m;
+        }
+    }
+}
