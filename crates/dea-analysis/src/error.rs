@@ -1,27 +1,39 @@
 //! The error type of this crate.
 
-use dea_dynamics::DynamicsError;
+use dea_dynamics::{DynamicsError, Event};
+use dea_geometry::GeometryError;
+use dea_material::MaterialError;
+use dea_numerics::ParameterError;
 use thiserror::Error;
 
 use crate::failure::FailureMode;
 
-/// What can go wrong in an analysis.
+/// What can go wrong in an analysis. Errors of the layers below arrive once, as typed values:
+/// a material or geometry error met through the force balance is [`AnalysisError::Material`]
+/// or [`AnalysisError::Geometry`], not wrapped in a dynamics error.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum AnalysisError {
+    /// A parameter or option of an analysis is not finite or out of range; the name is the
+    /// argument's or the option's (`frequencies`, `harmonics`, `resonance_tolerance`, ...).
+    #[error(transparent)]
+    InvalidParameter(#[from] ParameterError),
+    /// A material law could not be evaluated (invalid parameter, Gent lock-up, ...).
+    #[error(transparent)]
+    Material(MaterialError),
+    /// The geometry is invalid or a position lies outside the travel.
+    #[error(transparent)]
+    Geometry(GeometryError),
     /// The force balance, an ODE run or a fit failed.
     #[error(transparent)]
-    Dynamics(#[from] DynamicsError),
-    /// A parameter of an analysis is not finite or out of range.
-    #[error("invalid parameter {name} = {value}: must be {requirement}")]
-    InvalidParameter {
-        /// Name of the parameter.
-        name: &'static str,
-        /// The value given.
-        value: f64,
-        /// The condition it must meet.
-        requirement: &'static str,
-    },
+    Dynamics(DynamicsError),
+    /// A run that the analysis needs whole stopped at an event (the block at a frame, or the
+    /// film at loss of tension or breakdown).
+    #[error(
+        "the run stopped at t = {} s: {:?} at D = {} m (Φ = {} V)",
+        .0.time, .0.kind, .0.position, .0.voltage
+    )]
+    TransientStopped(Event),
     /// No equilibrium at this voltage before the end of the travel.
     #[error(
         "no equilibrium at {voltage} V: the static path ends at {max_voltage} V (D = {end_position} m)"
@@ -52,56 +64,70 @@ pub enum AnalysisError {
         /// ∂R/∂D there, in N/m.
         stiffness: f64,
     },
-    /// Shooting for a periodic orbit did not converge.
+    /// Newton's method for a periodic orbit (shooting or harmonic balance) did not converge.
     #[error(
-        "no periodic orbit at {frequency} Hz: shooting stopped after {iterations} iterations with residual {residual}"
+        "no periodic orbit at {frequency} Hz: Newton's method stopped after {iterations} iterations with residual {residual}"
     )]
     NoPeriodicOrbit {
         /// The drive frequency, in Hz.
         frequency: f64,
         /// Newton iterations taken.
         iterations: usize,
-        /// The relative residual |P(x) − x| / scale at the end.
+        /// The relative residual at the end (shooting: |P(x) − x| scaled; harmonic balance:
+        /// the largest Fourier coefficient of the residual over k0 L0).
         residual: f64,
     },
-    /// The drive is not of the kind the analysis needs.
-    #[error("this analysis needs {needed}")]
-    WrongDrive {
-        /// What it needs.
-        needed: &'static str,
+    /// An iterate of a steady-state method left the positions where the force balance is
+    /// defined (past a frame or the Gent lock-up), so no orbit was found from this start.
+    #[error("no periodic orbit at {frequency} Hz: an iterate left the admissible travel ({cause})")]
+    OrbitLeavesTravel {
+        /// The drive frequency, in Hz.
+        frequency: f64,
+        /// What the force balance reported.
+        cause: Box<AnalysisError>,
     },
-    /// A design in a map could not be built.
-    #[error("design {index} of the map is invalid: {source}")]
+    /// A design in a map could not be built or analysed.
+    #[error("design ({row}, {column}) of the map: {source}")]
     InvalidDesign {
-        /// Its index in the map.
-        index: usize,
+        /// Its row in the map.
+        row: usize,
+        /// Its column in the map.
+        column: usize,
         /// Why.
         source: Box<AnalysisError>,
     },
 }
 
-/// Checks that a value is finite and positive.
-pub(crate) fn positive(name: &'static str, value: f64) -> Result<f64, AnalysisError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(value)
-    } else {
-        Err(AnalysisError::InvalidParameter {
-            name,
-            value,
-            requirement: "finite and greater than zero",
-        })
+impl From<DynamicsError> for AnalysisError {
+    /// A dynamics error, with the material and geometry errors it carries unwrapped.
+    fn from(e: DynamicsError) -> Self {
+        match e {
+            DynamicsError::Material(m) => Self::Material(m),
+            DynamicsError::Geometry(g) => Self::Geometry(g),
+            DynamicsError::InvalidParameter(p) => Self::InvalidParameter(p),
+            other => Self::Dynamics(other),
+        }
     }
 }
 
-/// Checks that a value is finite.
-pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, AnalysisError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
-        Err(AnalysisError::InvalidParameter {
-            name,
-            value,
-            requirement: "finite",
-        })
+impl From<MaterialError> for AnalysisError {
+    fn from(e: MaterialError) -> Self {
+        Self::Material(e)
+    }
+}
+
+impl From<GeometryError> for AnalysisError {
+    fn from(e: GeometryError) -> Self {
+        Self::Geometry(e)
+    }
+}
+
+impl AnalysisError {
+    /// Whether the error says that the force balance cannot be evaluated at a position
+    /// (a material lock-up or a position outside the travel), as opposed to bad input or a
+    /// solver failure.
+    #[must_use]
+    pub fn is_outside_travel(&self) -> bool {
+        matches!(self, Self::Material(_) | Self::Geometry(_))
     }
 }

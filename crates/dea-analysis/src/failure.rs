@@ -17,6 +17,9 @@ use std::fmt;
 use dea_dynamics::Actuator;
 use serde::{Deserialize, Serialize};
 
+use dea_numerics::check;
+use dea_numerics::roots::bisect;
+
 use crate::error::AnalysisError;
 
 /// How an actuator fails first on its static path.
@@ -82,6 +85,16 @@ pub struct FailureOptions {
     pub margin_tolerance: f64,
 }
 
+impl FailureOptions {
+    /// Checks every option: at least one step and positive tolerances.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        check::count("steps", self.steps, 1, usize::MAX, "at least 1")?;
+        check::positive("tolerance", self.tolerance)?;
+        check::positive("margin_tolerance", self.margin_tolerance)?;
+        Ok(())
+    }
+}
+
 impl Default for FailureOptions {
     fn default() -> Self {
         Self {
@@ -126,17 +139,11 @@ impl StaticPath for ActuatorPath<'_> {
         let a = self.0;
         let s = a.split(position)?;
         let phi = s.holding_voltage().unwrap_or(0.0);
-        let h0 = a.geometry().thickness();
-        let (lr, lc) = (s.active.radial_stretch, s.active.hoop_stretch);
-        let m = a.material();
+        let critical = a.critical_voltages(position)?;
         Ok(PathPoint {
             voltage: phi,
-            loss_of_tension: m
-                .loss_of_tension_voltage(h0, lr, lc)
-                .map_err(dea_dynamics::DynamicsError::from)?,
-            breakdown: m
-                .breakdown_voltage(h0, lr, lc)
-                .map_err(dea_dynamics::DynamicsError::from)?,
+            loss_of_tension: critical.loss_of_tension,
+            breakdown: critical.breakdown,
             stiffness: s.stiffness(phi),
         })
     }
@@ -182,9 +189,10 @@ pub fn first_failure(
     path: &impl StaticPath,
     options: &FailureOptions,
 ) -> Result<Failure, AnalysisError> {
+    options.validate()?;
     let (start, end) = path.span();
-    let steps = options.steps.max(1);
-    let tol = options.tolerance.max(1e-15) * (end - start).abs().max(f64::MIN_POSITIVE);
+    let steps = options.steps;
+    let tol = options.tolerance * (end - start).abs().max(f64::MIN_POSITIVE);
     let p0 = path.point(start)?;
     // The stiffness at the start sets the scale of the fold margin; a path that starts
     // unstable has pulled in already.
@@ -221,7 +229,7 @@ pub fn first_failure(
             let mut best: Option<(f64, usize)> = None;
             for (j, &mj) in m.iter().enumerate() {
                 if mj <= 0.0 {
-                    let at = bisect(path, k0, j, (prev.0, d), (tol, options.margin_tolerance))?;
+                    let at = locate(path, k0, j, (prev.0, d), (tol, options.margin_tolerance))?;
                     if best.is_none_or(|(b, _)| at < b) {
                         best = Some((at, j));
                     }
@@ -240,32 +248,18 @@ pub fn first_failure(
 
 /// The position in [lo, hi] where margin j falls to zero, the margin positive at lo and
 /// non-positive at hi: bisection until the bracket is within `tol` in D and the margin at its
-/// lower end within `margin_tol` of zero, or the bracket cannot be split further.
-fn bisect(
+/// lower end within `margin_tol` of zero, or the bracket cannot be split further. Returns the
+/// lower end, where the film still holds.
+fn locate(
     path: &impl StaticPath,
     k0: f64,
     j: usize,
-    (mut lo, mut hi): (f64, f64),
+    (lo, hi): (f64, f64),
     (tol, margin_tol): (f64, f64),
 ) -> Result<f64, AnalysisError> {
-    let mut m_lo = margins(&path.point(lo)?, k0)[j];
-    loop {
-        if hi - lo <= tol && m_lo <= margin_tol {
-            break;
-        }
-        let mid = 0.5 * (lo + hi);
-        if mid <= lo || mid >= hi {
-            break;
-        }
-        let m = margins(&path.point(mid)?, k0)[j];
-        if m > 0.0 {
-            lo = mid;
-            m_lo = m;
-        } else {
-            hi = mid;
-        }
-    }
-    Ok(lo)
+    let margin = |d: f64| Ok::<_, AnalysisError>(margins(&path.point(d)?, k0)[j]);
+    let m_lo = margin(lo)?;
+    Ok(bisect(margin, (lo, hi), m_lo, tol, margin_tol)?.0)
 }
 
 /// Fails with `PastFailure` if a voltage of magnitude `voltage` (V) lies at or past the first

@@ -18,10 +18,15 @@
 //! **Error estimate.** The residual of the Fourier solution is evaluated on a grid eight times
 //! finer than N; divided by the stiffness at the mean position it is an estimate, in m, of how
 //! far the truncated series is from an exact orbit: [`HarmonicOrbit::error_estimate`].
+//!
+//! **Workspace.** The basis tables on both grids, the FFT plan and the buffers depend only on
+//! H; a [`HarmonicWorkspace`] holds them, built once and passed by `&mut` to
+//! [`harmonic_balance_in`], so a frequency response reuses them at every point.
 
 use std::f64::consts::TAU;
 
-use dea_dynamics::{Drive, Model};
+use dea_dynamics::Model;
+use dea_numerics::{ParameterError, check};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 use rustfft::num_complex::Complex;
@@ -29,7 +34,7 @@ use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::periodic::Forcing;
+use crate::forcing::SineForcing;
 
 /// Options of harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -42,6 +47,16 @@ pub struct HarmonicOptions {
     pub tolerance: f64,
     /// Newton iterations allowed.
     pub max_iterations: usize,
+}
+
+impl HarmonicOptions {
+    /// Checks every option: 1 to 256 harmonics, a positive tolerance, at least one iteration.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
+        check::positive("harmonic.tolerance", self.tolerance)?;
+        check::count("harmonic.max_iterations", self.max_iterations, 1, usize::MAX, "at least 1")?;
+        Ok(())
+    }
 }
 
 impl Default for HarmonicOptions {
@@ -79,20 +94,17 @@ pub struct HarmonicOrbit {
     pub force_evaluations: u64,
 }
 
-/// The workspace of one harmonic-balance problem: basis tables, FFT plan, buffers.
-struct Workspace {
+/// The basis cos(kωτ_j), sin(kωτ_j) for k = 1..H on N equally spaced samples of a period,
+/// row-major by j: the same for every period, since ωτ_j = 2πj/N.
+struct Basis {
     h: usize,
-    omega: f64,
-    /// cos(kωτ_j), sin(kωτ_j) for k = 1..H, row-major by j.
+    n: usize,
     cos: Vec<f64>,
     sin: Vec<f64>,
-    fft: std::sync::Arc<dyn Fft<f64>>,
-    buf: Vec<Complex<f64>>,
 }
 
-impl Workspace {
-    fn new(h: usize, n: usize, period: f64) -> Self {
-        let omega = TAU / period;
+impl Basis {
+    fn new(h: usize, n: usize) -> Self {
         let mut cos = Vec::with_capacity(n * h);
         let mut sin = Vec::with_capacity(n * h);
         for j in 0..n {
@@ -103,22 +115,15 @@ impl Workspace {
                 sin.push(x.sin());
             }
         }
-        Self {
-            h,
-            omega,
-            cos,
-            sin,
-            fft: FftPlanner::new().plan_fft_forward(n),
-            buf: vec![Complex::new(0.0, 0.0); n],
-        }
+        Self { h, n, cos, sin }
     }
 
-    /// (D, Ḋ, D̈) at sample j.
-    fn state(&self, c: &[f64], j: usize) -> [f64; 3] {
+    /// (D, Ḋ, D̈) of the series with coefficients `c` at sample j, for ω = `omega`.
+    fn state(&self, c: &[f64], omega: f64, j: usize) -> [f64; 3] {
         let (mut d, mut v, mut a) = (c[0], 0.0, 0.0);
         for k in 1..=self.h {
             #[allow(clippy::cast_precision_loss)]
-            let kw = k as f64 * self.omega;
+            let kw = k as f64 * omega;
             let (ck, sk) = (self.cos[j * self.h + k - 1], self.sin[j * self.h + k - 1]);
             let (ak, bk) = (c[2 * k - 1], c[2 * k]);
             d += ak * ck + bk * sk;
@@ -129,42 +134,127 @@ impl Workspace {
     }
 }
 
-/// The harmonic-balance orbit of `model` under a sine `drive`, starting from `guess`
-/// (coefficients with the same number of harmonics; by default the equilibrium at the drive's
-/// root-mean-square voltage).
+/// The scratch memory of harmonic balance with H harmonics: the basis on the solution grid
+/// (N samples) and on the error-estimate grid (8N), the FFT plan and buffers. Build it once
+/// with [`HarmonicWorkspace::new`] and pass it to [`harmonic_balance_in`] for every orbit.
+pub struct HarmonicWorkspace {
+    coarse: Basis,
+    fine: Basis,
+    fft: std::sync::Arc<dyn Fft<f64>>,
+    buf: Vec<Complex<f64>>,
+    residual: Vec<f64>,
+    stiffness: Vec<f64>,
+}
+
+impl std::fmt::Debug for HarmonicWorkspace {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HarmonicWorkspace")
+            .field("harmonics", &self.coarse.h)
+            .field("samples", &self.coarse.n)
+            .finish_non_exhaustive()
+    }
+}
+
+impl HarmonicWorkspace {
+    /// The workspace for `harmonics` harmonics (1 to 256). N is the smallest power of two at
+    /// least 4H and 16.
+    pub fn new(harmonics: usize) -> Result<Self, AnalysisError> {
+        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
+        let n = (4 * h).max(16).next_power_of_two();
+        Ok(Self {
+            coarse: Basis::new(h, n),
+            fine: Basis::new(h, 8 * n),
+            fft: FftPlanner::new().plan_fft_forward(n),
+            buf: vec![Complex::new(0.0, 0.0); n],
+            residual: vec![0.0; n],
+            stiffness: vec![0.0; n],
+        })
+    }
+
+    /// H, the number of harmonics.
+    #[must_use]
+    pub fn harmonics(&self) -> usize {
+        self.coarse.h
+    }
+}
+
+/// The harmonic-balance orbit of `model` under a sine `forcing`, starting from `guess`
+/// (2H + 1 coefficients; by default the equilibrium at the drive's root-mean-square voltage).
+/// Builds a workspace for the call; [`harmonic_balance_in`] reuses one.
 ///
 /// # Example
 /// ```
+/// use dea_analysis::forcing::SineForcing;
 /// use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
-/// use dea_dynamics::{Drive, Model};
-/// let o = harmonic_balance(&Model::paper(), &Drive::sine(0.0, 2e3, 24.1), None, &HarmonicOptions::default())?;
+/// use dea_dynamics::Model;
+/// let forcing = SineForcing::new(0.0, 2e3, 24.1)?;
+/// let o = harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default())?;
 /// assert!(o.error_estimate < 1e-6 * o.amplitude);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn harmonic_balance(
     model: &Model,
-    drive: &Drive,
+    forcing: &SineForcing,
     guess: Option<&[f64]>,
     options: &HarmonicOptions,
 ) -> Result<HarmonicOrbit, AnalysisError> {
-    let forcing = Forcing::below_failure(model, drive)?;
-    let (frequency, period, bias) = (forcing.frequency, forcing.period, forcing.bias);
-    let h = options.harmonics;
-    if h == 0 || h > 256 {
-        #[allow(clippy::cast_precision_loss)]
-        return Err(AnalysisError::InvalidParameter {
-            name: "harmonics",
-            value: h as f64,
-            requirement: "between 1 and 256",
-        });
+    let mut ws = HarmonicWorkspace::new(options.harmonics)?;
+    harmonic_balance_in(&mut ws, model, forcing, guess, options)
+}
+
+/// [`harmonic_balance`] in a workspace built for `options.harmonics`.
+///
+/// # Example
+/// ```
+/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::harmonic::{harmonic_balance_in, HarmonicOptions, HarmonicWorkspace};
+/// use dea_dynamics::Model;
+/// let options = HarmonicOptions::default();
+/// let mut ws = HarmonicWorkspace::new(options.harmonics)?;
+/// let drive = SineDrive::new(0.0, 2e3)?;
+/// let mut guess: Option<Vec<f64>> = None;
+/// for f in [23.0, 23.5, 24.0] {
+///     let o = harmonic_balance_in(&mut ws, &Model::paper(), &drive.at(f)?, guess.as_deref(), &options)?;
+///     assert!(o.error_estimate < 1e-6 * o.amplitude);
+///     guess = Some(o.coefficients);
+/// }
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
+pub fn harmonic_balance_in(
+    ws: &mut HarmonicWorkspace,
+    model: &Model,
+    forcing: &SineForcing,
+    guess: Option<&[f64]>,
+    options: &HarmonicOptions,
+) -> Result<HarmonicOrbit, AnalysisError> {
+    options.validate()?;
+    if ws.harmonics() != options.harmonics {
+        return Err(ParameterError::count(
+            "harmonics",
+            options.harmonics,
+            "equal to the workspace's number of harmonics",
+        )
+        .into());
     }
+    forcing.check_below_failure(model)?;
+    let (frequency, period, bias) = (forcing.frequency(), forcing.period(), forcing.bias());
+    let drive = forcing.to_drive();
+    let h = options.harmonics;
+    let omega = TAU / period;
     let a = model.actuator();
-    let n = (4 * h).max(16).next_power_of_two();
-    let mut ws = Workspace::new(h, n, period);
+    let n = ws.coarse.n;
     let dim = 2 * h + 1;
     let mut c = match guess {
         Some(g) if g.len() == dim => g.to_vec(),
-        _ => {
+        Some(g) => {
+            return Err(ParameterError::count(
+                "guess",
+                g.len(),
+                "2H + 1 Fourier coefficients, H the options' harmonics",
+            )
+            .into());
+        }
+        None => {
             let mut c = vec![0.0; dim];
             c[0] = forcing.rms_position(model)?;
             c
@@ -181,8 +271,6 @@ pub fn harmonic_balance(
     #[allow(clippy::cast_precision_loss)]
     let nf = n as f64;
     let mut evals = 0_u64;
-    let mut r = vec![0.0; n];
-    let mut kj = vec![0.0; n];
     let mut res = vec![0.0; dim];
     let mut iterations = 0;
     let not_converged = |iterations: usize, residual: f64| AnalysisError::NoPeriodicOrbit {
@@ -190,28 +278,37 @@ pub fn harmonic_balance(
         iterations,
         residual,
     };
+    let HarmonicWorkspace {
+        coarse,
+        fine,
+        fft,
+        buf,
+        residual: r,
+        stiffness: kj,
+    } = ws;
     loop {
         // Residual in time, then its Fourier coefficients by FFT.
         for j in 0..n {
-            let [d, v, acc] = ws.state(&c, j);
+            let [d, v, acc] = coarse.state(&c, omega, j);
             #[allow(clippy::cast_precision_loss)]
             let tau = period * j as f64 / nf;
             let phi = drive.voltage(tau);
-            let s = a
-                .split(d)
-                .map_err(|_| not_converged(iterations, f64::INFINITY))?;
+            let s = a.split(d).map_err(|e| AnalysisError::OrbitLeavesTravel {
+                frequency,
+                cause: Box::new(e.into()),
+            })?;
             evals += 1;
             r[j] = m * acc + zeta * v + s.restoring_force(phi);
             kj[j] = s.stiffness(phi);
         }
-        for (b, &x) in ws.buf.iter_mut().zip(&r) {
+        for (b, &x) in buf.iter_mut().zip(r.iter()) {
             *b = Complex::new(x, 0.0);
         }
-        ws.fft.process(&mut ws.buf);
-        res[0] = ws.buf[0].re / nf;
+        fft.process(buf);
+        res[0] = buf[0].re / nf;
         for k in 1..=h {
-            res[2 * k - 1] = 2.0 * ws.buf[k].re / nf;
-            res[2 * k] = -2.0 * ws.buf[k].im / nf;
+            res[2 * k - 1] = 2.0 * buf[k].re / nf;
+            res[2 * k] = -2.0 * buf[k].im / nf;
         }
         let worst = res.iter().fold(0.0_f64, |w, x| w.max(x.abs()));
         if worst <= tol {
@@ -228,9 +325,9 @@ pub fn harmonic_balance(
             } else {
                 let k = col.div_ceil(2);
                 if col % 2 == 1 {
-                    ws.cos[j * h + k - 1]
+                    coarse.cos[j * h + k - 1]
                 } else {
-                    ws.sin[j * h + k - 1]
+                    coarse.sin[j * h + k - 1]
                 }
             }
         };
@@ -248,7 +345,7 @@ pub fn harmonic_balance(
         }
         for k in 1..=h {
             #[allow(clippy::cast_precision_loss)]
-            let kw = k as f64 * ws.omega;
+            let kw = k as f64 * omega;
             let (ia, ib) = (2 * k - 1, 2 * k);
             jac[(ia, ia)] -= m * kw * kw;
             jac[(ia, ib)] += zeta * kw;
@@ -273,13 +370,12 @@ pub fn harmonic_balance(
     }
     // The residual on a grid eight times finer, and the extremes of D: every local extreme of
     // that grid, polished by Newton's method on Ḋ(τ) = 0 with the series' exact derivatives.
-    let fine = Workspace::new(h, 8 * n, period);
     #[allow(clippy::cast_precision_loss)]
     let nfine = (8 * n) as f64;
     let mut rmax = 0.0_f64;
     let mut ds = Vec::with_capacity(8 * n);
     for j in 0..8 * n {
-        let [d, v, acc] = fine.state(&c, j);
+        let [d, v, acc] = fine.state(&c, omega, j);
         #[allow(clippy::cast_precision_loss)]
         let tau = period * j as f64 / nfine;
         if let Ok(s) = a.split(d) {
@@ -292,7 +388,7 @@ pub fn harmonic_balance(
     let polish = |j: usize| -> f64 {
         let mut tau = period * j as f64 / nfine;
         for _ in 0..8 {
-            let [_, v, acc] = series_at(&c, ws.omega, tau);
+            let [_, v, acc] = series_at(&c, omega, tau);
             if acc == 0.0 {
                 break;
             }
@@ -300,7 +396,7 @@ pub fn harmonic_balance(
             // Stay within one fine-grid interval of the sample.
             tau -= step.clamp(-period / nfine, period / nfine);
         }
-        series_at(&c, ws.omega, tau)[0]
+        series_at(&c, omega, tau)[0]
     };
     // Not only the largest sample: a response with two nearly equal peaks a period (a small
     // bias) can hide the higher one between samples.
@@ -322,7 +418,7 @@ pub fn harmonic_balance(
         .unwrap_or(k0)
         .abs()
         .max(f64::MIN_POSITIVE);
-    let [d0, v0, _] = ws.state(&c, 0);
+    let [d0, v0, _] = coarse.state(&c, omega, 0);
     Ok(HarmonicOrbit {
         frequency,
         period,

@@ -1,15 +1,17 @@
 //! Phase portraits and stroboscopic Poincaré sections (Fig. 6b–c).
 //!
-//! A transient from rest at D0 is integrated under a sine drive; its states at t = kT, with T
-//! the forcing period (1/f, or 1/(2f) without bias), form the Poincaré section. For a stable
+//! A transient from rest at D0 is integrated under a sine forcing; its states at t = kT, with
+//! T the forcing period (1/f, or 1/(2f) without bias), form the Poincaré section. For a stable
 //! periodic response they converge to the fixed point that shooting finds, geometrically at
 //! the rate of the largest Floquet multiplier's modulus.
 
-use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::{Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::periodic::{Forcing, PeriodicOrbit, ShootingOptions, periodic_orbit};
+use crate::forcing::SineForcing;
+use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
 
 /// A transient, its Poincaré section and the limit cycle's fixed point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -25,15 +27,18 @@ pub struct PoincareSection {
     pub distances: Vec<f64>,
 }
 
-/// The transient from rest under a sine drive over `periods` forcing periods, its Poincaré
-/// section, and the fixed point by shooting.
+/// The transient from rest under a sine `forcing` over `periods` forcing periods (≥ 1),
+/// sampled `samples_per_period` times a period (≥ 1), its Poincaré section, and the fixed
+/// point by shooting. A transient that stops at an event (a frame, the film's failure) is
+/// [`AnalysisError::TransientStopped`] with the event.
 ///
 /// # Example
 /// ```
+/// use dea_analysis::forcing::SineForcing;
 /// use dea_analysis::poincare::poincare_section;
-/// use dea_analysis::periodic::ShootingOptions;
-/// use dea_dynamics::{Drive, Model, SimulationOptions};
-/// let p = poincare_section(&Model::paper(), &Drive::sine(0.0, 2e3, 24.1), 60, 50,
+/// use dea_analysis::shooting::ShootingOptions;
+/// use dea_dynamics::{Model, SimulationOptions};
+/// let p = poincare_section(&Model::paper(), &SineForcing::new(0.0, 2e3, 24.1)?, 60, 50,
 ///     &SimulationOptions::default(), &ShootingOptions::default())?;
 /// // The section converges to the limit cycle's fixed point.
 /// assert!(p.distances[60] < 1e-3 * p.distances[1]);
@@ -41,33 +46,28 @@ pub struct PoincareSection {
 /// ```
 pub fn poincare_section(
     model: &Model,
-    drive: &Drive,
+    forcing: &SineForcing,
     periods: usize,
     samples_per_period: usize,
     simulation: &SimulationOptions,
     shooting: &ShootingOptions,
 ) -> Result<PoincareSection, AnalysisError> {
-    let period = Forcing::of(drive)?.period;
-    let spp = samples_per_period.max(1);
-    let n = periods.max(1) * spp;
+    let period = forcing.period();
+    let spp = check::count("samples_per_period", samples_per_period, 1, usize::MAX, "at least 1")?;
+    let periods = check::count("periods", periods, 1, usize::MAX, "at least 1")?;
+    let n = periods * spp;
     #[allow(clippy::cast_precision_loss)]
     let times: Vec<f64> = (0..=n).map(|i| period * i as f64 / spp as f64).collect();
-    let transient = simulate(model, drive, &Sampling::Times(times), simulation)?;
-    if let Some(ev) = transient.event {
-        return Err(AnalysisError::Dynamics(
-            dea_dynamics::DynamicsError::Solver {
-                solver: simulation.solver.method.name(),
-                time: ev.time,
-                message: format!("the transient stopped at an event: {:?}", ev.kind),
-            },
-        ));
+    let transient = simulate(model, &forcing.to_drive(), &Sampling::Times(times), simulation)?;
+    if let Some(event) = transient.event {
+        return Err(AnalysisError::TransientStopped(event));
     }
     let section: Vec<[f64; 2]> = (0..transient.time.len())
         .step_by(spp)
         .map(|i| [transient.position[i], transient.velocity[i]])
         .collect();
     let last = section.last().copied();
-    let orbit = periodic_orbit(model, drive, last, shooting)?;
+    let orbit = periodic_orbit(model, forcing, last, shooting)?;
     let l0 = model.actuator().geometry().support_length();
     let vscale = l0 * std::f64::consts::TAU / period;
     let distances = section

@@ -8,11 +8,68 @@
 //! neighbours.
 
 use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_numerics::{ParameterError, check};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
 use serde::{Deserialize, Serialize};
 
-use crate::error::{AnalysisError, positive};
+use crate::error::AnalysisError;
+
+/// A linear frequency sweep Φdc + Φac sin(2π(f0 t + k t²/2)), whose instantaneous frequency is
+/// f0 + k t: finite voltages, f0 ≥ 0 and a finite, non-zero rate k (negative for a sweep
+/// down).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sweep {
+    bias: f64,
+    amplitude: f64,
+    start_frequency: f64,
+    rate: f64,
+}
+
+impl Sweep {
+    /// Φdc (`bias`, V), Φac (`amplitude`, V), f0 (`start_frequency`, Hz) and k (`rate`, Hz/s).
+    pub fn new(
+        bias: f64,
+        amplitude: f64,
+        start_frequency: f64,
+        rate: f64,
+    ) -> Result<Self, AnalysisError> {
+        check::finite("bias", bias)?;
+        check::finite("amplitude", amplitude)?;
+        check::non_negative("start_frequency", start_frequency)?;
+        if !(rate.is_finite() && rate != 0.0) {
+            return Err(ParameterError::new("rate", rate, "finite and not zero").into());
+        }
+        Ok(Self {
+            bias,
+            amplitude,
+            start_frequency,
+            rate,
+        })
+    }
+
+    /// The paper's sweep of Fig. 7c: 0.1 Hz rising at 1 Hz/s.
+    pub fn paper(bias: f64, amplitude: f64) -> Result<Self, AnalysisError> {
+        Self::new(bias, amplitude, 0.1, 1.0)
+    }
+
+    /// The instantaneous frequency f0 + k t at time t (`time`, s), in Hz.
+    #[must_use]
+    pub fn frequency_at(&self, time: f64) -> f64 {
+        self.start_frequency + self.rate * time
+    }
+
+    /// The drive as the ODE layer takes it.
+    #[must_use]
+    pub fn to_drive(&self) -> Drive {
+        Drive::Sweep {
+            bias: self.bias,
+            amplitude: self.amplitude,
+            start_frequency: self.start_frequency,
+            rate: self.rate,
+        }
+    }
+}
 
 /// The swept-sine response and its spectrum.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -31,34 +88,41 @@ pub struct SweptResponse {
     pub spectral_peak: f64,
 }
 
-/// Runs a sweep drive for `duration` (s) sampled at `sample_rate` (Hz) and analyses it.
+/// Runs a `sweep` for `duration` (s) sampled at `sample_rate` (Hz) and analyses it. The
+/// record needs at least four samples for a spectrum, and a sweep down must not reach 0 Hz
+/// within the duration.
 ///
 /// # Example
-/// ```no_run
-/// use dea_analysis::spectrum::swept_sine;
-/// use dea_dynamics::{Damping, Drive, Model, SimulationOptions};
+/// ```
+/// use dea_analysis::spectrum::{swept_sine, Sweep};
+/// use dea_dynamics::{Damping, Model, SimulationOptions};
 /// let model = Model::paper().with_damping(Damping::paper_eq12())?;
-/// let s = swept_sine(&model, &Drive::paper_sweep(0.0, 2e3), 50.0, 1e3, &SimulationOptions::default())?;
-/// println!("peak at {} s, spectrum peak {} Hz", s.peak_time, s.spectral_peak);
+/// // A short, fast sweep through the resonance near 23.6 Hz.
+/// let sweep = Sweep::new(0.0, 2e3, 18.0, 4.0)?;
+/// let s = swept_sine(&model, &sweep, 3.0, 1e3, &SimulationOptions::default())?;
+/// assert!(s.peak_drive_frequency > 18.0 && s.peak_drive_frequency < 30.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn swept_sine(
     model: &Model,
-    drive: &Drive,
+    sweep: &Sweep,
     duration: f64,
     sample_rate: f64,
     options: &SimulationOptions,
 ) -> Result<SweptResponse, AnalysisError> {
-    if !matches!(drive, Drive::Sweep { .. }) {
-        return Err(AnalysisError::WrongDrive {
-            needed: "a sweep drive",
-        });
+    check::positive("duration", duration)?;
+    check::positive("sample_rate", sample_rate)?;
+    if sweep.frequency_at(duration) < 0.0 {
+        return Err(ParameterError::new(
+            "duration",
+            duration,
+            "short enough that a sweep down stays at or above 0 Hz",
+        )
+        .into());
     }
-    positive("duration", duration)?;
-    positive("sample_rate", sample_rate)?;
     let response = simulate(
         model,
-        drive,
+        &sweep.to_drive(),
         &Sampling::Rate {
             rate: sample_rate,
             duration,
@@ -79,9 +143,13 @@ pub fn swept_sine(
         });
     let peak_time = response.time[ipeak];
     let (frequencies, magnitudes) = amplitude_spectrum(&response.position, sample_rate);
-    let spectral_peak = refined_peak(&frequencies, &magnitudes);
+    let spectral_peak = refined_peak(&frequencies, &magnitudes).ok_or(ParameterError::new(
+        "duration",
+        duration,
+        "long enough for at least four samples at the sample rate",
+    ))?;
     Ok(SweptResponse {
-        peak_drive_frequency: drive.frequency(peak_time).unwrap_or(f64::NAN),
+        peak_drive_frequency: sweep.frequency_at(peak_time),
         response,
         peak_time,
         frequencies,
@@ -114,18 +182,19 @@ pub fn amplitude_spectrum(signal: &[f64], rate: f64) -> (Vec<f64>, Vec<f64>) {
 }
 
 /// The frequency of the largest magnitude (DC excluded), refined by a parabola through it and
-/// its neighbours.
-fn refined_peak(freqs: &[f64], mags: &[f64]) -> f64 {
-    let Some((k, _)) = mags
+/// its neighbours; `None` for a spectrum of fewer than three bins (a record of fewer than four
+/// samples).
+fn refined_peak(freqs: &[f64], mags: &[f64]) -> Option<f64> {
+    if mags.len() < 3 {
+        return None;
+    }
+    let (k, _) = mags
         .iter()
         .enumerate()
         .skip(1)
-        .max_by(|a, b| a.1.total_cmp(b.1))
-    else {
-        return f64::NAN;
-    };
+        .max_by(|a, b| a.1.total_cmp(b.1))?;
     if k + 1 >= mags.len() {
-        return freqs[k];
+        return Some(freqs[k]);
     }
     let (a, b, c) = (mags[k - 1], mags[k], mags[k + 1]);
     let denom = a - 2.0 * b + c;
@@ -134,5 +203,5 @@ fn refined_peak(freqs: &[f64], mags: &[f64]) -> f64 {
     } else {
         0.5 * (a - c) / denom
     };
-    freqs[k] + shift * (freqs[1] - freqs[0])
+    Some(freqs[k] + shift * (freqs[1] - freqs[0]))
 }

@@ -10,7 +10,10 @@
 use dea_dynamics::{Actuator, ForceSplit};
 use serde::{Deserialize, Serialize};
 
-use crate::error::{AnalysisError, finite};
+use dea_numerics::roots::newton_bracketed;
+use dea_numerics::check;
+
+use crate::error::AnalysisError;
 
 /// One equilibrium of the block.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -57,6 +60,15 @@ pub struct EquilibriumOptions {
     pub tolerance: f64,
 }
 
+impl EquilibriumOptions {
+    /// Checks every option: at least one scan segment and a positive tolerance.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        check::count("scan_segments", self.scan_segments, 1, usize::MAX, "at least 1")?;
+        check::positive("tolerance", self.tolerance)?;
+        Ok(())
+    }
+}
+
 impl Default for EquilibriumOptions {
     fn default() -> Self {
         Self {
@@ -86,7 +98,8 @@ pub fn equilibrium(
     voltage: f64,
     options: &EquilibriumOptions,
 ) -> Result<Equilibrium, AnalysisError> {
-    let phi = finite("voltage", voltage)?;
+    let phi = check::finite("voltage", voltage)?;
+    options.validate()?;
     let d0 = actuator.reference_position();
     let s0 = actuator.split(d0)?;
     if phi == 0.0 {
@@ -94,9 +107,9 @@ pub fn equilibrium(
     }
     let (_, end) = actuator.evaluable_travel();
     let l0 = actuator.geometry().support_length();
-    let tol = options.tolerance.max(1e-15) * l0;
+    let tol = options.tolerance * l0;
     // Scan for the first bracket [a, b] with R(a) < 0 ≤ R(b).
-    let n = options.scan_segments.max(1);
+    let n = options.scan_segments;
     let mut a = d0;
     let mut b = None;
     for i in 1..=n {
@@ -108,36 +121,24 @@ pub fn equilibrium(
         }
         a = d;
     }
-    let Some(mut b) = b else {
+    let Some(b) = b else {
         return Err(AnalysisError::NoEquilibrium {
             voltage: phi,
             max_voltage: actuator.static_voltage(end)?,
             end_position: end,
         });
     };
-    // Safeguarded Newton on R(D, Φ) inside the bracket.
-    let mut d = 0.5 * (a + b);
-    for _ in 0..100 {
-        let s = actuator.split(d)?;
-        let r = s.restoring_force(phi);
-        let k = s.stiffness(phi);
-        if r < 0.0 {
-            a = d;
-        } else {
-            b = d;
-        }
-        let newton = d - r / k;
-        let next = if k > 0.0 && newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
-        if (next - d).abs() <= tol || b - a <= tol {
-            let s = actuator.split(next)?;
-            return Ok(Equilibrium::new(actuator, &s, next, phi));
-        }
-        d = next;
-    }
+    // Newton on R(D, Φ), safeguarded by the bracket; 100 iterations bisect any bracket below
+    // the tolerance.
+    let d = newton_bracketed(
+        |d| {
+            let s = actuator.split(d)?;
+            Ok::<_, AnalysisError>((s.restoring_force(phi), s.stiffness(phi)))
+        },
+        (a, b),
+        tol,
+        100,
+    )?;
     let s = actuator.split(d)?;
     Ok(Equilibrium::new(actuator, &s, d, phi))
 }
@@ -183,14 +184,7 @@ fn static_curve_between(
     to: f64,
     points: usize,
 ) -> Result<Vec<Equilibrium>, AnalysisError> {
-    if points < 2 {
-        #[allow(clippy::cast_precision_loss)]
-        return Err(AnalysisError::InvalidParameter {
-            name: "points",
-            value: points as f64,
-            requirement: "at least 2",
-        });
-    }
+    check::count("points", points, 2, usize::MAX, "at least 2")?;
     (0..points)
         .map(|i| {
             let d = along(from, to, i, points - 1);

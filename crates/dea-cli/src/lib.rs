@@ -15,9 +15,10 @@ use std::path::{Path, PathBuf};
 use clap::{Parser, Subcommand};
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
-use dea_analysis::periodic::{
-    ResponseOptions, ShootingOptions, SteadyMethod, frequency_response_observed, natural_frequency,
-};
+use dea_analysis::forcing::SineDrive;
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response_observed};
+use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_dynamics::{Drive, DynamicsError, Sampling, SimulationOptions, simulate};
 use serde::Serialize;
@@ -165,9 +166,8 @@ impl From<SceneError> for CliError {
 impl From<AnalysisError> for CliError {
     fn from(e: AnalysisError) -> Self {
         match e {
-            AnalysisError::InvalidParameter { .. }
-            | AnalysisError::WrongDrive { .. }
-            | AnalysisError::Dynamics(DynamicsError::InvalidParameter { .. }) => {
+            AnalysisError::InvalidParameter(_)
+            | AnalysisError::Dynamics(DynamicsError::DampingNeedsFrequency) => {
                 CliError::Input(format!("invalid argument: {e}"))
             }
             other => CliError::Compute(other.to_string()),
@@ -355,14 +355,8 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         }
         Command::NaturalFrequency { scene, bias } => {
             let s = read_scene(scene)?;
-            let mass = s.actuator.mass.ok_or(SceneError::Missing {
-                key: "actuator.mass",
-                why: "the natural frequency needs the block mass",
-            })?;
-            let m =
-                dea_dynamics::Model::new(s.actuator()?, mass, dea_dynamics::Damping::Constant(0.0))
-                    .map_err(|e| CliError::Input(e.to_string()))?;
-            let n = natural_frequency(&m, finite_arg("bias", *bias)?)?;
+            let mass = s.mass("the natural frequency needs the block mass")?;
+            let n = natural_frequency(&s.actuator()?, mass, finite_arg("bias", *bias)?)?;
             let csv = csv_table(
                 "frequency,position,bias",
                 std::iter::once(vec![
@@ -412,10 +406,10 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                     }
                 }
             };
+            let drive = SineDrive::new(finite_arg("bias", *bias)?, finite_arg("amplitude", *amplitude)?)?;
             let r = frequency_response_observed(
                 &model,
-                finite_arg("bias", *bias)?,
-                finite_arg("amplitude", *amplitude)?,
+                &drive,
                 &f,
                 &options,
                 &mut progress,

@@ -31,6 +31,7 @@
 //! complete. Unknown keys, wrong types, missing keys and invalid values are [`SceneError`]s
 //! that name the key.
 
+use dea_numerics::ParameterError;
 use dea_dynamics::{Actuator, Damping, DynamicsError, Method, Model, SolverOptions};
 use dea_geometry::{Geometry, GeometryError, GeometryParameters};
 use dea_material::{BreakdownLaw, ElasticModel, Gent, Material, MaterialError, NeoHookean};
@@ -353,11 +354,18 @@ impl Scene {
 
     /// The model for dynamic analyses: actuator, `actuator.mass` and `[damping]`.
     pub fn model(&self) -> Result<Model, SceneError> {
+        let mass = self.mass("a dynamic analysis needs the block mass")?;
+        Model::new(self.actuator()?, mass, self.damping()?).map_err(dynamics_error)
+    }
+
+    /// `actuator.mass`, in kg: present (`why` says what needs it), finite and positive.
+    pub fn mass(&self, why: &'static str) -> Result<f64, SceneError> {
         let mass = self.actuator.mass.ok_or(SceneError::Missing {
             key: "actuator.mass",
-            why: "a dynamic analysis needs the block mass",
+            why,
         })?;
-        Model::new(self.actuator()?, mass, self.damping()?).map_err(dynamics_error)
+        dea_numerics::check::positive("mass", mass)
+            .map_err(|e| dynamics_error(DynamicsError::InvalidParameter(e)))
     }
 
     /// The solver options: the defaults, overridden by `[solver]`.
@@ -378,11 +386,11 @@ impl Scene {
             }
         }
         o.validate().map_err(|e| match e {
-            DynamicsError::InvalidParameter {
+            DynamicsError::InvalidParameter(ParameterError {
                 name,
                 value,
                 requirement,
-            } => SceneError::Invalid {
+            }) => SceneError::Invalid {
                 key: format!("solver.{name}"),
                 value: value.to_string(),
                 requirement: requirement.into(),
@@ -399,11 +407,11 @@ fn one_line(s: &str) -> String {
 
 fn geometry_error(e: GeometryError) -> SceneError {
     match e {
-        GeometryError::InvalidParameter {
+        GeometryError::InvalidParameter(ParameterError {
             name,
             value,
             requirement,
-        } => SceneError::Invalid {
+        }) => SceneError::Invalid {
             key: format!("actuator.{name}"),
             value: value.to_string(),
             requirement: requirement.into(),
@@ -422,11 +430,11 @@ fn geometry_error(e: GeometryError) -> SceneError {
 
 fn material_error(e: MaterialError) -> SceneError {
     match e {
-        MaterialError::InvalidParameter {
+        MaterialError::InvalidParameter(ParameterError {
             name,
             value,
             requirement,
-        } => SceneError::Invalid {
+        }) => SceneError::Invalid {
             key: format!("material.{name}"),
             value: value.to_string(),
             requirement: requirement.into(),
@@ -446,11 +454,11 @@ fn dynamics_error(e: DynamicsError) -> SceneError {
     match e {
         DynamicsError::Material(m) => material_error(m),
         DynamicsError::Geometry(g) => geometry_error(g),
-        DynamicsError::InvalidParameter {
+        DynamicsError::InvalidParameter(ParameterError {
             name,
             value,
             requirement,
-        } => SceneError::Invalid {
+        }) => SceneError::Invalid {
             key: if name == "mass" {
                 "actuator.mass".into()
             } else {

@@ -448,7 +448,7 @@ fn hostile_arguments() {
             "--frequencies",
             "0:10:3",
         ]),
-        "frequency",
+        "frequencies = 0",
     );
     assert_input_error(
         &dea(&[

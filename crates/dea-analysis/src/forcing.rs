@@ -1,0 +1,178 @@
+//! The sine drive of the periodic analyses as a type: Φ(t) = Φdc + Φac sin(2πft), validated
+//! once.
+//!
+//! [`SineDrive`] is the drive without its frequency (Φdc, Φac), what a frequency response
+//! sweeps; [`SineForcing`] adds the frequency f > 0 and knows its period: 1/f, or 1/(2f)
+//! without bias, because the force goes with Φ². Every periodic analysis (shooting, harmonic
+//! balance, damping identification, Poincaré sections) takes a `SineForcing`, so a drive of
+//! the wrong kind, or a bias swapped with a frequency, does not compile.
+
+use dea_dynamics::{Drive, Model};
+use dea_numerics::check;
+use serde::{Deserialize, Serialize};
+
+use crate::error::AnalysisError;
+use crate::failure::{FailureOptions, check_below_failure};
+use crate::statics::{EquilibriumOptions, equilibrium};
+
+/// A sine drive without its frequency: the bias Φdc and the amplitude Φac, in V, both finite.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(try_from = "SineDriveParameters")]
+pub struct SineDrive {
+    bias: f64,
+    amplitude: f64,
+}
+
+/// The fields of a [`SineDrive`], unvalidated.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineDriveParameters {
+    /// Φdc, in V.
+    pub bias: f64,
+    /// Φac, in V.
+    pub amplitude: f64,
+}
+
+impl TryFrom<SineDriveParameters> for SineDrive {
+    type Error = AnalysisError;
+    fn try_from(p: SineDriveParameters) -> Result<Self, AnalysisError> {
+        Self::new(p.bias, p.amplitude)
+    }
+}
+
+impl SineDrive {
+    /// Φdc (`bias`, V) and Φac (`amplitude`, V), each finite.
+    pub fn new(bias: f64, amplitude: f64) -> Result<Self, AnalysisError> {
+        Ok(Self {
+            bias: check::finite("bias", bias)?,
+            amplitude: check::finite("amplitude", amplitude)?,
+        })
+    }
+
+    /// Φdc, in V.
+    #[must_use]
+    pub fn bias(&self) -> f64 {
+        self.bias
+    }
+
+    /// Φac, in V.
+    #[must_use]
+    pub fn amplitude(&self) -> f64 {
+        self.amplitude
+    }
+
+    /// The peak voltage |Φdc| + |Φac|, in V.
+    #[must_use]
+    pub fn peak_voltage(&self) -> f64 {
+        self.bias.abs() + self.amplitude.abs()
+    }
+
+    /// The root-mean-square voltage √(Φdc² + Φac²/2), in V: the constant voltage with the same
+    /// mean force.
+    #[must_use]
+    pub fn rms_voltage(&self) -> f64 {
+        (self.bias * self.bias + 0.5 * self.amplitude * self.amplitude).sqrt()
+    }
+
+    /// This drive at frequency f (`frequency`, Hz, finite and positive).
+    pub fn at(&self, frequency: f64) -> Result<SineForcing, AnalysisError> {
+        let frequency = check::positive("frequency", frequency)?;
+        let period = if self.bias == 0.0 {
+            0.5 / frequency
+        } else {
+            1.0 / frequency
+        };
+        Ok(SineForcing {
+            drive: *self,
+            frequency,
+            period,
+        })
+    }
+}
+
+/// A sine drive Φdc + Φac sin(2πft) with its frequency, validated, and its forcing period.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SineForcing {
+    drive: SineDrive,
+    frequency: f64,
+    period: f64,
+}
+
+impl SineForcing {
+    /// Φdc (`bias`, V), Φac (`amplitude`, V) and f (`frequency`, Hz): finite voltages and a
+    /// finite, positive frequency.
+    ///
+    /// # Example
+    /// ```
+    /// use dea_analysis::forcing::SineForcing;
+    /// use approx::assert_relative_eq;
+    /// // Without bias the force goes with sin², so the forcing period is 1/(2f).
+    /// let f = SineForcing::new(0.0, 2e3, 24.1)?;
+    /// assert_relative_eq!(f.period(), 0.5 / 24.1);
+    /// assert!(SineForcing::new(0.0, 2e3, 0.0).is_err());
+    /// # Ok::<(), dea_analysis::AnalysisError>(())
+    /// ```
+    pub fn new(bias: f64, amplitude: f64, frequency: f64) -> Result<Self, AnalysisError> {
+        SineDrive::new(bias, amplitude)?.at(frequency)
+    }
+
+    /// The drive without its frequency.
+    #[must_use]
+    pub fn drive(&self) -> SineDrive {
+        self.drive
+    }
+
+    /// Φdc, in V.
+    #[must_use]
+    pub fn bias(&self) -> f64 {
+        self.drive.bias
+    }
+
+    /// Φac, in V.
+    #[must_use]
+    pub fn amplitude(&self) -> f64 {
+        self.drive.amplitude
+    }
+
+    /// f, in Hz.
+    #[must_use]
+    pub fn frequency(&self) -> f64 {
+        self.frequency
+    }
+
+    /// The period of the forcing: 1/f, or 1/(2f) without bias, in s.
+    #[must_use]
+    pub fn period(&self) -> f64 {
+        self.period
+    }
+
+    /// Φ(t), in V.
+    #[must_use]
+    pub fn voltage(&self, time: f64) -> f64 {
+        self.to_drive().voltage(time)
+    }
+
+    /// The drive as the ODE layer takes it.
+    #[must_use]
+    pub fn to_drive(&self) -> Drive {
+        Drive::sine(self.drive.bias, self.drive.amplitude, self.frequency)
+    }
+
+    /// Fails with `PastFailure` when the peak voltage reaches the static failure voltage of
+    /// `model`: what every steady-state method checks first.
+    pub(crate) fn check_below_failure(&self, model: &Model) -> Result<(), AnalysisError> {
+        check_below_failure(
+            model.actuator(),
+            self.drive.peak_voltage(),
+            &FailureOptions::default(),
+        )?;
+        Ok(())
+    }
+
+    /// The equilibrium position under the root-mean-square voltage, in m: the steady-state
+    /// methods' default starting point.
+    pub(crate) fn rms_position(&self, model: &Model) -> Result<f64, AnalysisError> {
+        let rms = self.drive.rms_voltage();
+        Ok(equilibrium(model.actuator(), rms, &EquilibriumOptions::default())?.position)
+    }
+}

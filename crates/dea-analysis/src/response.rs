@@ -1,0 +1,325 @@
+//! Frequency responses (Fig. 7b, Fig. 8): one periodic steady state per grid frequency, each
+//! starting from its neighbour's (continuation), by harmonic balance (the default, with one
+//! workspace for the whole response) or shooting, and the resonance refined between grid
+//! points by golden-section search on the amplitude, so the reported peak is not the largest
+//! grid value.
+
+use dea_dynamics::{Model, RunStats, SolverOptions, flow_map};
+use dea_numerics::check;
+use dea_numerics::roots::golden_section_max;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::AnalysisError;
+use crate::floquet::{is_stable, multipliers};
+use crate::forcing::{SineDrive, SineForcing};
+use crate::harmonic::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, harmonic_balance_in};
+use crate::shooting::{ShootingOptions, periodic_orbit};
+
+/// One point of a frequency response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ResponsePoint {
+    /// The drive frequency, in Hz.
+    pub frequency: f64,
+    /// Half the peak-to-peak of D, in m.
+    pub amplitude: f64,
+    /// The mean of D, in m.
+    pub mean: f64,
+    /// Whether the orbit is stable.
+    pub stable: bool,
+}
+
+/// The resonance of a frequency response, refined between grid points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Resonance {
+    /// The drive frequency of the peak, in Hz.
+    pub frequency: f64,
+    /// The peak amplitude, in m.
+    pub amplitude: f64,
+    /// Whether the peak lies inside the grid (false: the largest amplitude is at an end, and
+    /// the end is reported).
+    pub bracketed: bool,
+}
+
+/// A frequency response.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrequencyResponse {
+    /// One point per grid frequency.
+    pub points: Vec<ResponsePoint>,
+    /// The resonance.
+    pub resonance: Resonance,
+    /// The total cost.
+    pub stats: RunStats,
+}
+
+/// The method for periodic steady states.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SteadyMethod {
+    /// Shooting ([`crate::shooting::periodic_orbit`]): exact to the ODE tolerance, with Floquet multipliers.
+    Shooting,
+    /// Harmonic balance ([`crate::harmonic::harmonic_balance`]) with this many harmonics (1 to
+    /// 256); the stability comes from one monodromy integration with
+    /// [`ResponseOptions::stability_solver`], and a point where harmonic balance does not
+    /// converge falls back to shooting.
+    HarmonicBalance(usize),
+}
+
+/// Options of a frequency response.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ResponseOptions {
+    /// The steady-state method. The default, harmonic balance with 8 harmonics, is chosen from
+    /// the measurements in docs/performance.md: on the paper's response it agrees with
+    /// shooting to 1e-9 and is about four times faster.
+    pub method: SteadyMethod,
+    /// Shooting options (for shooting, the fallback and the stability check).
+    pub shooting: ShootingOptions,
+    /// The resonance is refined until its bracket is narrower than this fraction of its
+    /// frequency, in (0, 1).
+    pub resonance_tolerance: f64,
+    /// The solver of the one monodromy integration that decides the stability of a
+    /// harmonic-balance point. The default, rtol 1e-6 and atol 1e-12, decides stability
+    /// whenever a multiplier's modulus is not within about 1e-6 of 1.
+    pub stability_solver: SolverOptions,
+}
+
+impl ResponseOptions {
+    /// Checks every option: the shooting options, the number of harmonics, the resonance
+    /// tolerance in (0, 1) and the stability solver.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        self.shooting.validate()?;
+        if let SteadyMethod::HarmonicBalance(h) = self.method {
+            check::count("harmonics", h, 1, 256, "between 1 and 256")?;
+        }
+        check::fraction("resonance_tolerance", self.resonance_tolerance)?;
+        self.stability_solver.validate()?;
+        Ok(())
+    }
+}
+
+impl Default for ResponseOptions {
+    fn default() -> Self {
+        Self {
+            method: SteadyMethod::HarmonicBalance(8),
+            shooting: ShootingOptions::default(),
+            resonance_tolerance: 1e-7,
+            stability_solver: SolverOptions {
+                rtol: 1e-6,
+                atol: 1e-12,
+                ..ShootingOptions::default().solver
+            },
+        }
+    }
+}
+
+/// One steady state, whichever method found it, with what continuation needs.
+#[derive(Debug, Clone)]
+struct Steady {
+    point: ResponsePoint,
+    start: [f64; 2],
+    coefficients: Option<Vec<f64>>,
+    stats: RunStats,
+}
+
+/// What a frequency response keeps between its points: the options and, for harmonic balance,
+/// the workspace built once for its number of harmonics.
+struct Solver<'o> {
+    options: &'o ResponseOptions,
+    harmonic: Option<(HarmonicOptions, HarmonicWorkspace)>,
+}
+
+impl<'o> Solver<'o> {
+    fn new(options: &'o ResponseOptions) -> Result<Self, AnalysisError> {
+        options.validate()?;
+        let harmonic = match options.method {
+            SteadyMethod::HarmonicBalance(h) => Some((
+                HarmonicOptions {
+                    harmonics: h,
+                    ..HarmonicOptions::default()
+                },
+                HarmonicWorkspace::new(h)?,
+            )),
+            SteadyMethod::Shooting => None,
+        };
+        Ok(Self { options, harmonic })
+    }
+
+    /// The steady state at drive frequency f by the chosen method, from the nearest known
+    /// state.
+    fn steady(
+        &mut self,
+        model: &Model,
+        drive: &SineDrive,
+        f: f64,
+        near: Option<&Steady>,
+    ) -> Result<Steady, AnalysisError> {
+        let forcing = drive.at(f)?;
+        if let Some((hb_opts, ws)) = &mut self.harmonic {
+            let guess = near.and_then(|n| n.coefficients.as_deref());
+            if let Ok(o) = harmonic_balance_in(ws, model, &forcing, guess, hb_opts) {
+                return self.harmonic_point(model, &forcing, o);
+            }
+        }
+        let o = periodic_orbit(model, &forcing, near.map(|n| n.start), &self.options.shooting)?;
+        Ok(Steady {
+            point: ResponsePoint {
+                frequency: f,
+                amplitude: o.amplitude,
+                mean: o.mean,
+                stable: o.stable,
+            },
+            start: o.start,
+            coefficients: None,
+            stats: o.stats,
+        })
+    }
+
+    /// A harmonic-balance orbit as a response point, with its stability from one monodromy
+    /// integration.
+    fn harmonic_point(
+        &self,
+        model: &Model,
+        forcing: &SineForcing,
+        o: HarmonicOrbit,
+    ) -> Result<Steady, AnalysisError> {
+        let f = forcing.frequency();
+        {
+            let drive = forcing.to_drive();
+            let loose = &self.options.stability_solver;
+            let map = flow_map(model, &drive, 0.0, o.start, o.period, loose)?;
+            let stable = is_stable(&multipliers(map.jacobian));
+            let mut stats = map.stats;
+            stats.force_evaluations += o.force_evaluations;
+            Ok(Steady {
+                point: ResponsePoint {
+                    frequency: f,
+                    amplitude: o.amplitude,
+                    mean: o.mean,
+                    stable,
+                },
+                start: o.start,
+                coefficients: Some(o.coefficients),
+                stats,
+            })
+        }
+    }
+}
+
+/// The amplitude of the steady state against drive frequency for Φdc + Φac sin(2πft) (`drive`)
+/// over the grid `frequencies` (Hz, each > 0, increasing), with the model's damping law
+/// (constant or ζ(f)), and the resonance refined between grid points.
+///
+/// # Example
+/// ```
+/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::response::{frequency_response, ResponseOptions};
+/// use dea_dynamics::{Damping, Model};
+/// let model = Model::paper().with_damping(Damping::paper_eq12())?;
+/// let f: Vec<f64> = (0..9).map(|i| 22.0 + 0.5 * f64::from(i)).collect();
+/// let r = frequency_response(&model, &SineDrive::new(0.0, 2e3)?, &f, &ResponseOptions::default())?;
+/// assert!(r.resonance.bracketed);
+/// assert!(r.resonance.frequency > 22.0 && r.resonance.frequency < 26.0);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn frequency_response(
+    model: &Model,
+    drive: &SineDrive,
+    frequencies: &[f64],
+    options: &ResponseOptions,
+) -> Result<FrequencyResponse, AnalysisError> {
+    frequency_response_observed(model, drive, frequencies, options, &mut |_, _| {})
+}
+
+/// [`frequency_response`], calling `progress(done, total)` after each grid frequency.
+pub fn frequency_response_observed(
+    model: &Model,
+    drive: &SineDrive,
+    frequencies: &[f64],
+    options: &ResponseOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<FrequencyResponse, AnalysisError> {
+    check::increasing_positive("frequencies", frequencies)?;
+    let mut solver = Solver::new(options)?;
+    let mut stats = RunStats::default();
+    let mut states: Vec<Steady> = Vec::with_capacity(frequencies.len());
+    for &f in frequencies {
+        let s = solver.steady(model, drive, f, states.last())?;
+        stats = stats + s.stats;
+        states.push(s);
+        progress(states.len(), frequencies.len());
+    }
+    let imax = (0..states.len())
+        .max_by(|&i, &j| {
+            states[i]
+                .point
+                .amplitude
+                .total_cmp(&states[j].point.amplitude)
+        })
+        .unwrap_or(0);
+    let n = states.len();
+    let resonance = if imax == 0 || imax + 1 == n {
+        Resonance {
+            frequency: states[imax].point.frequency,
+            amplitude: states[imax].point.amplitude,
+            bracketed: false,
+        }
+    } else {
+        let (f, amp, s) = refine_peak(&mut solver, model, drive, &states[imax - 1..=imax + 1])?;
+        stats = stats + s;
+        Resonance {
+            frequency: f,
+            amplitude: amp,
+            bracketed: true,
+        }
+    };
+    Ok(FrequencyResponse {
+        points: states.iter().map(|s| s.point).collect(),
+        resonance,
+        stats,
+    })
+}
+
+/// Golden-section search for the largest amplitude between the outer two of three states, the
+/// middle one having the largest amplitude; each evaluation starts from the nearest state
+/// solved so far.
+fn refine_peak(
+    solver: &mut Solver<'_>,
+    model: &Model,
+    drive: &SineDrive,
+    three: &[Steady],
+) -> Result<(f64, f64, RunStats), AnalysisError> {
+    let mut stats = RunStats::default();
+    let mut known: Vec<Steady> = three.to_vec();
+    let tolerance = solver.options.resonance_tolerance;
+    let amplitude_at = |f: f64| -> Result<f64, AnalysisError> {
+        let near = known.iter().min_by(|a, b| {
+            (a.point.frequency - f)
+                .abs()
+                .total_cmp(&(b.point.frequency - f).abs())
+        });
+        let s = solver.steady(model, drive, f, near)?;
+        stats = stats + s.stats;
+        let amp = s.point.amplitude;
+        known.push(s);
+        Ok(amp)
+    };
+    let bracket = (three[0].point.frequency, three[2].point.frequency);
+    let (f, amp) = golden_section_max(amplitude_at, bracket, tolerance)?;
+    Ok((f, amp, stats))
+}
+
+/// Frequency responses of several models (a parameter study, Fig. 8) in parallel, one model
+/// per task; each response is computed exactly as [`frequency_response`] would serially.
+pub fn frequency_responses(
+    models: &[Model],
+    drive: &SineDrive,
+    frequencies: &[f64],
+    options: &ResponseOptions,
+) -> Vec<Result<FrequencyResponse, AnalysisError>> {
+    models
+        .par_iter()
+        .map(|m| frequency_response(m, drive, frequencies, options))
+        .collect()
+}
+
