@@ -3,15 +3,18 @@
 
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureMode, FailureOptions, failure};
-use dea_analysis::maps::{frame_support_grid, map_designs, prestretch_grid};
-use dea_analysis::periodic::{
-    FrequencyResponse, ResponseOptions, ShootingOptions, frequency_responses, identify_damping,
-    natural_frequency, periodic_orbit,
-};
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::identify::{IdentifyOptions, identify_damping};
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::maps::{Grid, frame_support_grid, map_designs, prestretch_grid};
 use dea_analysis::poincare::poincare_section;
-use dea_analysis::spectrum::swept_sine;
+use dea_analysis::response::{
+    FrequencyResponse, ResponseOptions, frequency_response, frequency_responses,
+};
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_analysis::spectrum::{Sweep, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
-use dea_dynamics::{Actuator, Damping, Drive, Model, SimulationOptions, fit_polynomial};
+use dea_dynamics::{Actuator, Damping, Model, SimulationOptions, fit_polynomial};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::Material;
 
@@ -118,6 +121,14 @@ fn with_geometry(edit: impl Fn(&mut GeometryParameters)) -> R<Actuator> {
     Actuator::new(Geometry::new(p).map_err(err)?, m).map_err(err)
 }
 
+/// The cell (i, j) of a map, or the error there.
+fn cell<T>(grid: &Grid<Result<T, AnalysisError>>, i: usize, j: usize) -> R<&T> {
+    grid.get(i, j)
+        .ok_or_else(|| format!("no cell ({i}, {j}) in the map"))?
+        .as_ref()
+        .map_err(err)
+}
+
 fn displacement_at(a: &Actuator, phi: f64) -> Result<f64, AnalysisError> {
     Ok(equilibrium(a, phi, &EquilibriumOptions::default())?.displacement)
 }
@@ -167,14 +178,14 @@ pub fn fig4() -> R<Vec<Figure>> {
     for (j, &lj) in l.iter().enumerate() {
         let mut pts = Vec::new();
         for (i, &bi) in b.iter().enumerate() {
-            let d = r[i * l.len() + j].as_ref().map_err(err)?;
+            let d = cell(&r, i, j)?;
             pts.push((bi * MM, d * MM));
         }
         series.push(Series::line(format!("L0 = {:.0} mm", lj * MM), pts));
     }
     for (i, &bi) in b.iter().enumerate() {
         for (j, &lj) in l.iter().enumerate() {
-            let d = r[i * l.len() + j].as_ref().map_err(err)?;
+            let d = cell(&r, i, j)?;
             t.push(vec![n(bi * MM), n(lj * MM), n(d * MM)]);
         }
     }
@@ -186,12 +197,7 @@ pub fn fig4() -> R<Vec<Figure>> {
             .windows(2)
             .all(|w| w[1].points[i].1 > w[0].points[i].1)
     });
-    let d = |bi: usize, lj: usize| {
-        r[bi * l.len() + lj]
-            .as_ref()
-            .map(|x| x * MM)
-            .unwrap_or(f64::NAN)
-    };
+    let d = |bi: usize, lj: usize| cell(&r, bi, lj).map_or(f64::NAN, |x| x * MM);
     let fig_a = Figure {
         id: "4a",
         title: "Fig. 4a: displacement at 3 kV against B and L0 (A = 15 mm, λ = 1.5)".into(),
@@ -222,26 +228,17 @@ pub fn fig4() -> R<Vec<Figure>> {
     for (j, &p) in lp.iter().enumerate() {
         let mut pts = Vec::new();
         for (i, &a) in la.iter().enumerate() {
-            let d = r[i * lp.len() + j].as_ref().map_err(err)?;
+            let d = cell(&r, i, j)?;
             pts.push((a, d * MM));
         }
         series.push(Series::line(format!("λp(p) = {p}"), pts));
     }
     for (i, &a) in la.iter().enumerate() {
         for (j, &p) in lp.iter().enumerate() {
-            t.push(vec![
-                n(a),
-                n(p),
-                n(r[i * lp.len() + j].as_ref().map_err(err)? * MM),
-            ]);
+            t.push(vec![n(a), n(p), n(cell(&r, i, j)? * MM)]);
         }
     }
-    let dd = |i: usize, j: usize| {
-        r[i * lp.len() + j]
-            .as_ref()
-            .map(|x| x * MM)
-            .unwrap_or(f64::NAN)
-    };
+    let dd = |i: usize, j: usize| cell(&r, i, j).map_or(f64::NAN, |x| x * MM);
     // Spread over λp at λa = 1.5 against spread over λa at λp = 1.5.
     let spread_p = (0..lp.len()).map(|j| dd(5, j)).fold(f64::MIN, f64::max)
         - (0..lp.len()).map(|j| dd(5, j)).fold(f64::MAX, f64::min);
@@ -303,7 +300,7 @@ fn failure_table(
     rows: &[f64],
     cols: &[f64],
     unit: f64,
-    results: &[Result<dea_analysis::failure::Failure, AnalysisError>],
+    results: &Grid<Result<dea_analysis::failure::Failure, AnalysisError>>,
 ) -> R<(Table, Vec<ModePoint>)> {
     let mut t = Table::new(
         name,
@@ -318,7 +315,7 @@ fn failure_table(
     let mut modes = Vec::new();
     for (i, &x) in rows.iter().enumerate() {
         for (j, &y) in cols.iter().enumerate() {
-            let f = results[i * cols.len() + j].as_ref().map_err(err)?;
+            let f = cell(results, i, j)?;
             t.push(vec![
                 n(x * unit),
                 n(y * unit),
@@ -397,22 +394,12 @@ pub fn fig5() -> R<Vec<Figure>> {
         let pv: Vec<(f64, f64)> = b
             .iter()
             .enumerate()
-            .filter_map(|(i, &bi)| {
-                r[i * l.len() + j]
-                    .as_ref()
-                    .ok()
-                    .map(|f| (bi * MM, f.voltage * KV))
-            })
+            .filter_map(|(i, &bi)| cell(&r, i, j).ok().map(|f| (bi * MM, f.voltage * KV)))
             .collect();
         let pd: Vec<(f64, f64)> = b
             .iter()
             .enumerate()
-            .filter_map(|(i, &bi)| {
-                r[i * l.len() + j]
-                    .as_ref()
-                    .ok()
-                    .map(|f| (bi * MM, f.displacement * MM))
-            })
+            .filter_map(|(i, &bi)| cell(&r, i, j).ok().map(|f| (bi * MM, f.displacement * MM)))
             .collect();
         volt.push(Series::line(format!("L0 = {:.0} mm", lj * MM), pv));
         disp.push(Series::line(format!("L0 = {:.0} mm", lj * MM), pd));
@@ -442,12 +429,7 @@ pub fn fig5() -> R<Vec<Figure>> {
             format!("λp(p) = {p}"),
             pre.iter()
                 .enumerate()
-                .filter_map(|(i, &a)| {
-                    r2[i * pre.len() + j]
-                        .as_ref()
-                        .ok()
-                        .map(|f| (a, f.voltage * KV))
-                })
+                .filter_map(|(i, &a)| cell(&r2, i, j).ok().map(|f| (a, f.voltage * KV)))
                 .collect(),
         ));
     }
@@ -458,7 +440,7 @@ pub fn fig5() -> R<Vec<Figure>> {
         tables: vec![],
         paper: "A higher active pre-stretch lowers the critical voltage; the passive pre-stretch affects the largest displacement.".into(),
         model: {
-            let v = |i: usize| r2[i * pre.len() + 2].as_ref().map(|f| f.voltage * KV).unwrap_or(f64::NAN);
+            let v = |i: usize| cell(&r2, i, 2).map_or(f64::NAN, |f| f.voltage * KV);
             format!(
                 "At λp(p) = 1.5 the critical voltage falls with λa(p): {:.2} kV at 1.0, {:.2} kV at 1.5, {:.2} kV at 2.0, {:.2} kV at 3.0 (data in fig5_prestretch.csv).",
                 v(0), v(2), v(4), v(8)
@@ -481,12 +463,12 @@ pub fn fig5() -> R<Vec<Figure>> {
 /// Fig. 6a–c: the transient, its phase portrait, the limit cycle and the Poincaré section.
 pub fn fig6() -> R<Vec<Figure>> {
     let model = paper_model()?;
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let forcing = SineForcing::new(0.0, 2e3, 24.1).map_err(err)?;
     let d0 = model.actuator().reference_position();
     // 48 forcing periods of 1/(2f), about 1 s, at 1 kHz-like density (20 samples a period).
     let p = poincare_section(
         &model,
-        &drive,
+        &forcing,
         48,
         20,
         &SimulationOptions::default(),
@@ -520,7 +502,7 @@ pub fn fig6() -> R<Vec<Figure>> {
     let o = &p.orbit;
     let orbit_run = dea_dynamics::simulate(
         &model,
-        &drive,
+        &forcing.to_drive(),
         &dea_dynamics::Sampling::Times(
             (0..=200).map(|i| o.period * f64::from(i) / 200.0).collect(),
         ),
@@ -597,15 +579,20 @@ pub fn fig7() -> R<Vec<Figure>> {
     // frequencies (a round trip: the paper's measured amplitudes are not published).
     let f5 = [21.0, 22.5, 23.5, 24.5, 26.0];
     let shooting = ShootingOptions::default();
+    let identify = IdentifyOptions {
+        shooting,
+        ..IdentifyOptions::default()
+    };
     let mut ident = Vec::new();
     for &f in &f5 {
         let m = model
             .with_damping(Damping::Constant(law.at_frequency(f)))
             .map_err(err)?;
-        let amp = periodic_orbit(&m, &Drive::sine(0.0, 2e3, f), None, &shooting)
+        let forcing = SineForcing::new(0.0, 2e3, f).map_err(err)?;
+        let amp = periodic_orbit(&m, &forcing, None, &shooting)
             .map_err(err)?
             .amplitude;
-        ident.push(identify_damping(&model, 0.0, 2e3, f, amp, &shooting).map_err(err)?);
+        ident.push(identify_damping(&model, &forcing, amp, &identify).map_err(err)?);
     }
     let fit = fit_polynomial(&f5, &ident, 2).map_err(err)?;
     let curve: Vec<(f64, f64)> = (0..=100)
@@ -649,7 +636,8 @@ pub fn fig7() -> R<Vec<Figure>> {
     // 7b: frequency response with Eq. 12 and with the constant ζ of Fig. 6.
     let freqs: Vec<f64> = (0..=80).map(|i| 15.0 + 0.25 * f64::from(i)).collect();
     let models = [model.clone(), paper_model()?];
-    let rs = frequency_responses(&models, 0.0, 2e3, &freqs, &ResponseOptions::default());
+    let drive = SineDrive::new(0.0, 2e3).map_err(err)?;
+    let rs = frequency_responses(&models, &drive, &freqs, &ResponseOptions::default());
     let r12 = rs[0].as_ref().map_err(err)?;
     let rc = rs[1].as_ref().map_err(err)?;
     let mut t7b = Table::new(
@@ -705,7 +693,7 @@ pub fn fig7() -> R<Vec<Figure>> {
     // 7c–d: the sweep.
     let s = swept_sine(
         &model,
-        &Drive::paper_sweep(0.0, 2e3),
+        &Sweep::paper(0.0, 2e3).map_err(err)?,
         50.0,
         1e3,
         &SimulationOptions::default(),
@@ -768,9 +756,12 @@ pub fn fig7() -> R<Vec<Figure>> {
             "The simulated spectrum peaks at {:.3} Hz ({:+.2} % from 47.28 Hz); the small-signal natural frequency at D0 is {:.3} Hz.",
             s.spectral_peak,
             100.0 * (s.spectral_peak / 47.28 - 1.0),
-            natural_frequency(&paper_model()?, 0.0)
-                .map_err(err)?
-                .frequency
+            {
+                let m = paper_model()?;
+                natural_frequency(m.actuator(), m.mass(), 0.0)
+                    .map_err(err)?
+                    .frequency
+            }
         ),
     };
     Ok(vec![fig_a, fig_b, fig_c, fig_d])
@@ -794,12 +785,15 @@ fn study(
             .par_iter()
             .zip(bias.par_iter())
             .map(|(m, &b)| {
-                let fn0 = natural_frequency(m, b).map_err(err)?.frequency;
+                let fn0 = natural_frequency(m.actuator(), m.mass(), b)
+                    .map_err(err)?
+                    .frequency;
                 let centre = 0.5 * fn0;
                 let f: Vec<f64> = (0..=40)
                     .map(|i| centre * (0.8 + 0.01 * f64::from(i)))
                     .collect();
-                dea_analysis::periodic::frequency_response(m, b, 2e3, &f, &opts).map_err(err)
+                let drive = SineDrive::new(b, 2e3).map_err(err)?;
+                frequency_response(m, &drive, &f, &opts).map_err(err)
             })
             .collect()
     };

@@ -131,6 +131,14 @@ fn print_summary(timings: &[(&str, usize, f64)], total: f64) {
     );
 }
 
+/// Changes to the committed figure data that a commit made on purpose, newest first.
+const CHANGES: &str = "\n## Changes to the figure data\n\n\
+- 2026-12-13: the reference position D0 is found by the workspace's one bracketed Newton \
+(`dea_numerics::roots::newton_bracketed`) instead of a variant of its own, whose stopping test \
+differed. D0 moves by at most 3e-16 m, within its tolerance of 1e-14 L0; 32 cells of \
+fig4a, fig4b and the two Fig. 5 tables change in their last digits (at most 3.4e-12 \
+relative, 2.5e-16 m). The paper's design and every other table are unchanged.\n";
+
 fn report(all: &[Figure], timings: &[(&str, usize, f64)], compute: f64, total: f64) -> String {
     let mut s = String::from(
         "# The paper's figures, reproduced\n\n\
@@ -148,6 +156,7 @@ fn report(all: &[Figure], timings: &[(&str, usize, f64)], compute: f64, total: f
     for (name, count, secs) in timings {
         s.push_str(&format!("| {name} | {count} | {secs:.2} |\n"));
     }
+    s.push_str(CHANGES);
     for f in all {
         s.push_str(&format!(
             "\n## {}\n\n![Fig. {}](figures/fig{}.svg)\n\n",

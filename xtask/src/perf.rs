@@ -5,10 +5,12 @@
 use std::time::Instant;
 
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::SineForcing;
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+use dea_analysis::linear::small_signal_response;
 use dea_analysis::maps::{frame_support_grid, map_designs};
-use dea_analysis::periodic::{ShootingOptions, periodic_orbit, sampled_extremes};
-use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_analysis::settle::{SettleOptions, settled_amplitude};
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_dynamics::{
     Actuator, Damping, Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, simulate,
 };
@@ -127,7 +129,7 @@ fn task_t2() -> R<(Vec<Row>, String)> {
         .with_damping(Damping::paper_eq12())
         .map_err(err)?;
     let f = 23.59;
-    let drive = Drive::sine(0.0, 2e3, f);
+    let drive = SineForcing::new(0.0, 2e3, f).map_err(err)?;
     let tight = ShootingOptions {
         solver: SolverOptions {
             rtol: 1e-13,
@@ -156,31 +158,14 @@ fn task_t2() -> R<(Vec<Row>, String)> {
     let mut rows = Vec::new();
     // Settled transient: integrate period by period from rest until the amplitude changes by
     // less than eps between periods.
-    let period = 0.5 / f;
     for eps in [1e-3, 1e-5, 1e-7, 1e-9] {
+        let opts = SettleOptions {
+            change: eps,
+            ..SettleOptions::default()
+        };
         let settle = || -> R<(f64, u64)> {
-            let mut x = None;
-            let mut last = f64::NAN;
-            let mut evals = 0;
-            for _ in 0..20_000 {
-                let times: Vec<f64> = (0..=256).map(|i| period * f64::from(i) / 256.0).collect();
-                let opts = SimulationOptions {
-                    initial: x,
-                    ..options(Method::Tsit45, 1e-10)
-                };
-                // Every period starts at t = 0 of the forcing, which has period `period`.
-                let r = simulate(&model, &drive, &Sampling::Times(times), &opts).map_err(err)?;
-                evals += r.stats.force_evaluations;
-                let (hi, lo) = sampled_extremes(&r.position, &r.velocity, period / 256.0);
-                let amp = 0.5 * (hi - lo);
-                let n = r.position.len() - 1;
-                x = Some([r.position[n], r.velocity[n]]);
-                if (amp / last - 1.0).abs() < eps {
-                    return Ok((amp, evals));
-                }
-                last = amp;
-            }
-            Err("the transient did not settle".into())
+            let s = settled_amplitude(&model, &drive, None, &opts).map_err(err)?;
+            Ok((s.amplitude, s.stats.force_evaluations))
         };
         let (secs, (amp, evals)) = timed(3, settle)?;
         rows.push(Row {
@@ -230,17 +215,11 @@ fn task_t2() -> R<(Vec<Row>, String)> {
             evaluations: o.force_evaluations,
         });
     }
-    // The small-signal linear model at the equilibrium under the mean-square voltage: the
-    // forcing Φac² sin² = Φac²/2 (1 − cos 2ωt) acts through r1 at 2ω.
+    // The small-signal linear model at the equilibrium under the mean-square voltage.
     let linear = || -> R<f64> {
-        let a = model.actuator();
-        let eq = equilibrium(a, 2e3 / 2f64.sqrt(), &EquilibriumOptions::default()).map_err(err)?;
-        let s = a.split(eq.position).map_err(err)?;
-        let w = 2.0 * std::f64::consts::TAU * f;
-        let force = s.electrical.abs() * 0.5 * 2e3 * 2e3;
-        let k = s.stiffness(2e3 / 2f64.sqrt());
-        let z = model.damping().at_frequency(f);
-        Ok(force / ((k - model.mass() * w * w).powi(2) + (z * w).powi(2)).sqrt())
+        let zeta = model.damping().at_frequency(f);
+        let r = small_signal_response(model.actuator(), model.mass(), zeta, &drive).map_err(err)?;
+        Ok(r.amplitude)
     };
     let (secs, amp) = timed(25, linear)?;
     rows.push(Row {
@@ -272,8 +251,8 @@ fn scaling() -> R<Vec<(usize, f64, f64)>> {
         };
         let grid = frame_support_grid(&Geometry::paper(), &axis(0.02, 0.05), &axis(0.02, 0.04));
         let run = || -> R<()> {
-            for r in map_designs(&grid, &m, |a| failure(a, &opts)) {
-                r.map_err(err)?;
+            for (_, r) in map_designs(&grid, &m, |a| failure(a, &opts)).iter() {
+                r.as_ref().map_err(err)?;
             }
             Ok(())
         };

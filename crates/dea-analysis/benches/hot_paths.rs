@@ -8,11 +8,13 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dea_analysis::failure::{FailureOptions, failure};
-use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
-use dea_analysis::maps::{frame_support_grid, map_designs};
-use dea_analysis::periodic::{
-    ResponseOptions, ShootingOptions, frequency_response, periodic_orbit,
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::harmonic::{
+    HarmonicOptions, HarmonicWorkspace, harmonic_balance, harmonic_balance_in,
 };
+use dea_analysis::maps::{frame_support_grid, map_designs};
+use dea_analysis::response::{ResponseOptions, frequency_response};
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::statics::static_curve;
 use dea_dynamics::{
     Actuator, Damping, Drive, Model, Sampling, SimulationOptions, SolverOptions, simulate,
@@ -73,7 +75,7 @@ fn dynamics(c: &mut Criterion) {
         })
     });
     let m12 = model.with_damping(Damping::paper_eq12()).unwrap();
-    let res = Drive::sine(0.0, 2e3, 23.59);
+    let res = SineForcing::new(0.0, 2e3, 23.59).unwrap();
     // Target ≤ 1 ms, at 1e-6 relative error (see the T2 table for the settings' errors).
     let shoot = ShootingOptions {
         solver: SolverOptions {
@@ -97,13 +99,30 @@ fn dynamics(c: &mut Criterion) {
         "steady amplitude at resonance, harmonic balance H = 4",
         |b| b.iter(|| harmonic_balance(&m12, &res, None, &hb).unwrap()),
     );
+    // The same in a workspace built once (as a frequency response does).
+    let mut ws = HarmonicWorkspace::new(hb.harmonics).unwrap();
+    c.bench_function(
+        "steady amplitude at resonance, harmonic balance H = 4, reused workspace",
+        |b| b.iter(|| harmonic_balance_in(&mut ws, &m12, &res, None, &hb).unwrap()),
+    );
+    let hb8 = HarmonicOptions::default();
+    c.bench_function(
+        "steady amplitude at resonance, harmonic balance H = 8",
+        |b| b.iter(|| harmonic_balance(&m12, &res, None, &hb8).unwrap()),
+    );
+    let mut ws8 = HarmonicWorkspace::new(hb8.harmonics).unwrap();
+    c.bench_function(
+        "steady amplitude at resonance, harmonic balance H = 8, reused workspace",
+        |b| b.iter(|| harmonic_balance_in(&mut ws8, &m12, &res, None, &hb8).unwrap()),
+    );
     // Target ≤ 50 ms.
+    let drive = SineDrive::new(0.0, 2e3).unwrap();
     let f: Vec<f64> = (0..200)
         .map(|i| 15.0 + 20.0 * f64::from(i) / 199.0)
         .collect();
     c.bench_function(
         "frequency response, 200 frequencies (default: HB, H = 8)",
-        |b| b.iter(|| frequency_response(&m12, 0.0, 2e3, &f, &ResponseOptions::default()).unwrap()),
+        |b| b.iter(|| frequency_response(&m12, &drive, &f, &ResponseOptions::default()).unwrap()),
     );
 }
 

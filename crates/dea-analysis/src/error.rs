@@ -86,6 +86,14 @@ pub enum AnalysisError {
         /// What the force balance reported.
         cause: Box<AnalysisError>,
     },
+    /// A transient integrated period by period did not settle.
+    #[error("the transient did not settle to a change below {change} within {periods} periods")]
+    NotSettled {
+        /// Periods integrated.
+        periods: usize,
+        /// The change asked for between periods.
+        change: f64,
+    },
     /// A design in a map could not be built or analysed.
     #[error("design ({row}, {column}) of the map: {source}")]
     InvalidDesign {

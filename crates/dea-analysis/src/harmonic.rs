@@ -54,7 +54,13 @@ impl HarmonicOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
         check::positive("harmonic.tolerance", self.tolerance)?;
-        check::count("harmonic.max_iterations", self.max_iterations, 1, usize::MAX, "at least 1")?;
+        check::count(
+            "harmonic.max_iterations",
+            self.max_iterations,
+            1,
+            usize::MAX,
+            "at least 1",
+        )?;
         Ok(())
     }
 }

@@ -46,7 +46,9 @@ impl IdentifyOptions {
         self.shooting.validate()?;
         check::positive("lower", self.lower)?;
         if !(self.upper.is_finite() && self.upper > self.lower) {
-            return Err(ParameterError::new("upper", self.upper, "finite and greater than lower").into());
+            return Err(
+                ParameterError::new("upper", self.upper, "finite and greater than lower").into(),
+            );
         }
         check::positive("tolerance", self.tolerance)?;
         Ok(())

@@ -20,6 +20,8 @@
 //! - [`poincare`]: the phase portrait of a transient from rest and its stroboscopic Poincaré
 //!   section (Fig. 6b–c).
 //! - [`spectrum`]: the swept-sine response, its time of peak and its FFT (Fig. 7c–d).
+//! - [`settle`]: the steady amplitude of a transient integrated period by period, the
+//!   brute-force reference.
 //! - [`extremes`]: the extremes of a sampled trajectory between samples.
 //!
 //! **dea-analysis depends on dea-dynamics and the crates below it, never on a program.**
@@ -49,6 +51,7 @@ pub mod linear;
 pub mod maps;
 pub mod poincare;
 pub mod response;
+pub mod settle;
 pub mod shooting;
 pub mod spectrum;
 pub mod statics;

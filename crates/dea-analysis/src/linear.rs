@@ -124,7 +124,11 @@ pub fn small_signal_response(
 ) -> Result<SmallSignalResponse, AnalysisError> {
     let mass = check::positive("mass", mass)?;
     let zeta = check::non_negative("damping", damping)?;
-    check_below_failure(actuator, forcing.drive().peak_voltage(), &FailureOptions::default())?;
+    check_below_failure(
+        actuator,
+        forcing.drive().peak_voltage(),
+        &FailureOptions::default(),
+    )?;
     let rms = forcing.drive().rms_voltage();
     let eq = equilibrium(actuator, rms, &EquilibriumOptions::default())?;
     if !eq.stable {

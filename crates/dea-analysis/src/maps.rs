@@ -72,7 +72,10 @@ impl<T> Grid<T> {
     /// Every cell with its (row, column) index, row-major.
     pub fn iter(&self) -> impl Iterator<Item = ((usize, usize), &T)> {
         let n = self.columns.len().max(1);
-        self.cells.iter().enumerate().map(move |(k, c)| ((k / n, k % n), c))
+        self.cells
+            .iter()
+            .enumerate()
+            .map(move |(k, c)| ((k / n, k % n), c))
     }
 
     /// The same grid with each cell mapped.

@@ -53,12 +53,23 @@ pub fn poincare_section(
     shooting: &ShootingOptions,
 ) -> Result<PoincareSection, AnalysisError> {
     let period = forcing.period();
-    let spp = check::count("samples_per_period", samples_per_period, 1, usize::MAX, "at least 1")?;
+    let spp = check::count(
+        "samples_per_period",
+        samples_per_period,
+        1,
+        usize::MAX,
+        "at least 1",
+    )?;
     let periods = check::count("periods", periods, 1, usize::MAX, "at least 1")?;
     let n = periods * spp;
     #[allow(clippy::cast_precision_loss)]
     let times: Vec<f64> = (0..=n).map(|i| period * i as f64 / spp as f64).collect();
-    let transient = simulate(model, &forcing.to_drive(), &Sampling::Times(times), simulation)?;
+    let transient = simulate(
+        model,
+        &forcing.to_drive(),
+        &Sampling::Times(times),
+        simulation,
+    )?;
     if let Some(event) = transient.event {
         return Err(AnalysisError::TransientStopped(event));
     }

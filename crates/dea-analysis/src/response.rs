@@ -161,7 +161,12 @@ impl<'o> Solver<'o> {
                 return self.harmonic_point(model, &forcing, o);
             }
         }
-        let o = periodic_orbit(model, &forcing, near.map(|n| n.start), &self.options.shooting)?;
+        let o = periodic_orbit(
+            model,
+            &forcing,
+            near.map(|n| n.start),
+            &self.options.shooting,
+        )?;
         Ok(Steady {
             point: ResponsePoint {
                 frequency: f,
@@ -322,4 +327,3 @@ pub fn frequency_responses(
         .map(|m| frequency_response(m, drive, frequencies, options))
         .collect()
 }
-

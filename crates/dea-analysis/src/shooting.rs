@@ -66,8 +66,20 @@ impl ShootingOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.solver.validate()?;
         check::positive("shooting.tolerance", self.tolerance)?;
-        check::count("shooting.max_iterations", self.max_iterations, 1, usize::MAX, "at least 1")?;
-        check::count("shooting.samples", self.samples, 8, usize::MAX, "at least 8")?;
+        check::count(
+            "shooting.max_iterations",
+            self.max_iterations,
+            1,
+            usize::MAX,
+            "at least 1",
+        )?;
+        check::count(
+            "shooting.samples",
+            self.samples,
+            8,
+            usize::MAX,
+            "at least 8",
+        )?;
         Ok(())
     }
 }

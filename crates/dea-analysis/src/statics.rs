@@ -10,8 +10,8 @@
 use dea_dynamics::{Actuator, ForceSplit};
 use serde::{Deserialize, Serialize};
 
-use dea_numerics::roots::newton_bracketed;
 use dea_numerics::check;
+use dea_numerics::roots::newton_bracketed;
 
 use crate::error::AnalysisError;
 
@@ -63,7 +63,13 @@ pub struct EquilibriumOptions {
 impl EquilibriumOptions {
     /// Checks every option: at least one scan segment and a positive tolerance.
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        check::count("scan_segments", self.scan_segments, 1, usize::MAX, "at least 1")?;
+        check::count(
+            "scan_segments",
+            self.scan_segments,
+            1,
+            usize::MAX,
+            "at least 1",
+        )?;
         check::positive("tolerance", self.tolerance)?;
         Ok(())
     }

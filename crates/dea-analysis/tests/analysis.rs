@@ -12,13 +12,14 @@ use dea_analysis::AnalysisError;
 use dea_analysis::failure::{
     FailureMode, FailureOptions, PathPoint, StaticPath, failure, first_failure,
 };
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::identify::{IdentifyOptions, identify_damping};
+use dea_analysis::linear::natural_frequency;
 use dea_analysis::maps::{frame_support_grid, map_designs, prestretch_grid};
-use dea_analysis::periodic::{
-    ResponseOptions, ShootingOptions, frequency_response, identify_damping, natural_frequency,
-    periodic_orbit,
-};
 use dea_analysis::poincare::poincare_section;
-use dea_analysis::spectrum::swept_sine;
+use dea_analysis::response::{ResponseOptions, frequency_response};
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_analysis::spectrum::{Sweep, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{
@@ -26,6 +27,7 @@ use dea_dynamics::{
 };
 use dea_geometry::Geometry;
 use dea_material::Material;
+use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
 proptest! {
@@ -90,7 +92,7 @@ proptest! {
     #[test]
     fn floquet_product_is_liouville(f in 5.0..80.0_f64, zeta in 0.05..5.0_f64, amp in 0.5e3..3e3_f64) {
         let model = Model::paper().with_damping(Damping::Constant(zeta)).unwrap();
-        let o = periodic_orbit(&model, &Drive::sine(0.0, amp, f), None, &ShootingOptions::default()).unwrap();
+        let o = periodic_orbit(&model, &SineForcing::new(0.0, amp, f).unwrap(), None, &ShootingOptions::default()).unwrap();
         let [m1, m2] = o.multipliers;
         let product = m1.re * m2.re - m1.im * m2.im;
         let expected = (-zeta * o.period / model.mass()).exp();
@@ -103,8 +105,9 @@ proptest! {
 #[test]
 fn shooting_equals_settled_transient() {
     let model = Model::paper();
-    let drive = Drive::sine(500.0, 2e3, 24.1);
-    let o = periodic_orbit(&model, &drive, None, &ShootingOptions::default()).unwrap();
+    let forcing = SineForcing::new(500.0, 2e3, 24.1).unwrap();
+    let drive = forcing.to_drive();
+    let o = periodic_orbit(&model, &forcing, None, &ShootingOptions::default()).unwrap();
     assert_eq!(o.period, 1.0 / 24.1);
     // The transient decays as exp(−ζt/2M), time constant 0.17 s: 200 periods (8.3 s) is 50 of them.
     let n = 200.0;
@@ -211,7 +214,8 @@ fn fold_detector_finds_a_built_fold() {
 fn papers_resonance_with_eq12() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let f: Vec<f64> = (0..21).map(|i| 20.0 + 0.4 * f64::from(i)).collect();
-    let r = frequency_response(&model, 0.0, 2e3, &f, &ResponseOptions::default()).unwrap();
+    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let r = frequency_response(&model, &drive, &f, &ResponseOptions::default()).unwrap();
     assert!(r.resonance.bracketed);
     assert!(
         (r.resonance.frequency / 23.59 - 1.0).abs() < 5e-3,
@@ -229,7 +233,7 @@ fn papers_swept_spectrum() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let s = swept_sine(
         &model,
-        &Drive::paper_sweep(0.0, 2e3),
+        &Sweep::paper(0.0, 2e3).unwrap(),
         50.0,
         1e3,
         &SimulationOptions::default(),
@@ -249,7 +253,7 @@ fn papers_swept_spectrum() {
 fn poincare_section_converges_to_fixed_point() {
     let p = poincare_section(
         &Model::paper(),
-        &Drive::sine(0.0, 2e3, 24.1),
+        &SineForcing::new(0.0, 2e3, 24.1).unwrap(),
         120,
         20,
         &SimulationOptions::default(),
@@ -271,14 +275,16 @@ fn damping_identification_round_trip() {
     let law = Damping::paper_eq12();
     let f = [21.0, 22.5, 23.5, 24.5, 26.0];
     let opts = ShootingOptions::default();
+    let identify = IdentifyOptions::default();
     let mut zetas = Vec::new();
     for &fi in &f {
         let z = law.at_frequency(fi);
         let m = Model::paper().with_damping(Damping::Constant(z)).unwrap();
-        let measured = periodic_orbit(&m, &Drive::sine(0.0, 2e3, fi), None, &opts)
+        let measured = periodic_orbit(&m, &SineForcing::new(0.0, 2e3, fi).unwrap(), None, &opts)
             .unwrap()
             .amplitude;
-        let back = identify_damping(&Model::paper(), 0.0, 2e3, fi, measured, &opts).unwrap();
+        let forcing = SineForcing::new(0.0, 2e3, fi).unwrap();
+        let back = identify_damping(&Model::paper(), &forcing, measured, &identify).unwrap();
         assert!((back / z - 1.0).abs() < 1e-6, "f = {fi}: {back} vs {z}");
         zetas.push(back);
     }
@@ -298,23 +304,39 @@ fn parallel_map_equals_serial() {
     let m = Material::oppo_band_8003();
     let opts = FailureOptions::default();
     let parallel = map_designs(&grid, &m, |a| failure(a, &opts));
-    let serial: Vec<_> = grid
-        .iter()
-        .map(|g| failure(&Actuator::new(g.clone().unwrap(), m).unwrap(), &opts))
-        .collect();
-    assert_eq!(parallel.len(), 64);
-    for (p, s) in parallel.iter().zip(&serial) {
+    let mut serial = Vec::new();
+    for (i, &bi) in b.iter().enumerate() {
+        for (j, &lj) in l.iter().enumerate() {
+            // Each cell is the design with B and L0 from its row and column.
+            let g = grid.get(i, j).unwrap().as_ref().unwrap();
+            assert_eq!((g.frame_radius(), g.support_length()), (bi, lj));
+            serial.push(((i, j), failure(&Actuator::new(*g, m).unwrap(), &opts)));
+        }
+    }
+    assert_eq!(parallel.iter().count(), 64);
+    assert_eq!((parallel.rows(), parallel.columns()), (&b[..], &l[..]));
+    for ((pi, p), (si, s)) in parallel.iter().zip(&serial) {
+        assert_eq!(pi, *si);
         assert_eq!(p.as_ref().unwrap(), s.as_ref().unwrap());
     }
+    assert_eq!(parallel.row(2).len(), 8);
+    assert_eq!(parallel.column(3).count(), 8);
+    assert!(parallel.get(8, 0).is_none() && parallel.row(8).is_empty());
     // Invalid grid cells stay in place as errors: B = A.
     let bad = frame_support_grid(&base, &[0.015], &[0.028]);
     let r = map_designs(&bad, &m, |a| failure(a, &opts));
     assert!(matches!(
-        r[0],
-        Err(AnalysisError::InvalidDesign { index: 0, .. })
+        r.get(0, 0),
+        Some(Err(AnalysisError::InvalidDesign {
+            row: 0,
+            column: 0,
+            ..
+        }))
     ));
     let pre = prestretch_grid(&base, &[1.0, 2.0], &[1.0, 2.0]);
-    assert_eq!(pre.len(), 4);
+    assert_eq!(pre.iter().count(), 4);
+    let g = pre.get(1, 0).unwrap().as_ref().unwrap();
+    assert_eq!((g.active_prestretch(), g.passive_prestretch()), (2.0, 1.0));
 }
 
 /// The static curve rises monotonically and starts at D0.
@@ -329,7 +351,10 @@ fn static_curve_of_the_paper() {
     );
     assert!(matches!(
         static_curve(&a, 1),
-        Err(AnalysisError::InvalidParameter { name: "points", .. })
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "points",
+            ..
+        }))
     ));
 }
 
@@ -339,68 +364,90 @@ fn static_curve_of_the_paper() {
 fn bad_input_gives_typed_errors() {
     let m = Model::paper();
     assert!(matches!(
-        natural_frequency(&m, 2e4),
+        natural_frequency(m.actuator(), m.mass(), 2e4),
         Err(AnalysisError::PastFailure {
             mode: FailureMode::ElectricalBreakdown,
             ..
         })
     ));
     assert!(matches!(
-        natural_frequency(&m, f64::NAN),
-        Err(AnalysisError::InvalidParameter { name: "bias", .. })
+        natural_frequency(m.actuator(), m.mass(), f64::NAN),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "bias",
+            ..
+        }))
     ));
     let o = ShootingOptions::default();
+    // A forcing is validated once, where it is built; a non-sine drive does not compile.
+    for f in [0.0, -5.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            SineForcing::new(0.0, 2e3, f),
+            Err(AnalysisError::InvalidParameter(ParameterError {
+                name: "frequency",
+                ..
+            }))
+        ));
+    }
     assert!(matches!(
-        periodic_orbit(&m, &Drive::sine(0.0, 2e3, 0.0), None, &o),
-        Err(AnalysisError::InvalidParameter {
-            name: "frequency",
+        SineForcing::new(f64::NAN, 2e3, 5.0),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "bias",
             ..
-        })
+        }))
     ));
     assert!(matches!(
-        periodic_orbit(&m, &Drive::sine(0.0, 2e3, -5.0), None, &o),
-        Err(AnalysisError::InvalidParameter {
-            name: "frequency",
+        SineDrive::new(0.0, f64::INFINITY),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "amplitude",
             ..
-        })
+        }))
     ));
     assert!(matches!(
-        periodic_orbit(&m, &Drive::Constant { voltage: 1e3 }, None, &o),
-        Err(AnalysisError::WrongDrive { .. })
-    ));
-    assert!(matches!(
-        periodic_orbit(&m, &Drive::sine(0.0, 3e4, 20.0), None, &o),
+        periodic_orbit(&m, &SineForcing::new(0.0, 3e4, 20.0).unwrap(), None, &o),
         Err(AnalysisError::PastFailure { .. })
     ));
     let r = ResponseOptions::default();
     assert!(matches!(
-        frequency_response(&m, 0.0, 1e3, &[20.0, 10.0], &r),
-        Err(AnalysisError::InvalidParameter {
+        frequency_response(&m, &SineDrive::new(0.0, 1e3).unwrap(), &[20.0, 10.0], &r),
+        Err(AnalysisError::InvalidParameter(ParameterError {
             name: "frequencies",
             ..
-        })
+        }))
     ));
     assert!(matches!(
-        frequency_response(&m, 0.0, 1e3, &[], &r),
-        Err(AnalysisError::InvalidParameter {
+        frequency_response(&m, &SineDrive::new(0.0, 1e3).unwrap(), &[], &r),
+        Err(AnalysisError::InvalidParameter(ParameterError {
             name: "frequencies",
             ..
-        })
+        }))
     ));
     // 1 MV would hold the block past the end of the travel: no equilibrium.
     assert!(matches!(
         equilibrium(m.actuator(), 1e6, &EquilibriumOptions::default()),
         Err(AnalysisError::NoEquilibrium { .. })
     ));
+    // A sweep down that would pass 0 Hz, a rate of zero, a record too short for a spectrum.
+    let down = Sweep::new(0.0, 1e3, 5.0, -1.0).unwrap();
     assert!(matches!(
-        swept_sine(
-            &m,
-            &Drive::sine(0.0, 1e3, 5.0),
-            1.0,
-            1e3,
-            &SimulationOptions::default()
-        ),
-        Err(AnalysisError::WrongDrive { .. })
+        swept_sine(&m, &down, 10.0, 1e3, &SimulationOptions::default()),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "duration",
+            ..
+        }))
+    ));
+    assert!(matches!(
+        Sweep::new(0.0, 1e3, 5.0, 0.0),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "rate",
+            ..
+        }))
+    ));
+    assert!(matches!(
+        swept_sine(&m, &down, 0.002, 1e3, &SimulationOptions::default()),
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "duration",
+            ..
+        }))
     ));
 }
 
@@ -433,7 +480,7 @@ proptest! {
     fn harmonic_balance_agrees_with_shooting(f in 10.0..40.0_f64, zeta in 0.1..2.0_f64, amp in 0.5e3..3e3_f64, bias in 0.0..2e3_f64) {
         use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
         let model = Model::paper().with_damping(Damping::Constant(zeta)).unwrap();
-        let drive = Drive::sine(bias, amp, f);
+        let drive = SineForcing::new(bias, amp, f).unwrap();
         let s = periodic_orbit(&model, &drive, None, &ShootingOptions::default()).unwrap();
         let h = harmonic_balance(&model, &drive, None, &HarmonicOptions::default()).unwrap();
         let diff = (h.amplitude - s.amplitude).abs();
@@ -447,7 +494,7 @@ proptest! {
 fn harmonic_balance_converges_with_harmonics() {
     use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
-    let drive = Drive::sine(0.0, 2e3, 23.59);
+    let drive = SineForcing::new(0.0, 2e3, 23.59).unwrap();
     let est: Vec<f64> = [1, 2, 4, 8]
         .iter()
         .map(|&h| {
@@ -475,27 +522,29 @@ fn harmonic_balance_converges_with_harmonics() {
                 ..HarmonicOptions::default()
             }
         ),
-        Err(AnalysisError::InvalidParameter {
+        Err(AnalysisError::InvalidParameter(ParameterError {
             name: "harmonics",
             ..
-        })
+        }))
     ));
+    // A guess with the wrong number of coefficients is refused, not silently replaced.
     assert!(matches!(
         harmonic_balance(
             &model,
-            &Drive::sine(0.0, 2e3, 0.0),
-            None,
+            &drive,
+            Some(&[0.014, 0.0]),
             &HarmonicOptions::default()
         ),
-        Err(AnalysisError::InvalidParameter {
-            name: "frequency",
+        Err(AnalysisError::InvalidParameter(ParameterError {
+            name: "guess",
+            value: 2.0,
             ..
-        })
+        }))
     ));
     assert!(matches!(
         harmonic_balance(
             &model,
-            &Drive::sine(0.0, 3e4, 20.0),
+            &SineForcing::new(0.0, 3e4, 20.0).unwrap(),
             None,
             &HarmonicOptions::default()
         ),

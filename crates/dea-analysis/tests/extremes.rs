@@ -6,10 +6,12 @@
 
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::SineForcing;
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
-use dea_analysis::periodic::{ShootingOptions, natural_frequency, periodic_orbit};
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
-use dea_dynamics::{Damping, Drive, Model};
+use dea_dynamics::{Damping, EventKind, Model};
 
 /// Just below the failure voltage every analysis answers; just above it, each says which
 /// failure and where.
@@ -19,8 +21,8 @@ fn just_below_and_just_above_failure() {
     let f = failure(m.actuator(), &FailureOptions::default()).unwrap();
     let below = f.voltage * (1.0 - 1e-9);
     let above = f.voltage * (1.0 + 1e-9);
-    assert!(natural_frequency(&m, below).is_ok());
-    match natural_frequency(&m, above) {
+    assert!(natural_frequency(m.actuator(), m.mass(), below).is_ok());
+    match natural_frequency(m.actuator(), m.mass(), above) {
         Err(AnalysisError::PastFailure {
             mode,
             critical_voltage,
@@ -38,7 +40,7 @@ fn just_below_and_just_above_failure() {
     assert!(matches!(
         periodic_orbit(
             &m,
-            &Drive::sine(0.0, above, 10.0),
+            &SineForcing::new(0.0, above, 10.0).unwrap(),
             None,
             &ShootingOptions::default()
         ),
@@ -47,7 +49,7 @@ fn just_below_and_just_above_failure() {
     assert!(matches!(
         harmonic_balance(
             &m,
-            &Drive::sine(above, 0.0, 10.0),
+            &SineForcing::new(above, 0.0, 10.0).unwrap(),
             None,
             &HarmonicOptions::default()
         ),
@@ -68,7 +70,7 @@ fn undamped_and_barely_damped_orbits() {
             .unwrap();
         let o = periodic_orbit(
             &m,
-            &Drive::sine(0.0, 2e3, 15.0),
+            &SineForcing::new(0.0, 2e3, 15.0).unwrap(),
             None,
             &ShootingOptions::default(),
         )
@@ -80,7 +82,7 @@ fn undamped_and_barely_damped_orbits() {
         // Harmonic balance finds the same orbit.
         let h = harmonic_balance(
             &m,
-            &Drive::sine(0.0, 2e3, 15.0),
+            &SineForcing::new(0.0, 2e3, 15.0).unwrap(),
             None,
             &HarmonicOptions::default(),
         )
@@ -90,17 +92,37 @@ fn undamped_and_barely_damped_orbits() {
     // At the undamped resonance there is no bounded periodic answer to trust: shooting either
     // converges or says it did not; it never returns a guess.
     let m = Model::paper().with_damping(Damping::Constant(0.0)).unwrap();
-    let fr = natural_frequency(&m, 0.0).unwrap().frequency;
+    let fr = natural_frequency(m.actuator(), m.mass(), 0.0)
+        .unwrap()
+        .frequency;
     match periodic_orbit(
         &m,
-        &Drive::sine(0.0, 2e3, 0.5 * fr),
+        &SineForcing::new(0.0, 2e3, 0.5 * fr).unwrap(),
         None,
         &ShootingOptions::default(),
     ) {
         Ok(o) => assert!(o.residual <= 1e-12 && o.amplitude.is_finite()),
-        Err(AnalysisError::NoPeriodicOrbit { residual, .. }) => assert!(residual > 1e-12),
-        Err(AnalysisError::Dynamics(_)) => {}
-        Err(e) => panic!("unexpected error {e}"),
+        Err(e) => assert_honest_failure(&e),
+    }
+}
+
+/// The errors a steady-state method may honestly give on a valid question, each checked for
+/// what it carries: a Newton that stalled (a finite, positive residual), an iterate that left
+/// the admissible travel (a lock-up or a position past a frame), or a settling run that hit a
+/// frame.
+fn assert_honest_failure(e: &AnalysisError) {
+    match e {
+        AnalysisError::NoPeriodicOrbit { residual, .. } => {
+            assert!(residual.is_finite() && *residual > 0.0, "{e}");
+        }
+        AnalysisError::OrbitLeavesTravel { cause, .. } => {
+            assert!(cause.is_outside_travel(), "{e}");
+        }
+        AnalysisError::TransientStopped(event) => assert!(
+            matches!(event.kind, EventKind::LowerFrame | EventKind::UpperFrame),
+            "{e}"
+        ),
+        other => panic!("unexpected error {other}"),
     }
 }
 
@@ -113,7 +135,7 @@ fn very_high_drive_frequency() {
     let f = 2000.0;
     let o = harmonic_balance(
         &m,
-        &Drive::sine(0.0, 2e3, f),
+        &SineForcing::new(0.0, 2e3, f).unwrap(),
         None,
         &HarmonicOptions::default(),
     )
@@ -137,7 +159,7 @@ fn very_high_drive_frequency() {
 #[test]
 fn non_convergence_is_an_error_with_the_residual() {
     let m = Model::paper();
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let drive = SineForcing::new(0.0, 2e3, 24.1).unwrap();
     let opts = ShootingOptions {
         max_iterations: 1,
         tolerance: 1e-300,
@@ -155,13 +177,18 @@ fn non_convergence_is_an_error_with_the_residual() {
         other => panic!("expected NoPeriodicOrbit, got {other:?}"),
     }
     let hb = HarmonicOptions {
-        max_iterations: 0,
+        max_iterations: 1,
+        tolerance: 1e-300,
         ..HarmonicOptions::default()
     };
-    assert!(matches!(
-        harmonic_balance(&m, &drive, None, &hb),
-        Err(AnalysisError::NoPeriodicOrbit { .. })
-    ));
+    match harmonic_balance(&m, &drive, None, &hb) {
+        Err(AnalysisError::NoPeriodicOrbit {
+            frequency,
+            residual,
+            ..
+        }) => assert!(frequency == 24.1 && residual.is_finite() && residual > 0.0),
+        other => panic!("expected NoPeriodicOrbit, got {other:?}"),
+    }
 }
 
 /// Huge damping (stiff): the orbit is the quasi-static response, found without trouble.
@@ -170,14 +197,14 @@ fn huge_damping() {
     let m = Model::paper().with_damping(Damping::Constant(1e3)).unwrap();
     let o = harmonic_balance(
         &m,
-        &Drive::sine(0.0, 2e3, 5.0),
+        &SineForcing::new(0.0, 2e3, 5.0).unwrap(),
         None,
         &HarmonicOptions::default(),
     )
     .unwrap();
     let s = periodic_orbit(
         &m,
-        &Drive::sine(0.0, 2e3, 5.0),
+        &SineForcing::new(0.0, 2e3, 5.0).unwrap(),
         None,
         &ShootingOptions {
             solver: dea_dynamics::SolverOptions {
@@ -213,7 +240,7 @@ mod any_design {
             let model = Model::new(a, mass, Damping::Constant(zeta)).unwrap();
             let f = failure(&a, &FailureOptions::default()).unwrap();
             prop_assert!(f.voltage.is_finite() && f.voltage >= 0.0 && f.displacement >= 0.0);
-            let n = natural_frequency(&model, 0.0).unwrap();
+            let n = natural_frequency(&a, mass, 0.0).unwrap();
             prop_assert!(n.frequency.is_finite() && n.frequency > 0.0);
             let phi = load * f.voltage;
             let eq = equilibrium(&a, phi, &EquilibriumOptions::default()).unwrap();
@@ -225,16 +252,14 @@ mod any_design {
             let k0 = a.stiffness(a.reference_position(), 0.0).unwrap();
             let bound = 1e-9 * (phi * phi * s.electrical).abs() + 1e-12 * k0 * a.geometry().support_length();
             prop_assert!(s.restoring_force(phi).abs() <= bound, "R = {} > {bound}", s.restoring_force(phi));
-            let drive = Drive::sine(0.0, phi, fr * n.frequency);
+            let drive = SineForcing::new(0.0, phi, fr * n.frequency).unwrap();
             for result in [
                 harmonic_balance(&model, &drive, None, &HarmonicOptions::default()).map(|o| (o.amplitude, o.mean)),
                 periodic_orbit(&model, &drive, None, &ShootingOptions::default()).map(|o| (o.amplitude, o.mean)),
             ] {
                 match result {
                     Ok((amp, mean)) => prop_assert!(amp.is_finite() && amp >= 0.0 && mean.is_finite()),
-                    Err(AnalysisError::NoPeriodicOrbit { residual, .. }) => prop_assert!(residual > 0.0 || residual.is_nan()),
-                    Err(AnalysisError::Dynamics(dea_dynamics::DynamicsError::Solver { .. })) => {}
-                    Err(e) => prop_assert!(false, "unexpected error {e}"),
+                    Err(e) => assert_honest_failure(&e),
                 }
             }
         }

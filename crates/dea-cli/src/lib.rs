@@ -406,14 +406,11 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                     }
                 }
             };
-            let drive = SineDrive::new(finite_arg("bias", *bias)?, finite_arg("amplitude", *amplitude)?)?;
-            let r = frequency_response_observed(
-                &model,
-                &drive,
-                &f,
-                &options,
-                &mut progress,
+            let drive = SineDrive::new(
+                finite_arg("bias", *bias)?,
+                finite_arg("amplitude", *amplitude)?,
             )?;
+            let r = frequency_response_observed(&model, &drive, &f, &options, &mut progress)?;
             let csv = csv_table(
                 "frequency,amplitude,mean,stable",
                 r.points.iter().map(|p| {

@@ -31,10 +31,10 @@
 //! complete. Unknown keys, wrong types, missing keys and invalid values are [`SceneError`]s
 //! that name the key.
 
-use dea_numerics::ParameterError;
 use dea_dynamics::{Actuator, Damping, DynamicsError, Method, Model, SolverOptions};
 use dea_geometry::{Geometry, GeometryError, GeometryParameters};
 use dea_material::{BreakdownLaw, ElasticModel, Gent, Material, MaterialError, NeoHookean};
+use dea_numerics::ParameterError;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 

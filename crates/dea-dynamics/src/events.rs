@@ -1,6 +1,6 @@
 //! The events that stop a run: the block at a frame, the active film at loss of tension or
 //! breakdown. Each is a root function, positive while the run may go on, that diffsol
-//! locates between steps; [`ROOTS`] ties each root function's index to its kind.
+//! locates between steps; one table (`ROOTS`) ties each root function's index to its kind.
 
 use serde::{Deserialize, Serialize};
 

@@ -20,11 +20,11 @@
 //! the step size; the step cap is raised to [`SolverOptions::max_steps`] so that long runs
 //! complete. The cost of every run is returned in [`RunStats`].
 
+use dea_numerics::{ParameterError, check};
 use diffsol::{
     NalgebraLU, NalgebraMat, NalgebraVec, OdeBuilder, OdeEquations, OdeSolverMethod,
     OdeSolverProblem, OdeSolverStopReason, Vector,
 };
-use dea_numerics::{ParameterError, check};
 use serde::{Deserialize, Serialize};
 
 use crate::events::ROOTS;

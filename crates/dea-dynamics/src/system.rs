@@ -87,10 +87,14 @@ impl<'a> ForceField<'a> {
         y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass;
     }
 
-    /// The event functions of [`crate::events::ROOTS`], each positive while the run may go on.
+    /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
     pub(crate) fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         let d = self.origin + x[0];
-        let phi = if events.failure { self.drive.voltage(t) } else { 0.0 };
+        let phi = if events.failure {
+            self.drive.voltage(t)
+        } else {
+            0.0
+        };
         root_values(
             &self.model.actuator,
             events,

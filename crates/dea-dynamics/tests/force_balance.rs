@@ -9,12 +9,12 @@
     missing_docs
 )]
 
-use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_dynamics::strategies::{actuator, extreme_actuator};
 use dea_dynamics::{Actuator, DynamicsError};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::{ElasticModel, Gent, Material, MaterialError, StrainEnergy};
+use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
 /// The natural voltage scale of a film, H0 √(μ/ε), in V.

@@ -506,7 +506,10 @@ fn bad_input_is_a_named_error() {
     );
     assert!(matches!(
         Model::new(*m.actuator(), 0.0, Damping::Constant(0.1)),
-        Err(DynamicsError::InvalidParameter(ParameterError { name: "mass", .. }))
+        Err(DynamicsError::InvalidParameter(ParameterError {
+            name: "mass",
+            ..
+        }))
     ));
     assert!(matches!(
         Model::new(*m.actuator(), 1.0, Damping::Constant(-0.1)),

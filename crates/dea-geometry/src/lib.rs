@@ -30,9 +30,9 @@
 //! # Ok::<(), dea_geometry::GeometryError>(())
 //! ```
 
-use serde::{Deserialize, Serialize};
 use dea_numerics::ParameterError;
 use dea_numerics::check::{at_least, positive};
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 #[cfg(feature = "proptest")]
@@ -114,7 +114,6 @@ impl From<Geometry> for GeometryParameters {
         }
     }
 }
-
 
 /// The state of one film's cone at a given height.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -8,10 +8,10 @@
     missing_docs
 )]
 
-use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_geometry::strategies::{extreme_geometry, geometry};
 use dea_geometry::{Geometry, GeometryError, GeometryParameters};
+use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
 proptest! {
@@ -123,7 +123,11 @@ fn invalid_geometries_name_the_parameter() {
         let mut p = base;
         edit(&mut p);
         match Geometry::new(p) {
-            Err(e @ GeometryError::InvalidParameter(ParameterError { name: n, value: v, .. })) => {
+            Err(
+                e @ GeometryError::InvalidParameter(ParameterError {
+                    name: n, value: v, ..
+                }),
+            ) => {
                 assert_eq!(n, name);
                 assert_eq!(v.to_bits(), value.to_bits());
                 assert!(e.to_string().contains(name), "{e}");
@@ -143,7 +147,10 @@ fn invalid_geometries_name_the_parameter() {
 fn serde_rejects_invalid_geometry() {
     // The paper's design round-trips through JSON.
     let text = serde_json::to_string(&Geometry::paper()).unwrap();
-    assert_eq!(serde_json::from_str::<Geometry>(&text).unwrap(), Geometry::paper());
+    assert_eq!(
+        serde_json::from_str::<Geometry>(&text).unwrap(),
+        Geometry::paper()
+    );
     // Each invalid value is refused while deserializing, with the key named in the message.
     for (key, bad) in [
         ("block_radius", "-0.015"),
@@ -154,12 +161,19 @@ fn serde_rejects_invalid_geometry() {
     ] {
         let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
         v[key] = serde_json::from_str(bad).unwrap();
-        let err = serde_json::from_value::<Geometry>(v).unwrap_err().to_string();
-        assert!(err.contains(key) && err.contains(bad.trim_end_matches(".0")), "{key}: {err}");
+        let err = serde_json::from_value::<Geometry>(v)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            err.contains(key) && err.contains(bad.trim_end_matches(".0")),
+            "{key}: {err}"
+        );
     }
     // A block as wide as the frame.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
     v["block_radius"] = serde_json::json!(0.035);
-    let err = serde_json::from_value::<Geometry>(v).unwrap_err().to_string();
+    let err = serde_json::from_value::<Geometry>(v)
+        .unwrap_err()
+        .to_string();
     assert!(err.contains("block"), "{err}");
 }

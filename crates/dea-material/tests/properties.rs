@@ -8,10 +8,10 @@
     missing_docs
 )]
 
-use dea_numerics::ParameterError;
 use approx::assert_relative_eq;
 use dea_material::strategies::{elastic_model, gent, log_uniform, material};
 use dea_material::{ElasticModel, Gent, Material, MaterialError, NeoHookean, StrainEnergy};
+use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
 /// Central finite difference of f at x with a relative step.
@@ -213,7 +213,11 @@ fn invalid_parameters_name_themselves() {
     ];
     for (result, name, value) in cases {
         match result {
-            Err(e @ MaterialError::InvalidParameter(ParameterError { name: n, value: v, .. })) => {
+            Err(
+                e @ MaterialError::InvalidParameter(ParameterError {
+                    name: n, value: v, ..
+                }),
+            ) => {
                 assert_eq!(n, name);
                 assert!(v.to_bits() == value.to_bits(), "{name}: {v} vs {value}");
                 assert!(e.to_string().contains(name), "{e}");
@@ -284,7 +288,9 @@ fn serde_rejects_invalid_materials() {
         cases.push((key, v));
     }
     for (key, v) in cases {
-        let err = serde_json::from_value::<Material>(v).unwrap_err().to_string();
+        let err = serde_json::from_value::<Material>(v)
+            .unwrap_err()
+            .to_string();
         assert!(err.contains(key), "{key}: {err}");
     }
 }

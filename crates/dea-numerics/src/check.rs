@@ -80,7 +80,11 @@ pub fn count(
 /// An empty list is reported with its length, 0.
 pub fn increasing_positive(name: &'static str, values: &[f64]) -> Result<(), ParameterError> {
     if values.is_empty() {
-        return Err(ParameterError::count(name, 0, "a list of at least one value"));
+        return Err(ParameterError::count(
+            name,
+            0,
+            "a list of at least one value",
+        ));
     }
     let mut last = 0.0;
     for &v in values {
@@ -100,7 +104,11 @@ pub fn increasing_positive(name: &'static str, values: &[f64]) -> Result<(), Par
 /// An empty list is reported with its length, 0.
 pub fn non_decreasing(name: &'static str, values: &[f64]) -> Result<(), ParameterError> {
     if values.is_empty() {
-        return Err(ParameterError::count(name, 0, "a list of at least one value"));
+        return Err(ParameterError::count(
+            name,
+            0,
+            "a list of at least one value",
+        ));
     }
     let mut last = 0.0;
     for &v in values {

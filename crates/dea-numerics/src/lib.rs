@@ -4,7 +4,7 @@
 //!
 //! - [`ParameterError`]: the one payload of an invalid parameter (its name, its value, the
 //!   requirement it breaks), which every layer's error enum wraps, and the checks that build it
-//!   ([`check::positive`], [`check::finite`], [`check::increasing`], ...).
+//!   ([`check::positive`], [`check::finite`], [`check::increasing_positive`], ...).
 //! - [`roots`]: scalar searches on a bracket: bisection to a root, Newton's method safeguarded
 //!   by its bracket, and golden-section search for a maximum.
 //!

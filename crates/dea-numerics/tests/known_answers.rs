@@ -1,5 +1,7 @@
 //! The searches and checks on problems with known answers.
 
+#![allow(clippy::unwrap_used, clippy::float_cmp, missing_docs)]
+
 use dea_numerics::{ParameterError, check, roots};
 use proptest::prelude::*;
 
@@ -53,13 +55,30 @@ fn errors_from_searches_pass_through() {
 fn lists_and_counts() {
     assert_eq!(
         check::increasing_positive("frequencies", &[]),
-        Err(ParameterError::new("frequencies", 0.0, "a list of at least one value"))
+        Err(ParameterError::new(
+            "frequencies",
+            0.0,
+            "a list of at least one value"
+        ))
     );
-    assert_eq!(check::increasing_positive("frequencies", &[2.0, 1.0]).unwrap_err().value, 1.0);
+    assert_eq!(
+        check::increasing_positive("frequencies", &[2.0, 1.0])
+            .unwrap_err()
+            .value,
+        1.0
+    );
     assert_eq!(check::non_decreasing("times", &[0.0, 0.0, 1.0]), Ok(()));
     assert!(check::non_decreasing("times", &[-1.0]).is_err());
-    assert_eq!(check::count("harmonics", 0, 1, 256, "between 1 and 256").unwrap_err().value, 0.0);
+    assert_eq!(
+        check::count("harmonics", 0, 1, 256, "between 1 and 256")
+            .unwrap_err()
+            .value,
+        0.0
+    );
     assert_eq!(check::fraction("rtol", 1.0).unwrap_err().name, "rtol");
     let text = ParameterError::new("mass", -1.0, "finite and greater than zero").to_string();
-    assert_eq!(text, "invalid parameter mass = -1: must be finite and greater than zero");
+    assert_eq!(
+        text,
+        "invalid parameter mass = -1: must be finite and greater than zero"
+    );
 }
