@@ -48,27 +48,14 @@ fn main() -> ExitCode {
     }
 }
 
-type Group = (&'static str, fn() -> Result<Vec<Figure>, String>);
-
-fn groups() -> Vec<Group> {
-    vec![
-        ("Fig. 3b", || figures::fig3b().map(|f| vec![f])),
-        ("Fig. 4", figures::fig4),
-        ("Fig. 5", figures::fig5),
-        ("Fig. 6", figures::fig6),
-        ("Fig. 7", figures::fig7),
-        ("Fig. 8", figures::fig8),
-    ]
-}
-
 fn reproduce(check: bool) -> Result<(), String> {
     let start = Instant::now();
     let mut all = Vec::new();
     let mut timings = Vec::new();
-    for (name, compute) in groups() {
+    for (name, compute) in figures::groups() {
         eprint!("{name} ... ");
         let t = Instant::now();
-        let figs = compute()?;
+        let figs = compute().map_err(|e| format!("{name}: {e}"))?;
         let secs = t.elapsed().as_secs_f64();
         eprintln!("done in {secs:.2} s");
         timings.push((name, figs.len(), secs));
