@@ -96,11 +96,6 @@ impl fmt::Debug for Drive {
     }
 }
 
-fn finite(name: &'static str, value: f64) -> Result<(), DynamicsError> {
-    check::finite(name, value)?;
-    Ok(())
-}
-
 impl Drive {
     /// The sine drive Φdc + Φac sin(2π f t).
     #[must_use]
@@ -128,16 +123,17 @@ impl Drive {
     /// non-negative start frequency.
     pub fn validate(&self) -> Result<(), DynamicsError> {
         match *self {
-            Self::Constant { voltage } => finite("voltage", voltage),
+            Self::Constant { voltage } => {
+                check::finite("voltage", voltage)?;
+            }
             Self::Sine {
                 bias,
                 amplitude,
                 frequency,
             } => {
-                finite("bias", bias)?;
-                finite("amplitude", amplitude)?;
+                check::finite("bias", bias)?;
+                check::finite("amplitude", amplitude)?;
                 check::positive("frequency", frequency)?;
-                Ok(())
             }
             Self::Sweep {
                 bias,
@@ -145,14 +141,14 @@ impl Drive {
                 start_frequency,
                 rate,
             } => {
-                finite("bias", bias)?;
-                finite("amplitude", amplitude)?;
-                finite("rate", rate)?;
+                for (name, v) in [("bias", bias), ("amplitude", amplitude), ("rate", rate)] {
+                    check::finite(name, v)?;
+                }
                 check::non_negative("start_frequency", start_frequency)?;
-                Ok(())
             }
-            Self::Custom(_) => Ok(()),
+            Self::Custom(_) => {}
         }
+        Ok(())
     }
 
     /// Φ(t), in V.
@@ -243,7 +239,7 @@ impl Damping {
                     .into());
                 }
                 for &x in c {
-                    finite("damping.polynomial", x)?;
+                    check::finite("damping.polynomial", x)?;
                 }
                 Ok(())
             }

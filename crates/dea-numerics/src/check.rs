@@ -79,30 +79,33 @@ pub fn count(
 /// A non-empty list of finite numbers, each greater than zero and greater than the one before.
 /// An empty list is reported with its length, 0.
 pub fn increasing_positive(name: &'static str, values: &[f64]) -> Result<(), ParameterError> {
-    if values.is_empty() {
-        return Err(ParameterError::count(
-            name,
-            0,
-            "a list of at least one value",
-        ));
-    }
-    let mut last = 0.0;
-    for &v in values {
-        if !(v.is_finite() && v > last) {
-            return Err(ParameterError::new(
-                name,
-                v,
-                "finite, greater than zero and increasing",
-            ));
-        }
-        last = v;
-    }
-    Ok(())
+    ordered(
+        name,
+        values,
+        |last, v| v > last,
+        "finite, greater than zero and increasing",
+    )
 }
 
 /// A non-empty list of finite numbers, each at least zero and at least the one before.
 /// An empty list is reported with its length, 0.
 pub fn non_decreasing(name: &'static str, values: &[f64]) -> Result<(), ParameterError> {
+    ordered(
+        name,
+        values,
+        |last, v| v >= last,
+        "finite, non-negative and non-decreasing",
+    )
+}
+
+/// A non-empty list of finite numbers in which each value `follows` the one before (the first
+/// follows 0).
+fn ordered(
+    name: &'static str,
+    values: &[f64],
+    follows: fn(f64, f64) -> bool,
+    requirement: &'static str,
+) -> Result<(), ParameterError> {
     if values.is_empty() {
         return Err(ParameterError::count(
             name,
@@ -112,12 +115,8 @@ pub fn non_decreasing(name: &'static str, values: &[f64]) -> Result<(), Paramete
     }
     let mut last = 0.0;
     for &v in values {
-        if !(v.is_finite() && v >= last) {
-            return Err(ParameterError::new(
-                name,
-                v,
-                "finite, non-negative and non-decreasing",
-            ));
+        if !(v.is_finite() && follows(last, v)) {
+            return Err(ParameterError::new(name, v, requirement));
         }
         last = v;
     }
