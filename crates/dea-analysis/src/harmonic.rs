@@ -53,9 +53,9 @@ impl HarmonicOptions {
     /// Checks every option: 1 to 256 harmonics, a positive tolerance, at least one iteration.
     pub fn validate(&self) -> Result<(), AnalysisError> {
         check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
-        check::positive("harmonic.tolerance", self.tolerance)?;
+        check::positive("tolerance", self.tolerance)?;
         check::count(
-            "harmonic.max_iterations",
+            "max_iterations",
             self.max_iterations,
             1,
             usize::MAX,

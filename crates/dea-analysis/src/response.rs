@@ -4,8 +4,8 @@
 //! points by golden-section search on the amplitude, so the reported peak is not the largest
 //! grid value.
 
-use dea_dynamics::{Model, RunStats, SolverOptions, flow_map};
-use dea_numerics::check;
+use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
+use dea_numerics::{ParameterError, check};
 use dea_numerics::roots::golden_section_max;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -93,7 +93,19 @@ impl ResponseOptions {
             check::count("harmonics", h, 1, 256, "between 1 and 256")?;
         }
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
-        self.stability_solver.validate()?;
+        // The stability solver's errors name it, to tell them from the shooting solver's.
+        self.stability_solver.validate().map_err(|e| match e {
+            DynamicsError::InvalidParameter(p) => ParameterError {
+                name: match p.name {
+                    "rtol" => "stability_solver.rtol",
+                    "atol" => "stability_solver.atol",
+                    _ => "stability_solver.max_steps",
+                },
+                ..p
+            }
+            .into(),
+            other => AnalysisError::from(other),
+        })?;
         Ok(())
     }
 }

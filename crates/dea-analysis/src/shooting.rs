@@ -65,16 +65,16 @@ impl ShootingOptions {
     /// and at least 8 samples.
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.solver.validate()?;
-        check::positive("shooting.tolerance", self.tolerance)?;
+        check::positive("tolerance", self.tolerance)?;
         check::count(
-            "shooting.max_iterations",
+            "max_iterations",
             self.max_iterations,
             1,
             usize::MAX,
             "at least 1",
         )?;
         check::count(
-            "shooting.samples",
+            "samples",
             self.samples,
             8,
             usize::MAX,
