@@ -5,8 +5,8 @@
 //! grid value.
 
 use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
-use dea_numerics::{ParameterError, check};
 use dea_numerics::roots::golden_section_max;
+use dea_numerics::{ParameterError, check};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 

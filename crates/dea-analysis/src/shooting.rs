@@ -73,13 +73,7 @@ impl ShootingOptions {
             usize::MAX,
             "at least 1",
         )?;
-        check::count(
-            "samples",
-            self.samples,
-            8,
-            usize::MAX,
-            "at least 8",
-        )?;
+        check::count("samples", self.samples, 8, usize::MAX, "at least 8")?;
         Ok(())
     }
 }

@@ -123,13 +123,10 @@ fn shooting_equals_settled_transient() {
     )
     .unwrap();
     let (d, v) = (run.position[1], run.velocity[1]);
+    let l0 = model.actuator().geometry().support_length();
+    assert!((d - o.start[0]).abs() < 1e-9 * l0, "{d} vs {}", o.start[0]);
     assert!(
-        (d - o.start[0]).abs() < 1e-9 * 0.028,
-        "{d} vs {}",
-        o.start[0]
-    );
-    assert!(
-        (v - o.start[1]).abs() < 1e-9 * 0.028 * 24.1 * 6.3,
+        (v - o.start[1]).abs() < 1e-9 * l0 * forcing.frequency() * 6.3,
         "{v} vs {}",
         o.start[1]
     );
@@ -289,7 +286,10 @@ fn damping_identification_round_trip() {
         zetas.push(back);
     }
     let fit = fit_polynomial(&f, &zetas, 2).unwrap();
-    for (c, e) in fit.coefficients.iter().zip([68.1729, -5.7839, 0.1229]) {
+    let Damping::Polynomial(eq12) = law else {
+        panic!("Eq. 12 is a polynomial")
+    };
+    for (c, e) in fit.coefficients.iter().zip(eq12) {
         assert!((c / e - 1.0).abs() < 1e-3, "{:?}", fit.coefficients);
     }
 }
@@ -323,7 +323,7 @@ fn parallel_map_equals_serial() {
     assert_eq!(parallel.column(3).count(), 8);
     assert!(parallel.get(8, 0).is_none() && parallel.row(8).is_empty());
     // Invalid grid cells stay in place as errors: B = A.
-    let bad = frame_support_grid(&base, &[0.015], &[0.028]);
+    let bad = frame_support_grid(&base, &[base.block_radius()], &[base.support_length()]);
     let r = map_designs(&bad, &m, |a| failure(a, &opts));
     assert!(matches!(
         r.get(0, 0),

@@ -36,7 +36,8 @@ fn just_below_and_just_above_failure() {
     // The static equilibrium itself still exists past failure (it is mechanics); its
     // displacement there is the failure displacement to within the walk's tolerance.
     let eq = equilibrium(m.actuator(), f.voltage, &EquilibriumOptions::default()).unwrap();
-    assert!((eq.displacement - f.displacement).abs() < 1e-9 * 0.028);
+    let l0 = m.actuator().geometry().support_length();
+    assert!((eq.displacement - f.displacement).abs() < 1e-9 * l0);
     assert!(matches!(
         periodic_orbit(
             &m,
@@ -63,7 +64,7 @@ fn just_below_and_just_above_failure() {
 fn undamped_and_barely_damped_orbits() {
     for (zeta, product) in [
         (0.0, 1.0),
-        (1e-6, (-1e-6 * (0.5 / 15.0) / 0.01516_f64).exp()),
+        (1e-6, (-1e-6 * (0.5 / 15.0) / Model::paper().mass()).exp()),
     ] {
         let m = Model::paper()
             .with_damping(Damping::Constant(zeta))

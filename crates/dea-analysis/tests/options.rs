@@ -47,9 +47,27 @@ fn not_fraction() -> impl Strategy<Value = f64> {
 /// A solver with one invalid setting, and the setting's name.
 fn bad_solver() -> impl Strategy<Value = (SolverOptions, &'static str)> {
     prop_oneof![
-        not_fraction().prop_map(|rtol| (SolverOptions { rtol, ..SolverOptions::default() }, "rtol")),
-        not_positive().prop_map(|atol| (SolverOptions { atol, ..SolverOptions::default() }, "atol")),
-        Just((SolverOptions { max_steps: 0, ..SolverOptions::default() }, "max_steps")),
+        not_fraction().prop_map(|rtol| (
+            SolverOptions {
+                rtol,
+                ..SolverOptions::default()
+            },
+            "rtol"
+        )),
+        not_positive().prop_map(|atol| (
+            SolverOptions {
+                atol,
+                ..SolverOptions::default()
+            },
+            "atol"
+        )),
+        Just((
+            SolverOptions {
+                max_steps: 0,
+                ..SolverOptions::default()
+            },
+            "max_steps"
+        )),
     ]
 }
 
@@ -58,7 +76,13 @@ fn bad_shooting() -> impl Strategy<Value = (ShootingOptions, &'static str)> {
     let d = ShootingOptions::default();
     prop_oneof![
         not_positive().prop_map(move |tolerance| (ShootingOptions { tolerance, ..d }, "tolerance")),
-        Just((ShootingOptions { max_iterations: 0, ..d }, "max_iterations")),
+        Just((
+            ShootingOptions {
+                max_iterations: 0,
+                ..d
+            },
+            "max_iterations"
+        )),
         (0..8_usize).prop_map(move |samples| (ShootingOptions { samples, ..d }, "samples")),
         bad_solver().prop_map(move |(solver, name)| (ShootingOptions { solver, ..d }, name)),
     ]

@@ -11,7 +11,7 @@
 
 use approx::assert_relative_eq;
 use dea_dynamics::strategies::{actuator, extreme_actuator};
-use dea_dynamics::{Actuator, DynamicsError};
+use dea_dynamics::{Actuator, DynamicsError, Model};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::{ElasticModel, Gent, Material, MaterialError, StrainEnergy};
 use dea_numerics::ParameterError;
@@ -157,10 +157,12 @@ proptest! {
 #[test]
 fn papers_actuator_reference_and_natural_frequency() {
     let a = Actuator::paper();
-    assert_relative_eq!(a.reference_position(), 0.014, max_relative = 1e-12);
-    // The paper's block mass, 15.16 g; the FFT peak of its Fig. 7d is 47.28 Hz.
+    // Equal films rest half way (the paper's 14 mm).
+    let l0 = a.geometry().support_length();
+    assert_relative_eq!(a.reference_position(), 0.5 * l0, max_relative = 1e-12);
+    // The paper's block mass; the FFT peak of its Fig. 7d is 47.28 Hz.
     let k = a.stiffness(a.reference_position(), 0.0).unwrap();
-    let fn_hz = (k / 0.01516).sqrt() / (2.0 * std::f64::consts::PI);
+    let fn_hz = (k / Model::paper().mass()).sqrt() / (2.0 * std::f64::consts::PI);
     assert!(
         (fn_hz / 47.28 - 1.0).abs() < 2e-3,
         "natural frequency {fn_hz} Hz"
@@ -173,15 +175,16 @@ fn prestretch_exactly_one() {
     p.active_prestretch = 1.0;
     let a = Actuator::new(Geometry::new(p).unwrap(), Material::oppo_band_8003()).unwrap();
     // The slacker active film lets the passive film pull the block past the middle.
-    assert!(a.reference_position() > 0.014);
+    let l0 = a.geometry().support_length();
+    assert!(a.reference_position() > 0.5 * l0);
     let phi = a
-        .static_voltage(0.5 * (a.reference_position() + 0.028))
+        .static_voltage(0.5 * (a.reference_position() + l0))
         .unwrap();
     assert!(phi.is_finite() && phi > 0.0);
     // Both films at pre-stretch 1: the symmetric actuator still rests half way.
     p.passive_prestretch = 1.0;
     let b = Actuator::new(Geometry::new(p).unwrap(), Material::oppo_band_8003()).unwrap();
-    assert_relative_eq!(b.reference_position(), 0.014, max_relative = 1e-12);
+    assert_relative_eq!(b.reference_position(), 0.5 * l0, max_relative = 1e-12);
 }
 
 #[test]
@@ -191,9 +194,13 @@ fn ends_of_travel_are_finite() {
     let s0 = a.split(0.0).unwrap();
     assert_relative_eq!(s0.electrical, 0.0);
     assert!(s0.mechanical < 0.0);
-    let s1 = a.split(0.028).unwrap();
+    let l0 = a.geometry().support_length();
+    let s1 = a.split(l0).unwrap();
     assert!(s1.mechanical > 0.0 && s1.d_mechanical > 0.0);
-    assert!(matches!(a.split(0.0281), Err(DynamicsError::Geometry(_))));
+    assert!(matches!(
+        a.split(l0 * 1.004),
+        Err(DynamicsError::Geometry(_))
+    ));
     assert!(matches!(a.split(-1e-9), Err(DynamicsError::Geometry(_))));
 }
 

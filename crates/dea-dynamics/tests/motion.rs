@@ -200,7 +200,7 @@ fn small_signal_matches_linear_oscillator() {
     let force = 2.0 * bias * s.electrical * small;
     for f in [10.0, 47.0, 80.0] {
         let w = TAU * f;
-        let (m, z) = (model.mass(), 0.181);
+        let (m, z) = (model.mass(), model.damping().at_frequency(f));
         // M x'' + ζ x' + k x = −force sin(wt): x = X sin(wt − φ) with
         let x_amp = force.abs() / ((k - m * w * w).powi(2) + (z * w).powi(2)).sqrt();
         let phase = (z * w).atan2(k - m * w * w);
@@ -275,7 +275,7 @@ fn all_solvers_agree_on_fig6() {
         // The tolerance is relative to |D| (about 14 mm); the global error after some 50 periods
         // stays within a thousand times the local tolerance.
         assert!(
-            worst < 1e3 * rtol * 0.014,
+            worst < 1e3 * rtol * Model::paper().actuator().reference_position(),
             "{method:?}: {worst:e} m from the reference"
         );
         eprintln!("{method:?} at rtol {rtol:e}: {worst:e} m from the reference");
@@ -329,12 +329,13 @@ fn fifty_second_sweep_completes() {
 #[test]
 fn frame_events() {
     let model = Model::paper().with_damping(Damping::Constant(0.0)).unwrap();
+    let l0 = model.actuator().geometry().support_length();
     for (v0, kind, at) in [
         (-10.0, EventKind::LowerFrame, 0.0),
-        (10.0, EventKind::UpperFrame, 0.028),
+        (10.0, EventKind::UpperFrame, l0),
     ] {
         let mut opts = SimulationOptions::default();
-        opts.initial = Some([0.014, v0]);
+        opts.initial = Some([model.actuator().reference_position(), v0]);
         let run = simulate(
             &model,
             &Drive::Constant { voltage: 0.0 },
@@ -386,8 +387,8 @@ fn failure_events() {
     .unwrap();
     let model = Model::new(
         Actuator::new(Geometry::paper(), strong).unwrap(),
-        0.01516,
-        Damping::Constant(0.181),
+        Model::paper().mass(),
+        Model::paper().damping().clone(),
     )
     .unwrap();
     let ev = simulate(&model, &ramp, &sampling, &SimulationOptions::default())
@@ -401,7 +402,11 @@ fn failure_events() {
         .active_cone(ev.position)
         .unwrap();
     let lt = strong
-        .loss_of_tension_voltage(0.224e-3, c.radial_stretch, c.hoop_stretch)
+        .loss_of_tension_voltage(
+            Geometry::paper().thickness(),
+            c.radial_stretch,
+            c.hoop_stretch,
+        )
         .unwrap();
     assert!((ev.voltage / lt - 1.0).abs() < 1e-6, "{ev:?} vs {lt}");
 
@@ -563,7 +568,8 @@ fn geometry_of_an_unequal_design_integrates() {
     p.active_prestretch = 1.2;
     p.passive_prestretch = 2.5;
     let a = Actuator::new(Geometry::new(p).unwrap(), Material::oppo_band_8003()).unwrap();
-    let m = Model::new(a, 0.01516, Damping::Constant(0.181)).unwrap();
+    let paper = Model::paper();
+    let m = Model::new(a, paper.mass(), paper.damping().clone()).unwrap();
     let run = simulate(
         &m,
         &Drive::sine(500.0, 1e3, 30.0),

@@ -82,10 +82,11 @@ fn ends_of_travel() {
     assert_relative_eq!(a.sin_theta, 0.0);
     assert_relative_eq!(a.d_radial_stretch, 0.0);
     // D = L0: the passive film is flat.
-    let p = g.passive_cone(0.028).unwrap();
+    let l0 = g.support_length();
+    let p = g.passive_cone(l0).unwrap();
     assert_relative_eq!(p.radial_stretch, 1.5);
     assert_relative_eq!(p.sin_theta, 0.0);
-    for d in [-1e-12, 0.028 * (1.0 + 1e-12), f64::NAN, f64::INFINITY] {
+    for d in [-1e-12, l0 * (1.0 + 1e-12), f64::NAN, f64::INFINITY] {
         assert!(matches!(
             g.active_cone(d),
             Err(GeometryError::PositionOutOfRange { .. })
@@ -136,7 +137,7 @@ fn invalid_geometries_name_the_parameter() {
         }
     }
     let mut p = base;
-    p.block_radius = 0.035;
+    p.block_radius = p.frame_radius;
     assert!(matches!(
         Geometry::new(p),
         Err(GeometryError::BlockLargerThanFrame { .. })
@@ -171,7 +172,7 @@ fn serde_rejects_invalid_geometry() {
     }
     // A block as wide as the frame.
     let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
-    v["block_radius"] = serde_json::json!(0.035);
+    v["block_radius"] = serde_json::json!(Geometry::paper().frame_radius());
     let err = serde_json::from_value::<Geometry>(v)
         .unwrap_err()
         .to_string();
