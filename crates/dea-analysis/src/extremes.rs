@@ -7,6 +7,17 @@
 /// The largest and smallest D of a trajectory sampled at even spacing h (s) with positions
 /// and velocities: the samples' extremes, refined between samples by the cubic Hermite
 /// interpolant through (D, Ḋ) wherever Ḋ changes sign (error O(h⁴)).
+///
+/// # Example
+/// ```
+/// use dea_analysis::extremes::sampled_extremes;
+/// // sin t sampled every 0.5: the largest sample is 0.997, the interpolated peak 1 to O(h⁴).
+/// let t: Vec<f64> = (0..13).map(|i| 0.5 * f64::from(i)).collect();
+/// let (d, v): (Vec<f64>, Vec<f64>) = t.iter().map(|t| (t.sin(), t.cos())).unzip();
+/// let (max, min) = sampled_extremes(&d, &v, 0.5);
+/// assert!((max - 1.0).abs() < 2e-3 && (min + 1.0).abs() < 2e-3);
+/// assert!(max > d.iter().cloned().fold(f64::MIN, f64::max));
+/// ```
 #[must_use]
 pub fn sampled_extremes(position: &[f64], velocity: &[f64], spacing: f64) -> (f64, f64) {
     let mut max = position.iter().copied().fold(f64::MIN, f64::max);

@@ -175,9 +175,10 @@ const MODES: [FailureMode; 3] = [
 /// use dea_analysis::failure::{failure, FailureMode, FailureOptions};
 /// use dea_dynamics::Actuator;
 /// let f = failure(&Actuator::paper(), &FailureOptions::default())?;
-/// // The paper's actuator breaks down at about 12 kV, a fraction of a millimetre above D0.
+/// // The paper's actuator breaks down at about 12.5 kV, about 2 mm above D0.
 /// assert_eq!(f.mode, FailureMode::ElectricalBreakdown);
 /// assert!(f.voltage > 10e3 && f.voltage < 14e3);
+/// assert!(f.displacement > 1e-3 && f.displacement < 3e-3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn failure(actuator: &Actuator, options: &FailureOptions) -> Result<Failure, AnalysisError> {
@@ -185,6 +186,24 @@ pub fn failure(actuator: &Actuator, options: &FailureOptions) -> Result<Failure,
 }
 
 /// The first failure on any static path.
+///
+/// # Example
+/// ```
+/// use dea_analysis::failure::{first_failure, FailureMode, FailureOptions, PathPoint, StaticPath};
+/// use dea_analysis::AnalysisError;
+/// // A path whose holding voltage Φ = 1 kV × D/mm meets a breakdown voltage of 2.5 kV.
+/// struct Line;
+/// impl StaticPath for Line {
+///     fn span(&self) -> (f64, f64) { (0.0, 0.01) }
+///     fn point(&self, d: f64) -> Result<PathPoint, AnalysisError> {
+///         Ok(PathPoint { voltage: 1e6 * d, loss_of_tension: 1e9, breakdown: 2.5e3, stiffness: 1.0 })
+///     }
+/// }
+/// let f = first_failure(&Line, &FailureOptions::default())?;
+/// assert_eq!(f.mode, FailureMode::ElectricalBreakdown);
+/// assert!((f.position - 2.5e-3).abs() < 1e-11);
+/// # Ok::<(), AnalysisError>(())
+/// ```
 pub fn first_failure(
     path: &impl StaticPath,
     options: &FailureOptions,
@@ -264,6 +283,17 @@ fn locate(
 
 /// Fails with `PastFailure` if a voltage of magnitude `voltage` (V) lies at or past the first
 /// failure of the static path.
+///
+/// # Example
+/// ```
+/// use dea_analysis::failure::{check_below_failure, FailureOptions};
+/// use dea_analysis::AnalysisError;
+/// use dea_dynamics::Actuator;
+/// let (a, o) = (Actuator::paper(), FailureOptions::default());
+/// let f = check_below_failure(&a, 1e3, &o)?;
+/// assert!(matches!(check_below_failure(&a, -f.voltage, &o), Err(AnalysisError::PastFailure { .. })));
+/// # Ok::<(), AnalysisError>(())
+/// ```
 pub fn check_below_failure(
     actuator: &Actuator,
     voltage: f64,

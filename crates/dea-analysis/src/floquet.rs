@@ -61,6 +61,13 @@ pub fn multipliers(m: [[f64; 2]; 2]) -> [Multiplier; 2] {
 }
 
 /// Whether every multiplier lies strictly inside the unit circle.
+///
+/// # Example
+/// ```
+/// use dea_analysis::floquet::{is_stable, multipliers};
+/// assert!(is_stable(&multipliers([[0.5, 0.0], [0.0, -0.9]])));
+/// assert!(!is_stable(&multipliers([[1.0, 0.0], [0.0, 0.5]])));
+/// ```
 #[must_use]
 pub fn is_stable(multipliers: &[Multiplier; 2]) -> bool {
     multipliers.iter().all(|m| m.modulus() < 1.0)

@@ -57,3 +57,8 @@ pub mod spectrum;
 pub mod statics;
 
 pub use error::AnalysisError;
+
+/// The README's Rust examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+struct ReadmeExamples;

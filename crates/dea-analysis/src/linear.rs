@@ -74,6 +74,17 @@ pub fn natural_frequency(
 /// The small-signal natural frequency √((∂R/∂D)/M) / 2π in Hz at any position D (`position`,
 /// m) under a constant voltage Φ (`voltage`, V); `None` where the stiffness is not positive (an
 /// unstable point has no natural frequency).
+///
+/// # Example
+/// ```
+/// use dea_analysis::linear::{natural_frequency, natural_frequency_at};
+/// use dea_dynamics::Model;
+/// let m = Model::paper();
+/// let (a, d0) = (m.actuator(), m.actuator().reference_position());
+/// let at_d0 = natural_frequency_at(a, m.mass(), d0, 0.0)?.unwrap();
+/// assert_eq!(at_d0, natural_frequency(a, m.mass(), 0.0)?.frequency);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
 pub fn natural_frequency_at(
     actuator: &Actuator,
     mass: f64,

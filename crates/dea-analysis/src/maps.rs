@@ -133,6 +133,16 @@ pub fn frame_support_grid(
 
 /// The geometries of `base` with the active (rows) and passive (columns) pre-stretches taken
 /// from the two lists.
+///
+/// # Example
+/// ```
+/// use dea_analysis::maps::prestretch_grid;
+/// use dea_geometry::Geometry;
+/// let g = prestretch_grid(&Geometry::paper(), &[1.0, 2.0], &[0.5, 1.5]);
+/// // A pre-stretch below 1 is an invalid design, kept in its cell.
+/// assert!(g.get(0, 0).unwrap().is_err());
+/// assert_eq!(g.get(1, 1).unwrap().as_ref().unwrap().active_prestretch(), 2.0);
+/// ```
 #[must_use]
 pub fn prestretch_grid(
     base: &Geometry,
@@ -160,6 +170,19 @@ fn grid(
 
 /// Runs `analysis` on each design (geometry + `material`) in parallel. A design that cannot be
 /// built or analysed gives its error in its place, wrapped with its row and column.
+///
+/// # Example
+/// ```
+/// use dea_analysis::maps::{frame_support_grid, map_designs};
+/// use dea_analysis::AnalysisError;
+/// use dea_geometry::Geometry;
+/// use dea_material::Material;
+/// let designs = frame_support_grid(&Geometry::paper(), &[0.01, 0.03, 0.04], &[0.028]);
+/// let d0 = map_designs(&designs, &Material::oppo_band_8003(), |a| Ok(a.reference_position()));
+/// assert!(matches!(d0.get(0, 0), Some(Err(AnalysisError::InvalidDesign { row: 0, column: 0, .. }))));
+/// // Equal films rest half way whatever the frame radius.
+/// assert!(d0.column(0).skip(1).all(|d| (d.as_ref().unwrap() / 0.014 - 1.0).abs() < 1e-12));
+/// ```
 pub fn map_designs<T: Send>(
     designs: &Grid<Result<Geometry, AnalysisError>>,
     material: &Material,

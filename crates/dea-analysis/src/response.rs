@@ -249,6 +249,19 @@ pub fn frequency_response(
 }
 
 /// [`frequency_response`], calling `progress(done, total)` after each grid frequency.
+///
+/// # Example
+/// ```
+/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::response::{frequency_response_observed, ResponseOptions};
+/// use dea_dynamics::Model;
+/// let mut calls = Vec::new();
+/// let drive = SineDrive::new(0.0, 1e3)?;
+/// frequency_response_observed(&Model::paper(), &drive, &[10.0, 12.0, 14.0], &ResponseOptions::default(),
+///     &mut |done, total| calls.push((done, total)))?;
+/// assert_eq!(calls, [(1, 3), (2, 3), (3, 3)]);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
 pub fn frequency_response_observed(
     model: &Model,
     drive: &SineDrive,
@@ -328,6 +341,21 @@ fn refine_peak(
 
 /// Frequency responses of several models (a parameter study, Fig. 8) in parallel, one model
 /// per task; each response is computed exactly as [`frequency_response`] would serially.
+///
+/// # Example
+/// ```
+/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::response::{frequency_response, frequency_responses, ResponseOptions};
+/// use dea_dynamics::{Damping, Model};
+/// let models = [Model::paper(), Model::paper().with_damping(Damping::Constant(1.0))?];
+/// let (drive, f, o) = (SineDrive::new(0.0, 2e3)?, [20.0, 24.0], ResponseOptions::default());
+/// let rs = frequency_responses(&models, &drive, &f, &o);
+/// assert_eq!(rs[1], frequency_response(&models[1], &drive, &f, &o));
+/// // More damping, smaller amplitude.
+/// let amplitude = |i: usize| rs[i].clone().map(|r| r.points[1].amplitude);
+/// assert!(amplitude(1)? < amplitude(0)?);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn frequency_responses(
     models: &[Model],
     drive: &SineDrive,

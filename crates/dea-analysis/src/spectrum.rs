@@ -160,6 +160,16 @@ pub fn swept_sine(
 
 /// The one-sided amplitude spectrum of a record sampled at `rate` (Hz), mean removed:
 /// frequencies k·rate/n and magnitudes 2|X_k|/n.
+///
+/// # Example
+/// ```
+/// use dea_analysis::spectrum::amplitude_spectrum;
+/// // 3 + 0.5 sin(2π 10 t) over 1 s at 100 Hz: a peak of 0.5 at 10 Hz, the mean removed.
+/// let x: Vec<f64> = (0..100).map(|i| 3.0 + 0.5 * (std::f64::consts::TAU * 0.1 * f64::from(i)).sin()).collect();
+/// let (f, m) = amplitude_spectrum(&x, 100.0);
+/// assert_eq!(f[10], 10.0);
+/// assert!((m[10] - 0.5).abs() < 1e-12 && m[0].abs() < 1e-12);
+/// ```
 #[must_use]
 pub fn amplitude_spectrum(signal: &[f64], rate: f64) -> (Vec<f64>, Vec<f64>) {
     let n = signal.len();

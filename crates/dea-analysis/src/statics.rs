@@ -170,6 +170,15 @@ pub fn static_curve(actuator: &Actuator, points: usize) -> Result<Vec<Equilibriu
 
 /// The static curve from D0 up to the equilibrium at `max_voltage` (V), `points` ≥ 2
 /// equilibria evenly spaced in D.
+///
+/// # Example
+/// ```
+/// use dea_analysis::statics::static_curve_to_voltage;
+/// use dea_dynamics::Actuator;
+/// let c = static_curve_to_voltage(&Actuator::paper(), 5e3, 50)?;
+/// assert!((c[49].voltage / 5e3 - 1.0).abs() < 1e-9);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
 pub fn static_curve_to_voltage(
     actuator: &Actuator,
     max_voltage: f64,

@@ -2,12 +2,12 @@
 //!
 //! Run with `cargo run --release -p dea-dynamics --example paper_actuator`.
 
-use dea_dynamics::{Actuator, DynamicsError};
+use dea_dynamics::{DynamicsError, Model};
 
 fn main() -> Result<(), DynamicsError> {
-    let a = Actuator::paper();
+    let model = Model::paper();
+    let (a, mass) = (model.actuator(), model.mass());
     let d0 = a.reference_position();
-    let mass = 0.01516;
     let k = a.stiffness(d0, 0.0)?;
     println!("reference position D0 = {:.4} mm", d0 * 1e3);
     println!(
