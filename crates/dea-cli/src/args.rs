@@ -1,0 +1,164 @@
+//! The command line: subcommands and their flags (clap), and the parsing of range arguments.
+
+use std::path::PathBuf;
+
+use clap::{Parser, Subcommand};
+
+use crate::CliError;
+
+/// Analyses of a push-pull dielectric elastomer actuator (Sun, Zhao & Zhang, Polymers 2023).
+///
+/// Every quantity is in SI units: m, V, Hz, s, N s/m. Output is JSON on stdout, or CSV with
+/// --csv. Exit status: 0 success, 1 no answer (past failure, no periodic orbit), 2 bad input.
+#[derive(Debug, Parser)]
+#[command(name = "dea", version, about, long_about = None)]
+pub struct Cli {
+    /// The analysis.
+    #[command(subcommand)]
+    pub command: Command,
+    /// Print tables as CSV (header row with units in the docs) instead of JSON.
+    #[arg(long, global = true)]
+    pub csv: bool,
+    /// Write the output to FILE (whole, or not at all) instead of stdout.
+    #[arg(long, global = true, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// The static equilibrium at a voltage: position D (m), displacement D − D0 (m), radial
+    /// stretches, stability. Needs only the `[actuator]` and `[material]` tables.
+    Equilibrium {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// The voltage Φ, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        voltage: f64,
+    },
+    /// The static curve at the voltages START:STOP:N (V, N points, both ends included).
+    Static {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Voltages, as START:STOP:N in V.
+        #[arg(long, allow_hyphen_values = true)]
+        voltages: String,
+    },
+    /// The first failure on the static path: mode (loss-of-tension, electrical-breakdown,
+    /// pull-in, none), critical voltage (V) and displacement (m).
+    Failure {
+        /// The scene file (TOML).
+        scene: PathBuf,
+    },
+    /// The small-signal natural frequency (Hz) at the equilibrium under a DC bias (V). Needs
+    /// actuator.mass.
+    NaturalFrequency {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// The DC bias Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+    },
+    /// The steady-state amplitude (half peak-to-peak of D, m) against drive frequency under
+    /// Φdc + Φac sin(2πft), with the resonance refined between grid points. Needs
+    /// actuator.mass and `[damping]`.
+    Response {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Φac, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: f64,
+        /// Drive frequencies, as START:STOP:N in Hz.
+        #[arg(long, allow_hyphen_values = true)]
+        frequencies: String,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// The steady-state method: harmonic-balance (fast; falls back to shooting where it
+        /// does not converge) or shooting (exact to the ODE tolerance).
+        #[arg(long, value_enum, default_value_t = MethodArg::HarmonicBalance)]
+        method: MethodArg,
+        /// Harmonics for harmonic balance.
+        #[arg(long, default_value_t = 8)]
+        harmonics: usize,
+    },
+    /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
+    /// duration (s): time (s), displacement D − D0 (m), velocity (m/s). Needs actuator.mass
+    /// and `[damping]`.
+    Simulate {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Φac, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: f64,
+        /// f, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        frequency: f64,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// The duration, in s.
+        #[arg(long, allow_negative_numbers = true)]
+        duration: f64,
+        /// Samples per second, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        sample_rate: f64,
+    },
+}
+
+/// The steady-state method of `dea response`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MethodArg {
+    /// Harmonic balance.
+    HarmonicBalance,
+    /// Shooting.
+    Shooting,
+}
+
+/// A range START:STOP:N: N ≥ 1 points from START to STOP, both included.
+pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
+    let bad = |why: &str| {
+        CliError::Input(format!(
+            "invalid --{name} {text:?}: {why} (expected START:STOP:N)"
+        ))
+    };
+    let parts: Vec<&str> = text.split(':').collect();
+    let [a, b, n] = parts.as_slice() else {
+        return Err(bad("three fields separated by ':'"));
+    };
+    let a: f64 = a.trim().parse().map_err(|_| bad("START is not a number"))?;
+    let b: f64 = b.trim().parse().map_err(|_| bad("STOP is not a number"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| bad("N is not a whole number"))?;
+    if !(a.is_finite() && b.is_finite()) {
+        return Err(bad("START and STOP must be finite"));
+    }
+    if n == 0 || n > 1_000_000 {
+        return Err(bad("N must be between 1 and 1000000"));
+    }
+    if n == 1 {
+        return Ok(vec![a]);
+    }
+    #[allow(clippy::cast_precision_loss)]
+    Ok((0..n)
+        .map(|i| {
+            if i + 1 == n {
+                b
+            } else {
+                a + (b - a) * i as f64 / (n - 1) as f64
+            }
+        })
+        .collect())
+}
+
+pub(crate) fn finite_arg(name: &str, v: f64) -> Result<f64, CliError> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(CliError::Input(format!(
+            "invalid --{name} {v}: must be finite"
+        )))
+    }
+}

@@ -1,0 +1,94 @@
+//! Output: the JSON and CSV forms of a result, and files written whole or not at all.
+
+use std::io::Write;
+use std::path::Path;
+
+use serde::Serialize;
+
+use crate::CliError;
+
+/// What a subcommand produces: a JSON value and, for tables, CSV text.
+pub struct Output {
+    /// The JSON document.
+    pub json: serde_json::Value,
+    /// The CSV table, where the output is a table.
+    pub csv: Option<String>,
+}
+
+pub(crate) fn to_json(v: &impl Serialize) -> Result<serde_json::Value, CliError> {
+    serde_json::to_value(v).map_err(|e| CliError::Compute(format!("cannot encode the result: {e}")))
+}
+
+pub(crate) fn csv_table(header: &str, rows: impl Iterator<Item = Vec<String>>) -> String {
+    let mut s = String::from(header);
+    s.push('\n');
+    for r in rows {
+        s.push_str(&r.join(","));
+        s.push('\n');
+    }
+    s
+}
+
+#[derive(Serialize)]
+pub(crate) struct EquilibriumOut {
+    voltage: f64,
+    position: f64,
+    displacement: f64,
+    active_radial_stretch: f64,
+    passive_radial_stretch: f64,
+    stiffness: f64,
+    stable: bool,
+}
+
+impl From<dea_analysis::statics::Equilibrium> for EquilibriumOut {
+    fn from(e: dea_analysis::statics::Equilibrium) -> Self {
+        Self {
+            voltage: e.voltage,
+            position: e.position,
+            displacement: e.displacement,
+            active_radial_stretch: e.active_radial_stretch,
+            passive_radial_stretch: e.passive_radial_stretch,
+            stiffness: e.stiffness,
+            stable: e.stable,
+        }
+    }
+}
+
+pub(crate) fn equilibrium_row(e: &EquilibriumOut) -> Vec<String> {
+    vec![
+        e.voltage.to_string(),
+        e.position.to_string(),
+        e.displacement.to_string(),
+        e.active_radial_stretch.to_string(),
+        e.passive_radial_stretch.to_string(),
+        e.stiffness.to_string(),
+        e.stable.to_string(),
+    ]
+}
+
+pub(crate) const EQUILIBRIUM_HEADER: &str =
+    "voltage,position,displacement,active_radial_stretch,passive_radial_stretch,stiffness,stable";
+
+/// Writes `contents` to `path` whole or not at all: into a temporary file beside it, then
+/// renamed over it.
+pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
+    let result = (|| {
+        let mut f = std::fs::File::create(&tmp)?;
+        f.write_all(contents)?;
+        f.sync_all()?;
+        std::fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
