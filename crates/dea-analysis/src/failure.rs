@@ -139,7 +139,7 @@ impl StaticPath for ActuatorPath<'_> {
         let a = self.0;
         let s = a.split(position)?;
         let phi = s.holding_voltage().unwrap_or(0.0);
-        let critical = a.critical_voltages(position)?;
+        let critical = a.critical_voltages_of(&s.active)?;
         Ok(PathPoint {
             voltage: phi,
             loss_of_tension: critical.loss_of_tension,

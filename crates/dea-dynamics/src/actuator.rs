@@ -303,12 +303,19 @@ impl Actuator {
     /// along a path, for the failure walk, the ODE's failure events and the failure check of a
     /// periodic orbit.
     pub fn critical_voltages(&self, position: f64) -> Result<CriticalVoltages, DynamicsError> {
-        let c = self.geometry.active_cone(position)?;
+        self.critical_voltages_of(&self.geometry.active_cone(position)?)
+    }
+
+    /// [`Actuator::critical_voltages`] for the active film's cone already at hand (a
+    /// [`ForceSplit`] carries it), without computing the cone again.
+    #[inline]
+    pub fn critical_voltages_of(&self, active: &Cone) -> Result<CriticalVoltages, DynamicsError> {
         let h0 = self.geometry.thickness();
+        let (l1, l2) = (active.radial_stretch, active.hoop_stretch);
         let m = &self.material;
         Ok(CriticalVoltages {
-            loss_of_tension: m.loss_of_tension_voltage(h0, c.radial_stretch, c.hoop_stretch)?,
-            breakdown: m.breakdown_voltage(h0, c.radial_stretch, c.hoop_stretch)?,
+            loss_of_tension: m.loss_of_tension_voltage(h0, l1, l2)?,
+            breakdown: m.breakdown_voltage(h0, l1, l2)?,
         })
     }
 }

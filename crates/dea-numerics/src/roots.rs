@@ -20,6 +20,7 @@
 /// assert_relative_eq!(r, 3f64.cbrt(), max_relative = 1e-14);
 /// # Ok::<(), ()>(())
 /// ```
+#[inline]
 pub fn newton_bracketed<E>(
     mut g_and_slope: impl FnMut(f64) -> Result<(f64, f64), E>,
     (mut lo, mut hi): (f64, f64),
@@ -63,6 +64,7 @@ pub fn newton_bracketed<E>(
 /// assert!(lo <= 1.0 && 1.0 <= hi && hi - lo <= 1e-12);
 /// # Ok::<(), ()>(())
 /// ```
+#[inline]
 pub fn bisect<E>(
     mut g: impl FnMut(f64) -> Result<f64, E>,
     (mut lo, mut hi): (f64, f64),
