@@ -88,7 +88,7 @@ pub struct FailureOptions {
 impl FailureOptions {
     /// Checks every option: at least one step and positive tolerances.
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        check::count("steps", self.steps, 1, usize::MAX, "at least 1")?;
+        check::at_least_one("steps", self.steps)?;
         check::positive("tolerance", self.tolerance)?;
         check::positive("margin_tolerance", self.margin_tolerance)?;
         Ok(())

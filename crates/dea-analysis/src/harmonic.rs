@@ -54,13 +54,7 @@ impl HarmonicOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
         check::positive("tolerance", self.tolerance)?;
-        check::count(
-            "max_iterations",
-            self.max_iterations,
-            1,
-            usize::MAX,
-            "at least 1",
-        )?;
+        check::at_least_one("max_iterations", self.max_iterations)?;
         Ok(())
     }
 }

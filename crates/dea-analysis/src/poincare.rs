@@ -53,14 +53,8 @@ pub fn poincare_section(
     shooting: &ShootingOptions,
 ) -> Result<PoincareSection, AnalysisError> {
     let period = forcing.period();
-    let spp = check::count(
-        "samples_per_period",
-        samples_per_period,
-        1,
-        usize::MAX,
-        "at least 1",
-    )?;
-    let periods = check::count("periods", periods, 1, usize::MAX, "at least 1")?;
+    let spp = check::at_least_one("samples_per_period", samples_per_period)?;
+    let periods = check::at_least_one("periods", periods)?;
     let n = periods * spp;
     #[allow(clippy::cast_precision_loss)]
     let times: Vec<f64> = (0..=n).map(|i| period * i as f64 / spp as f64).collect();

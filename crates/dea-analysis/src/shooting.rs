@@ -66,13 +66,7 @@ impl ShootingOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.solver.validate()?;
         check::positive("tolerance", self.tolerance)?;
-        check::count(
-            "max_iterations",
-            self.max_iterations,
-            1,
-            usize::MAX,
-            "at least 1",
-        )?;
+        check::at_least_one("max_iterations", self.max_iterations)?;
         check::count("samples", self.samples, 8, usize::MAX, "at least 8")?;
         Ok(())
     }

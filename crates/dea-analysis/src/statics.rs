@@ -63,13 +63,7 @@ pub struct EquilibriumOptions {
 impl EquilibriumOptions {
     /// Checks every option: at least one scan segment and a positive tolerance.
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        check::count(
-            "scan_segments",
-            self.scan_segments,
-            1,
-            usize::MAX,
-            "at least 1",
-        )?;
+        check::at_least_one("scan_segments", self.scan_segments)?;
         check::positive("tolerance", self.tolerance)?;
         Ok(())
     }

@@ -83,7 +83,7 @@ impl SolverOptions {
     pub fn validate(&self) -> Result<(), DynamicsError> {
         check::fraction("rtol", self.rtol)?;
         check::positive("atol", self.atol)?;
-        check::count("max_steps", self.max_steps, 1, usize::MAX, "at least 1")?;
+        check::at_least_one("max_steps", self.max_steps)?;
         Ok(())
     }
 }

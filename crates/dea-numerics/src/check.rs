@@ -76,6 +76,11 @@ pub fn count(
     }
 }
 
+/// A count of at least one (steps, iterations, segments, periods).
+pub fn at_least_one(name: &'static str, value: usize) -> Result<usize, ParameterError> {
+    count(name, value, 1, usize::MAX, "at least 1")
+}
+
 /// A non-empty list of finite numbers, each greater than zero and greater than the one before.
 /// An empty list is reported with its length, 0.
 pub fn increasing_positive(name: &'static str, values: &[f64]) -> Result<(), ParameterError> {
