@@ -218,7 +218,7 @@ fn task_t2() -> R<(Vec<Row>, String)> {
     // The small-signal linear model at the equilibrium under the mean-square voltage.
     let linear = || -> R<f64> {
         let zeta = model.damping().at_frequency(f);
-        let r = small_signal_response(model.actuator(), model.mass(), zeta, &drive).map_err(err)?;
+        let r = small_signal_response(&model.oscillator(), zeta, &drive).map_err(err)?;
         Ok(r.amplitude)
     };
     let (secs, amp) = timed(25, linear)?;

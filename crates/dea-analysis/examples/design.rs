@@ -22,7 +22,7 @@ fn main() -> Result<(), AnalysisError> {
         f.voltage / 1e3,
         f.displacement * 1e3
     );
-    let n = natural_frequency(a, model.mass(), 0.0)?;
+    let n = natural_frequency(&model.oscillator(), 0.0)?;
     println!("natural frequency at D0: {:.3} Hz", n.frequency);
     let forcing = SineForcing::new(0.0, 2e3, 23.6)?;
     let hb = harmonic_balance(&model, &forcing, None, &HarmonicOptions::default())?;

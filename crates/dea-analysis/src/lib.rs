@@ -32,13 +32,16 @@
 //! use dea_analysis::linear::natural_frequency;
 //! use dea_dynamics::Model;
 //! let m = Model::paper();
-//! let fr = natural_frequency(m.actuator(), m.mass(), 0.0)?.frequency;
+//! let fr = natural_frequency(&m.oscillator(), 0.0)?.frequency;
 //! // Without bias the response is at twice the drive frequency: the peak is near fr / 2.
 //! let near = harmonic_balance(&m, &SineForcing::new(0.0, 2e3, 0.5 * fr)?, None, &HarmonicOptions::default())?;
 //! let far = harmonic_balance(&m, &SineForcing::new(0.0, 2e3, 0.2 * fr)?, None, &HarmonicOptions::default())?;
 //! assert!(near.amplitude > 3.0 * far.amplitude);
 //! # Ok::<(), dea_analysis::AnalysisError>(())
 //! ```
+//!
+//! ## Features
+//! None.
 
 mod error;
 pub mod extremes;
@@ -62,3 +65,8 @@ pub use error::AnalysisError;
 #[cfg(doctest)]
 #[doc = include_str!("../../../README.md")]
 struct ReadmeExamples;
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

@@ -1,6 +1,7 @@
 //! The linear small-signal model: the natural frequency at a DC bias and the steady response
 //! of the linearised oscillator. No ODE and no damping law beyond one number: it needs only
-//! the actuator, the block mass and, for the response, ζ at the drive frequency.
+//! the [`Oscillator`] (the actuator and the block mass) and, for the response, ζ at the drive
+//! frequency.
 //!
 //! Linearised at the equilibrium D* under the mean-square voltage Φms = √(Φdc² + Φac²/2), the
 //! force R = r0(D) + Φ² r1(D) with Φ² = Φms² + 2ΦdcΦac sin ωt − (Φac²/2) cos 2ωt drives
@@ -15,7 +16,7 @@
 
 use std::f64::consts::TAU;
 
-use dea_dynamics::Actuator;
+use dea_dynamics::Oscillator;
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
@@ -35,35 +36,32 @@ pub struct NaturalFrequency {
     pub bias: f64,
 }
 
-/// The natural frequency √((∂R/∂D)/M)/2π of `actuator` with block mass M (`mass`, kg) at the
-/// equilibrium under a DC bias Φdc (`bias`, V). Errors for a bias at or past failure, or an
-/// unstable equilibrium. Needs no ODE and no damping law.
+/// The natural frequency √((∂R/∂D)/M)/2π of an oscillator (an actuator with block mass M) at
+/// the equilibrium under a DC bias Φdc (`bias`, V). Errors for a bias at or past failure, or
+/// an unstable equilibrium. Needs no ODE and no damping law.
 ///
 /// # Example
 /// ```
 /// use dea_analysis::linear::natural_frequency;
-/// use dea_dynamics::Model;
-/// let m = Model::paper();
-/// let n = natural_frequency(m.actuator(), m.mass(), 0.0)?;
+/// use dea_dynamics::Oscillator;
+/// let n = natural_frequency(&Oscillator::paper(), 0.0)?;
 /// // The paper's Fig. 7d: 47.28 Hz.
 /// assert!((n.frequency / 47.28 - 1.0).abs() < 2e-3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn natural_frequency(
-    actuator: &Actuator,
-    mass: f64,
+    oscillator: &Oscillator,
     bias: f64,
 ) -> Result<NaturalFrequency, AnalysisError> {
     let bias = check::finite("bias", bias)?;
-    let mass = check::positive("mass", mass)?;
+    let actuator = oscillator.actuator();
     check_below_failure(actuator, bias, &FailureOptions::default())?;
     let eq = equilibrium(actuator, bias, &EquilibriumOptions::default())?;
-    let frequency = natural_frequency_at(actuator, mass, eq.position, bias)?.ok_or(
-        AnalysisError::Unstable {
+    let frequency =
+        natural_frequency_at(oscillator, eq.position, bias)?.ok_or(AnalysisError::Unstable {
             position: eq.position,
             stiffness: eq.stiffness,
-        },
-    )?;
+        })?;
     Ok(NaturalFrequency {
         frequency,
         position: eq.position,
@@ -71,29 +69,27 @@ pub fn natural_frequency(
     })
 }
 
-/// The small-signal natural frequency √((∂R/∂D)/M) / 2π in Hz at any position D (`position`,
+/// The small-signal natural frequency √((∂R/∂D)/M) / 2π in Hz of an oscillator at any position D (`position`,
 /// m) under a constant voltage Φ (`voltage`, V); `None` where the stiffness is not positive (an
 /// unstable point has no natural frequency).
 ///
 /// # Example
 /// ```
 /// use dea_analysis::linear::{natural_frequency, natural_frequency_at};
-/// use dea_dynamics::Model;
-/// let m = Model::paper();
-/// let (a, d0) = (m.actuator(), m.actuator().reference_position());
-/// let at_d0 = natural_frequency_at(a, m.mass(), d0, 0.0)?.unwrap();
-/// assert_eq!(at_d0, natural_frequency(a, m.mass(), 0.0)?.frequency);
+/// use dea_dynamics::Oscillator;
+/// let o = Oscillator::paper();
+/// let d0 = o.actuator().reference_position();
+/// let at_d0 = natural_frequency_at(&o, d0, 0.0)?.unwrap();
+/// assert_eq!(at_d0, natural_frequency(&o, 0.0)?.frequency);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn natural_frequency_at(
-    actuator: &Actuator,
-    mass: f64,
+    oscillator: &Oscillator,
     position: f64,
     voltage: f64,
 ) -> Result<Option<f64>, AnalysisError> {
-    let mass = check::positive("mass", mass)?;
-    let k = actuator.stiffness(position, voltage)?;
-    Ok((k > 0.0).then(|| (k / mass).sqrt() / TAU))
+    let k = oscillator.actuator().stiffness(position, voltage)?;
+    Ok((k > 0.0).then(|| (k / oscillator.mass()).sqrt() / TAU))
 }
 
 /// The steady response of the linearised oscillator.
@@ -111,29 +107,27 @@ pub struct SmallSignalResponse {
     pub second_harmonic: f64,
 }
 
-/// The small-signal response of `actuator` with block mass M (`mass`, kg) and damping ζ at the
-/// drive frequency (`damping`, N s/m) to a sine `forcing`. Errors for a drive whose peak
-/// reaches failure or an unstable mean equilibrium.
+/// The small-signal response of an oscillator with damping ζ at the drive frequency
+/// (`damping`, N s/m) to a sine `forcing`. Errors for a drive whose peak reaches failure or an
+/// unstable mean equilibrium.
 ///
 /// # Example
 /// ```
 /// use dea_analysis::forcing::SineForcing;
 /// use dea_analysis::linear::small_signal_response;
-/// use dea_dynamics::Model;
-/// let m = Model::paper();
+/// use dea_dynamics::Oscillator;
 /// // Far below resonance the response is the static one: a pure second harmonic without bias.
-/// let r = small_signal_response(m.actuator(), m.mass(), 0.181, &SineForcing::new(0.0, 100.0, 0.01)?)?;
+/// let r = small_signal_response(&Oscillator::paper(), 0.181, &SineForcing::new(0.0, 100.0, 0.01)?)?;
 /// assert_eq!(r.first_harmonic, 0.0);
 /// assert!(r.amplitude > 0.0 && (r.amplitude / r.second_harmonic - 1.0).abs() < 1e-12);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn small_signal_response(
-    actuator: &Actuator,
-    mass: f64,
+    oscillator: &Oscillator,
     damping: f64,
     forcing: &SineForcing,
 ) -> Result<SmallSignalResponse, AnalysisError> {
-    let mass = check::positive("mass", mass)?;
+    let (actuator, mass) = (oscillator.actuator(), oscillator.mass());
     let zeta = check::non_negative("damping", damping)?;
     check_below_failure(
         actuator,

@@ -27,19 +27,44 @@ pub struct PoincareSection {
     pub distances: Vec<f64>,
 }
 
-/// The transient from rest under a sine `forcing` over `periods` forcing periods (≥ 1),
-/// sampled `samples_per_period` times a period (≥ 1), its Poincaré section, and the fixed
+/// Options of a Poincaré section.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PoincareOptions {
+    /// Forcing periods of the transient (≥ 1).
+    pub periods: usize,
+    /// Samples of the transient per forcing period (≥ 1).
+    pub samples_per_period: usize,
+    /// The transient's solver and events.
+    pub simulation: SimulationOptions,
+    /// The shooting for the fixed point.
+    pub shooting: ShootingOptions,
+}
+
+impl Default for PoincareOptions {
+    /// 60 periods at 20 samples each, the default solver and shooting.
+    fn default() -> Self {
+        Self {
+            periods: 60,
+            samples_per_period: 20,
+            simulation: SimulationOptions::default(),
+            shooting: ShootingOptions::default(),
+        }
+    }
+}
+
+/// The transient from rest under a sine `forcing` over `options.periods` forcing periods,
+/// sampled `options.samples_per_period` times a period, its Poincaré section, and the fixed
 /// point by shooting. A transient that stops at an event (a frame, the film's failure) is
 /// [`AnalysisError::TransientStopped`] with the event.
 ///
 /// # Example
 /// ```
 /// use dea_analysis::forcing::SineForcing;
-/// use dea_analysis::poincare::poincare_section;
-/// use dea_analysis::shooting::ShootingOptions;
-/// use dea_dynamics::{Model, SimulationOptions};
-/// let p = poincare_section(&Model::paper(), &SineForcing::new(0.0, 2e3, 24.1)?, 60, 50,
-///     &SimulationOptions::default(), &ShootingOptions::default())?;
+/// use dea_analysis::poincare::{poincare_section, PoincareOptions};
+/// use dea_dynamics::Model;
+/// let options = PoincareOptions { samples_per_period: 50, ..PoincareOptions::default() };
+/// let p = poincare_section(&Model::paper(), &SineForcing::new(0.0, 2e3, 24.1)?, &options)?;
 /// // The section converges to the limit cycle's fixed point.
 /// assert!(p.distances[60] < 1e-3 * p.distances[1]);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
@@ -47,14 +72,12 @@ pub struct PoincareSection {
 pub fn poincare_section(
     model: &Model,
     forcing: &SineForcing,
-    periods: usize,
-    samples_per_period: usize,
-    simulation: &SimulationOptions,
-    shooting: &ShootingOptions,
+    options: &PoincareOptions,
 ) -> Result<PoincareSection, AnalysisError> {
     let period = forcing.period();
-    let spp = check::at_least_one("samples_per_period", samples_per_period)?;
-    let periods = check::at_least_one("periods", periods)?;
+    let spp = check::at_least_one("samples_per_period", options.samples_per_period)?;
+    let periods = check::at_least_one("periods", options.periods)?;
+    let (simulation, shooting) = (&options.simulation, &options.shooting);
     let n = periods * spp;
     #[allow(clippy::cast_precision_loss)]
     let times: Vec<f64> = (0..=n).map(|i| period * i as f64 / spp as f64).collect();

@@ -200,26 +200,27 @@ impl<'o> Solver<'o> {
         forcing: &SineForcing,
         o: HarmonicOrbit,
     ) -> Result<Steady, AnalysisError> {
-        let f = forcing.frequency();
-        {
-            let drive = forcing.to_drive();
-            let loose = &self.options.stability_solver;
-            let map = flow_map(model, &drive, 0.0, o.start, o.period, loose)?;
-            let stable = is_stable(&multipliers(map.jacobian));
-            let mut stats = map.stats;
-            stats.force_evaluations += o.force_evaluations;
-            Ok(Steady {
-                point: ResponsePoint {
-                    frequency: f,
-                    amplitude: o.amplitude,
-                    mean: o.mean,
-                    stable,
-                },
-                start: o.start,
-                coefficients: Some(o.coefficients),
-                stats,
-            })
-        }
+        let map = flow_map(
+            model,
+            &forcing.to_drive(),
+            0.0,
+            o.start,
+            o.period,
+            &self.options.stability_solver,
+        )?;
+        let mut stats = map.stats;
+        stats.force_evaluations += o.force_evaluations;
+        Ok(Steady {
+            point: ResponsePoint {
+                frequency: forcing.frequency(),
+                amplitude: o.amplitude,
+                mean: o.mean,
+                stable: is_stable(&multipliers(map.jacobian)),
+            },
+            start: o.start,
+            coefficients: Some(o.coefficients),
+            stats,
+        })
     }
 }
 

@@ -88,30 +88,51 @@ pub struct SweptResponse {
     pub spectral_peak: f64,
 }
 
-/// Runs a `sweep` for `duration` (s) sampled at `sample_rate` (Hz) and analyses it. The
-/// record needs at least four samples for a spectrum, and a sweep down must not reach 0 Hz
-/// within the duration.
+/// The record of a swept-sine test: its length, its sample rate and the solver.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SweepOptions {
+    /// The record's length, in s.
+    pub duration: f64,
+    /// Samples per second, in Hz.
+    pub sample_rate: f64,
+    /// The run's solver and events.
+    pub simulation: SimulationOptions,
+}
+
+impl Default for SweepOptions {
+    /// The paper's record: 50 s at 1 kHz.
+    fn default() -> Self {
+        Self {
+            duration: 50.0,
+            sample_rate: 1e3,
+            simulation: SimulationOptions::default(),
+        }
+    }
+}
+
+/// Runs a `sweep` for `options.duration` sampled at `options.sample_rate` and analyses it.
+/// The record needs at least four samples for a spectrum, and a sweep down must not reach
+/// 0 Hz within the duration.
 ///
 /// # Example
 /// ```
-/// use dea_analysis::spectrum::{swept_sine, Sweep};
-/// use dea_dynamics::{Damping, Model, SimulationOptions};
+/// use dea_analysis::spectrum::{swept_sine, Sweep, SweepOptions};
+/// use dea_dynamics::{Damping, Model};
 /// let model = Model::paper().with_damping(Damping::paper_eq12())?;
 /// // A short, fast sweep through the resonance near 23.6 Hz.
 /// let sweep = Sweep::new(0.0, 2e3, 18.0, 4.0)?;
-/// let s = swept_sine(&model, &sweep, 3.0, 1e3, &SimulationOptions::default())?;
+/// let s = swept_sine(&model, &sweep, &SweepOptions { duration: 3.0, ..SweepOptions::default() })?;
 /// assert!(s.peak_drive_frequency > 18.0 && s.peak_drive_frequency < 30.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub fn swept_sine(
     model: &Model,
     sweep: &Sweep,
-    duration: f64,
-    sample_rate: f64,
-    options: &SimulationOptions,
+    options: &SweepOptions,
 ) -> Result<SweptResponse, AnalysisError> {
-    check::positive("duration", duration)?;
-    check::positive("sample_rate", sample_rate)?;
+    let duration = check::positive("duration", options.duration)?;
+    let sample_rate = check::positive("sample_rate", options.sample_rate)?;
     if sweep.frequency_at(duration) < 0.0 {
         return Err(ParameterError::new(
             "duration",
@@ -127,7 +148,7 @@ pub fn swept_sine(
             rate: sample_rate,
             duration,
         },
-        options,
+        &options.simulation,
     )?;
     let d0 = model.actuator().reference_position();
     let (ipeak, _) = response

@@ -16,10 +16,10 @@ use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::maps::{frame_support_grid, map_designs, prestretch_grid};
-use dea_analysis::poincare::poincare_section;
+use dea_analysis::poincare::{PoincareOptions, poincare_section};
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
-use dea_analysis::spectrum::{Sweep, swept_sine};
+use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{
@@ -231,9 +231,7 @@ fn papers_swept_spectrum() {
     let s = swept_sine(
         &model,
         &Sweep::paper(0.0, 2e3).unwrap(),
-        50.0,
-        1e3,
-        &SimulationOptions::default(),
+        &SweepOptions::default(),
     )
     .unwrap();
     assert!(
@@ -251,10 +249,11 @@ fn poincare_section_converges_to_fixed_point() {
     let p = poincare_section(
         &Model::paper(),
         &SineForcing::new(0.0, 2e3, 24.1).unwrap(),
-        120,
-        20,
-        &SimulationOptions::default(),
-        &ShootingOptions::default(),
+        &PoincareOptions {
+            periods: 120,
+            samples_per_period: 20,
+            ..PoincareOptions::default()
+        },
     )
     .unwrap();
     assert_eq!(p.section.len(), 121);
@@ -364,14 +363,14 @@ fn static_curve_of_the_paper() {
 fn bad_input_gives_typed_errors() {
     let m = Model::paper();
     assert!(matches!(
-        natural_frequency(m.actuator(), m.mass(), 2e4),
+        natural_frequency(&m.oscillator(), 2e4),
         Err(AnalysisError::PastFailure {
             mode: FailureMode::ElectricalBreakdown,
             ..
         })
     ));
     assert!(matches!(
-        natural_frequency(m.actuator(), m.mass(), f64::NAN),
+        natural_frequency(&m.oscillator(), f64::NAN),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "bias",
             ..
@@ -429,7 +428,14 @@ fn bad_input_gives_typed_errors() {
     // A sweep down that would pass 0 Hz, a rate of zero, a record too short for a spectrum.
     let down = Sweep::new(0.0, 1e3, 5.0, -1.0).unwrap();
     assert!(matches!(
-        swept_sine(&m, &down, 10.0, 1e3, &SimulationOptions::default()),
+        swept_sine(
+            &m,
+            &down,
+            &SweepOptions {
+                duration: 10.0,
+                ..SweepOptions::default()
+            }
+        ),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "duration",
             ..
@@ -443,7 +449,14 @@ fn bad_input_gives_typed_errors() {
         }))
     ));
     assert!(matches!(
-        swept_sine(&m, &down, 0.002, 1e3, &SimulationOptions::default()),
+        swept_sine(
+            &m,
+            &down,
+            &SweepOptions {
+                duration: 0.002,
+                ..SweepOptions::default()
+            }
+        ),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "duration",
             ..

@@ -21,8 +21,8 @@ fn just_below_and_just_above_failure() {
     let f = failure(m.actuator(), &FailureOptions::default()).unwrap();
     let below = f.voltage * (1.0 - 1e-9);
     let above = f.voltage * (1.0 + 1e-9);
-    assert!(natural_frequency(m.actuator(), m.mass(), below).is_ok());
-    match natural_frequency(m.actuator(), m.mass(), above) {
+    assert!(natural_frequency(&m.oscillator(), below).is_ok());
+    match natural_frequency(&m.oscillator(), above) {
         Err(AnalysisError::PastFailure {
             mode,
             critical_voltage,
@@ -93,9 +93,7 @@ fn undamped_and_barely_damped_orbits() {
     // At the undamped resonance there is no bounded periodic answer to trust: shooting either
     // converges or says it did not; it never returns a guess.
     let m = Model::paper().with_damping(Damping::Constant(0.0)).unwrap();
-    let fr = natural_frequency(m.actuator(), m.mass(), 0.0)
-        .unwrap()
-        .frequency;
+    let fr = natural_frequency(&m.oscillator(), 0.0).unwrap().frequency;
     match periodic_orbit(
         &m,
         &SineForcing::new(0.0, 2e3, 0.5 * fr).unwrap(),
@@ -241,7 +239,7 @@ mod any_design {
             let model = Model::new(a, mass, Damping::Constant(zeta)).unwrap();
             let f = failure(&a, &FailureOptions::default()).unwrap();
             prop_assert!(f.voltage.is_finite() && f.voltage >= 0.0 && f.displacement >= 0.0);
-            let n = natural_frequency(&a, mass, 0.0).unwrap();
+            let n = natural_frequency(&model.oscillator(), 0.0).unwrap();
             prop_assert!(n.frequency.is_finite() && n.frequency > 0.0);
             let phi = load * f.voltage;
             let eq = equilibrium(&a, phi, &EquilibriumOptions::default()).unwrap();

@@ -9,13 +9,13 @@ use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
-use dea_analysis::poincare::poincare_section;
+use dea_analysis::poincare::{PoincareOptions, poincare_section};
 use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response};
 use dea_analysis::settle::{SettleOptions, settled_amplitude};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
-use dea_analysis::spectrum::{Sweep, swept_sine};
+use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
-use dea_dynamics::{Model, SimulationOptions, SolverOptions};
+use dea_dynamics::{Model, SolverOptions};
 use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
@@ -199,7 +199,8 @@ proptest! {
     #[test]
     fn poincare_counts(zero_periods in any::<bool>()) {
         let (periods, spp, want) = if zero_periods { (0, 20, "periods") } else { (10, 0, "samples_per_period") };
-        let r = poincare_section(&Model::paper(), &forcing(), periods, spp, &SimulationOptions::default(), &ShootingOptions::default());
+        let o = PoincareOptions { periods, samples_per_period: spp, ..PoincareOptions::default() };
+        let r = poincare_section(&Model::paper(), &forcing(), &o);
         prop_assert_eq!(refused(r), want);
     }
 
@@ -207,6 +208,7 @@ proptest! {
     fn sweep_settings(bad in not_positive(), which in 0..2_usize) {
         let sweep = Sweep::paper(0.0, 2e3).unwrap();
         let (duration, rate, want) = if which == 0 { (bad, 1e3, "duration") } else { (1.0, bad, "sample_rate") };
-        prop_assert_eq!(refused(swept_sine(&Model::paper(), &sweep, duration, rate, &SimulationOptions::default())), want);
+        let o = SweepOptions { duration, sample_rate: rate, ..SweepOptions::default() };
+        prop_assert_eq!(refused(swept_sine(&Model::paper(), &sweep, &o)), want);
     }
 }

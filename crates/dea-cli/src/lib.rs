@@ -6,6 +6,9 @@
 //! Every subcommand prints JSON on stdout (or CSV with `--csv`), with SI units in every field.
 //! Input errors (a bad scene, a bad argument) exit with status 2, computations that cannot give
 //! an answer with status 1; each prints one line on stderr.
+//!
+//! ## Features
+//! None.
 
 mod args;
 mod error;
@@ -96,7 +99,8 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         Command::NaturalFrequency { scene, bias } => {
             let s = read_scene(scene)?;
             let mass = s.mass("the natural frequency needs the block mass")?;
-            let n = natural_frequency(&s.actuator()?, mass, finite_arg("bias", *bias)?)?;
+            let oscillator = dea_dynamics::Oscillator::new(s.actuator()?, mass)?;
+            let n = natural_frequency(&oscillator, finite_arg("bias", *bias)?)?;
             let csv = csv_table(
                 "frequency,position,bias",
                 std::iter::once(vec![
@@ -263,3 +267,8 @@ pub fn main_with(cli: &Cli) -> u8 {
         }
     }
 }
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

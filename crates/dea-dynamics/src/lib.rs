@@ -36,6 +36,10 @@
 //! println!("{} steps, {} force evaluations", run.stats.steps, run.stats.force_evaluations);
 //! # Ok::<(), dea_dynamics::DynamicsError>(())
 //! ```
+//!
+//! ## Features
+//! - `proptest`: exports the module `strategies`, proptest strategies that draw valid
+//!   actuators (and extreme ones); enables the same feature of dea-material and dea-geometry.
 
 pub mod actuator;
 pub mod drive;
@@ -55,7 +59,12 @@ pub use drive::{Damping, Drive};
 pub use error::DynamicsError;
 pub use events::{Event, EventKind};
 pub use fit::{PolynomialFit, fit_polynomial};
-pub use model::Model;
+pub use model::{Model, Oscillator};
 pub use ode::{FlowMap, flow_map, simulate};
 pub use options::{Events, Method, SimulationOptions, SolverOptions};
 pub use trajectory::{RunStats, Sampling, Trajectory};
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

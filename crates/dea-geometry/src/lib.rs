@@ -29,6 +29,10 @@
 //! assert_relative_eq!(active.radial_stretch, 1.5 * 1.49_f64.sqrt(), max_relative = 1e-14);
 //! # Ok::<(), dea_geometry::GeometryError>(())
 //! ```
+//!
+//! ## Features
+//! - `proptest`: exports the module `strategies`, proptest strategies that draw valid
+//!   geometries (and `extreme_geometry`, weighted towards the edges of the parameter space).
 
 use dea_numerics::ParameterError;
 use dea_numerics::check::{at_least, positive};
@@ -286,3 +290,8 @@ fn cone(prestretch: f64, w: f64, height: f64, sign: f64) -> Cone {
         d_sin_theta: sign * cos_theta * cos_theta / length,
     }
 }
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

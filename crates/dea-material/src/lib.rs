@@ -28,6 +28,10 @@
 //! assert_relative_eq!(film.cauchy_stresses(1.8, 1.5, 0.0)?[0], 1.8 * w1);
 //! # Ok::<(), dea_material::MaterialError>(())
 //! ```
+//!
+//! ## Features
+//! - `proptest`: exports the module `strategies`, proptest strategies that draw
+//!   valid materials, for property tests in dependent crates.
 
 pub mod energy;
 mod error;
@@ -38,3 +42,8 @@ pub mod strategies;
 pub use energy::{ElasticModel, Gent, NeoHookean, StrainEnergy, invariant};
 pub use error::MaterialError;
 pub use material::{BreakdownLaw, Material, VACUUM_PERMITTIVITY};
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

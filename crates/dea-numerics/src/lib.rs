@@ -20,9 +20,17 @@
 //! assert_relative_eq!(r, 2f64.sqrt(), max_relative = 1e-14);
 //! # Ok::<(), ()>(())
 //! ```
+//!
+//! ## Features
+//! None.
 
 pub mod check;
 mod error;
 pub mod roots;
 
 pub use error::ParameterError;
+
+/// The crate README's examples, compiled and run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct CrateReadme;

@@ -7,12 +7,12 @@ use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::maps::{Grid, frame_support_grid, map_designs, prestretch_grid};
-use dea_analysis::poincare::{PoincareSection, poincare_section};
+use dea_analysis::poincare::{PoincareOptions, PoincareSection, poincare_section};
 use dea_analysis::response::{
     FrequencyResponse, ResponseOptions, frequency_response, frequency_responses,
 };
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
-use dea_analysis::spectrum::{Sweep, SweptResponse, swept_sine};
+use dea_analysis::spectrum::{Sweep, SweepOptions, SweptResponse, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_dynamics::{
     Actuator, Damping, Model, PolynomialFit, Sampling, SimulationOptions, Trajectory,
@@ -141,10 +141,11 @@ pub fn fig6() -> R<Transient> {
     let section = poincare_section(
         &model,
         &forcing,
-        48,
-        20,
-        &SimulationOptions::default(),
-        &ShootingOptions::default(),
+        &PoincareOptions {
+            periods: 48,
+            samples_per_period: 20,
+            ..PoincareOptions::default()
+        },
     )?;
     let o = &section.orbit;
     let cycle = simulate(
@@ -210,9 +211,11 @@ pub fn fig7() -> R<Resonance> {
     let sweep = swept_sine(
         &model,
         &Sweep::paper(0.0, 2e3)?,
-        50.0,
-        1e3,
-        &SimulationOptions::default(),
+        &SweepOptions {
+            duration: 50.0,
+            sample_rate: 1e3,
+            simulation: SimulationOptions::default(),
+        },
     )?;
     Ok(Resonance {
         law,
@@ -223,7 +226,7 @@ pub fn fig7() -> R<Resonance> {
         constant: constant?,
         sweep,
         reference_position: model.actuator().reference_position(),
-        natural_frequency: natural_frequency(paper.actuator(), paper.mass(), 0.0)?.frequency,
+        natural_frequency: natural_frequency(&paper.oscillator(), 0.0)?.frequency,
     })
 }
 
@@ -244,7 +247,7 @@ fn responses(models: &[Model], bias: &[f64]) -> R<Vec<FrequencyResponse>> {
         .par_iter()
         .zip(bias.par_iter())
         .map(|(m, &b)| {
-            let centre = 0.5 * natural_frequency(m.actuator(), m.mass(), b)?.frequency;
+            let centre = 0.5 * natural_frequency(&m.oscillator(), b)?.frequency;
             let f: Vec<f64> = (0..=40)
                 .map(|i| centre * (0.8 + 0.01 * f64::from(i)))
                 .collect();
