@@ -1,12 +1,12 @@
-//! The error type of this crate.
+//! The error type of this crate, and the failure mode it reports (here rather than in
+//! `failure`, so that the two modules do not depend on each other).
 
 use dea_dynamics::{DynamicsError, Event};
 use dea_geometry::GeometryError;
 use dea_material::MaterialError;
 use dea_numerics::ParameterError;
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
-
-use crate::failure::FailureMode;
 
 /// What can go wrong in an analysis. Errors of the layers below arrive once, as typed values:
 /// a material or geometry error met through the force balance is [`AnalysisError::Material`]
@@ -137,5 +137,39 @@ impl AnalysisError {
     #[must_use]
     pub fn is_outside_travel(&self) -> bool {
         matches!(self, Self::Material(_) | Self::Geometry(_))
+    }
+}
+
+/// How an actuator fails first on its static path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureMode {
+    /// The hoop stress of the active film reaches zero (Eq. 9): it wrinkles.
+    LossOfTension,
+    /// The field reaches the breakdown law (Eq. 10).
+    ElectricalBreakdown,
+    /// Φ(D) has a maximum (a fold): past it no nearby equilibrium exists (snap-through).
+    PullIn,
+    /// No failure before the end of the travel.
+    None,
+}
+
+impl FailureMode {
+    /// The name used in output files: `loss-of-tension`, `electrical-breakdown`, `pull-in`,
+    /// `none`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            FailureMode::LossOfTension => "loss-of-tension",
+            FailureMode::ElectricalBreakdown => "electrical-breakdown",
+            FailureMode::PullIn => "pull-in",
+            FailureMode::None => "none",
+        }
+    }
+}
+
+impl std::fmt::Display for FailureMode {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }

@@ -12,8 +12,6 @@
 //! The walk works on any [`StaticPath`], so the fold detector can be tested on a path built to
 //! have one: for this model none was found (see docs/numerics.md).
 
-use std::fmt;
-
 use dea_dynamics::Actuator;
 use serde::{Deserialize, Serialize};
 
@@ -22,39 +20,7 @@ use dea_numerics::roots::bisect;
 
 use crate::error::AnalysisError;
 
-/// How an actuator fails first on its static path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FailureMode {
-    /// The hoop stress of the active film reaches zero (Eq. 9): it wrinkles.
-    LossOfTension,
-    /// The field reaches the breakdown law (Eq. 10).
-    ElectricalBreakdown,
-    /// Φ(D) has a maximum (a fold): past it no nearby equilibrium exists (snap-through).
-    PullIn,
-    /// No failure before the end of the travel.
-    None,
-}
-
-impl FailureMode {
-    /// The name used in output files: `loss-of-tension`, `electrical-breakdown`, `pull-in`,
-    /// `none`.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            FailureMode::LossOfTension => "loss-of-tension",
-            FailureMode::ElectricalBreakdown => "electrical-breakdown",
-            FailureMode::PullIn => "pull-in",
-            FailureMode::None => "none",
-        }
-    }
-}
-
-impl fmt::Display for FailureMode {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
+pub use crate::error::FailureMode;
 
 /// The first failure on a static path.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
