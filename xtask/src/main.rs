@@ -28,6 +28,9 @@ fn root() -> PathBuf {
 }
 
 fn main() -> ExitCode {
+    if let Err(e) = dea_cli::files::remove_temporaries_on_signal() {
+        eprintln!("xtask: cannot install the signal handler: {e}");
+    }
     let args: Vec<String> = std::env::args().skip(1).collect();
     let words: Vec<&str> = args.iter().map(String::as_str).collect();
     let result = match words.as_slice() {

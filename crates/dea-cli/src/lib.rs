@@ -12,6 +12,7 @@
 
 mod args;
 mod error;
+pub mod files;
 mod output;
 pub mod scene;
 
@@ -34,10 +35,19 @@ pub use scene::{Scene, SceneError};
 use args::finite_arg;
 use output::{EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 
-/// Reads and parses a scene file.
+/// Reads and parses a scene file (`-`: standard input), reading at most
+/// [`scene::MAX_SCENE_BYTES`] whatever the file is.
 pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
-    let bytes = std::fs::read(path)
-        .map_err(|e| CliError::Input(format!("cannot read scene file {}: {e}", path.display())))?;
+    let limit = scene::MAX_SCENE_BYTES as u64;
+    let bytes = files::read_bounded(path, limit).map_err(|e| match e {
+        files::ReadError::Io(e) => {
+            CliError::Input(format!("cannot read scene file {}: {e}", path.display()))
+        }
+        files::ReadError::TooLarge(limit) => CliError::Input(format!(
+            "scene file {} is larger than the limit of {limit} bytes",
+            path.display()
+        )),
+    })?;
     Ok(Scene::from_bytes(&bytes)?)
 }
 

@@ -5,6 +5,10 @@ use std::process::ExitCode;
 use clap::Parser;
 
 fn main() -> ExitCode {
+    // An interrupted write leaves no temporary file behind.
+    if let Err(e) = dea_cli::files::remove_temporaries_on_signal() {
+        eprintln!("dea: cannot install the signal handler: {e}");
+    }
     let cli = dea_cli::Cli::parse();
     ExitCode::from(dea_cli::main_with(&cli))
 }

@@ -1,6 +1,5 @@
 //! Output: the JSON and CSV forms of a result, and files written whole or not at all.
 
-use std::io::Write;
 use std::path::Path;
 
 use serde::Serialize;
@@ -69,26 +68,8 @@ pub(crate) fn equilibrium_row(e: &EquilibriumOut) -> Vec<String> {
 pub(crate) const EQUILIBRIUM_HEADER: &str =
     "voltage,position,displacement,active_radial_stretch,passive_radial_stretch,stiffness,stable";
 
-/// Writes `contents` to `path` whole or not at all: into a temporary file beside it, then
-/// renamed over it.
+/// Writes `contents` to `path` whole or not at all, keeping what the path names (see
+/// [`crate::files::write_whole`]).
 pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    let dir = path
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.tmp{}", std::process::id()));
-    let result = (|| {
-        let mut f = std::fs::File::create(&tmp)?;
-        f.write_all(contents)?;
-        f.sync_all()?;
-        std::fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
+    crate::files::write_whole(path, contents)
 }
