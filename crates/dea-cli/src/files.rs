@@ -25,11 +25,13 @@ use std::sync::Mutex;
 static TEMPORARIES: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
 
 /// How a bounded read failed.
-#[derive(Debug)]
+#[derive(Debug, thiserror::Error)]
 pub enum ReadError {
     /// The file could not be opened or read.
+    #[error(transparent)]
     Io(io::Error),
     /// The file holds more than the limit, in bytes.
+    #[error("larger than the limit of {0} bytes")]
     TooLarge(u64),
 }
 

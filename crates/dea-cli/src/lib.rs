@@ -43,10 +43,7 @@ pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
         files::ReadError::Io(e) => {
             CliError::Input(format!("cannot read scene file {}: {e}", path.display()))
         }
-        files::ReadError::TooLarge(limit) => CliError::Input(format!(
-            "scene file {} is larger than the limit of {limit} bytes",
-            path.display()
-        )),
+        too_large => CliError::Input(format!("scene file {} is {too_large}", path.display())),
     })?;
     Ok(Scene::from_bytes(&bytes)?)
 }
