@@ -146,12 +146,6 @@ impl SineForcing {
         self.period
     }
 
-    /// Φ(t), in V.
-    #[must_use]
-    pub fn voltage(&self, time: f64) -> f64 {
-        self.to_drive().voltage(time)
-    }
-
     /// The drive as the ODE layer takes it.
     #[must_use]
     pub fn to_drive(&self) -> Drive {

@@ -293,11 +293,11 @@ fn settle(
     let n = (duration / period).ceil();
     let run = run_from(model, drive, x, vec![0.0, n * period], options)?;
     *stats = *stats + run.stats;
-    end_state(&run)
+    end_state(&run, options.solver.method.name())
 }
 
-/// The last state of a run that must not stop early.
-fn end_state(run: &Trajectory) -> Result<[f64; 2], AnalysisError> {
+/// The last state of a run by `solver` that must not stop early.
+fn end_state(run: &Trajectory, solver: &'static str) -> Result<[f64; 2], AnalysisError> {
     if let Some(event) = run.event {
         return Err(AnalysisError::TransientStopped(event));
     }
@@ -305,7 +305,7 @@ fn end_state(run: &Trajectory) -> Result<[f64; 2], AnalysisError> {
         (Some(&d), Some(&v)) => Ok([d, v]),
         // Every run records its start, so a run without samples means the solver gave none.
         _ => Err(AnalysisError::Dynamics(DynamicsError::Solver {
-            solver: "any",
+            solver,
             time: 0.0,
             message: "the run recorded no sample".into(),
         })),

@@ -10,21 +10,16 @@
 )]
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
 
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_cli::Scene;
 use proptest::prelude::*;
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+mod common;
 
-fn dea(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dea"))
-        .args(args)
-        .output()
-        .expect("run dea")
-}
+use common::{PAPER, dea};
 
 fn scratch(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("dea-cli-tests-{}", std::process::id()));

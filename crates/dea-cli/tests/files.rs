@@ -11,14 +11,9 @@ use std::os::unix::fs::{FileTypeExt, PermissionsExt};
 use std::path::Path;
 use std::process::{Command, Output, Stdio};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+mod common;
 
-fn dea(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_dea"))
-        .args(args)
-        .output()
-        .expect("run dea")
-}
+use common::{PAPER, dea};
 
 /// `dea failure SCENE --output OUT`, the scene written into `dir`.
 fn failure_to(dir: &Path, out: &Path) -> Output {

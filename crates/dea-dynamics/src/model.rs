@@ -26,7 +26,10 @@ impl Oscillator {
     /// The paper's actuator with its 15.16 g block.
     #[must_use]
     pub fn paper() -> Self {
-        Model::paper().oscillator()
+        Self {
+            actuator: Actuator::paper(),
+            mass: 0.01516,
+        }
     }
 
     /// The actuator.
@@ -43,29 +46,28 @@ impl Oscillator {
 
     /// The model of this oscillator's motion with a damping law.
     pub fn with_damping(&self, damping: Damping) -> Result<Model, DynamicsError> {
-        Model::new(self.actuator, self.mass, damping)
+        damping.validate()?;
+        Ok(Model {
+            oscillator: *self,
+            damping,
+        })
     }
 }
 
-/// An actuator with what its motion needs: the block mass and a damping law.
+/// An actuator with what its motion needs: the block mass and a damping law, that is an
+/// [`Oscillator`] with a damping law.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Model {
-    pub(crate) actuator: Actuator,
-    pub(crate) mass: f64,
-    pub(crate) damping: Damping,
+    #[serde(flatten)]
+    oscillator: Oscillator,
+    damping: Damping,
 }
 
 impl Model {
     /// A model of `actuator` with block mass M (`mass`, kg, finite and positive) and a damping
     /// law.
     pub fn new(actuator: Actuator, mass: f64, damping: Damping) -> Result<Self, DynamicsError> {
-        let mass = check::positive("mass", mass)?;
-        damping.validate()?;
-        Ok(Self {
-            actuator,
-            mass,
-            damping,
-        })
+        Oscillator::new(actuator, mass)?.with_damping(damping)
     }
 
     /// The paper's actuator with its 15.16 g block and the damping of its Fig. 6,
@@ -73,27 +75,26 @@ impl Model {
     #[must_use]
     pub fn paper() -> Self {
         Self {
-            actuator: Actuator::paper(),
-            mass: 0.01516,
+            oscillator: Oscillator::paper(),
             damping: Damping::Constant(0.181),
         }
     }
 
     /// The same model with another damping law.
     pub fn with_damping(&self, damping: Damping) -> Result<Self, DynamicsError> {
-        Self::new(self.actuator, self.mass, damping)
+        self.oscillator.with_damping(damping)
     }
 
     /// The actuator.
     #[must_use]
     pub fn actuator(&self) -> &Actuator {
-        &self.actuator
+        self.oscillator.actuator()
     }
 
     /// M, the block mass, in kg.
     #[must_use]
     pub fn mass(&self) -> f64 {
-        self.mass
+        self.oscillator.mass()
     }
 
     /// The damping law.
@@ -105,9 +106,6 @@ impl Model {
     /// The actuator and the mass without the damping law.
     #[must_use]
     pub fn oscillator(&self) -> Oscillator {
-        Oscillator {
-            actuator: self.actuator,
-            mass: self.mass,
-        }
+        self.oscillator
     }
 }

@@ -161,7 +161,7 @@ pub struct FlowMap {
 }
 
 fn initial_state(model: &Model, initial: Option<[f64; 2]>) -> Result<[f64; 2], DynamicsError> {
-    let a = &model.actuator;
+    let a = model.actuator();
     match initial {
         None => Ok([a.reference_position(), 0.0]),
         Some([d, v]) => {
@@ -184,11 +184,11 @@ fn check_run(
 ) -> Result<(), DynamicsError> {
     drive.validate()?;
     solver.validate()?;
-    if model.damping.depends_on_frequency() {
+    if model.damping().depends_on_frequency() {
         let (Some(f0), Some(f1)) = (drive.frequency(t0), drive.frequency(t1)) else {
             return Err(DynamicsError::DampingNeedsFrequency);
         };
-        let zmin = model.damping.minimum_over(f0.min(f1), f0.max(f1));
+        let zmin = model.damping().minimum_over(f0.min(f1), f0.max(f1));
         if zmin.is_nan() || zmin < 0.0 {
             return Err(ParameterError::new(
                 "damping.polynomial",

@@ -31,8 +31,8 @@ impl<'a> ForceField<'a> {
         Self {
             model,
             drive,
-            inner: model.actuator.evaluable_travel(),
-            origin: model.actuator.reference_position(),
+            inner: model.actuator().evaluable_travel(),
+            origin: model.actuator().reference_position(),
             evaluations: Cell::new(0),
             jacobians: Cell::new(0),
             failure: Cell::new(None),
@@ -53,7 +53,7 @@ impl<'a> ForceField<'a> {
             return (0.0, 0.0);
         }
         let clamped = position.clamp(self.inner.0, self.inner.1);
-        match self.model.actuator.split(clamped) {
+        match self.model.actuator().split(clamped) {
             Ok(s) => {
                 let k = s.stiffness(phi);
                 (s.restoring_force(phi) + k * (position - clamped), k)
@@ -68,7 +68,7 @@ impl<'a> ForceField<'a> {
     /// ζ(t), in N s/m.
     fn damping(&self, time: f64) -> f64 {
         let f = self.drive.frequency(time).unwrap_or(0.0);
-        self.model.damping.at_frequency(f)
+        self.model.damping().at_frequency(f)
     }
 
     /// dx/dt for x = (D − D0, Ḋ).
@@ -76,7 +76,7 @@ impl<'a> ForceField<'a> {
         self.evaluations.set(self.evaluations.get() + 1);
         let (r, _) = self.force(self.origin + x[0], t);
         y[0] = x[1];
-        y[1] = -(r + self.damping(t) * x[1]) / self.model.mass;
+        y[1] = -(r + self.damping(t) * x[1]) / self.model.mass();
     }
 
     /// J v for x = (D − D0, Ḋ).
@@ -84,7 +84,7 @@ impl<'a> ForceField<'a> {
         self.jacobians.set(self.jacobians.get() + 1);
         let (_, k) = self.force(self.origin + x[0], t);
         y[0] = v[1];
-        y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass;
+        y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass();
     }
 
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
@@ -96,7 +96,7 @@ impl<'a> ForceField<'a> {
             0.0
         };
         root_values(
-            &self.model.actuator,
+            self.model.actuator(),
             events,
             d,
             d.clamp(self.inner.0, self.inner.1),
@@ -142,7 +142,7 @@ impl System for Variational<'_, '_> {
         f.evaluations.set(f.evaluations.get() + 1);
         let (r, k) = f.force(f.origin + x[0], t);
         let z = f.damping(t);
-        let m = f.model.mass;
+        let m = f.model.mass();
         y[0] = x[1];
         y[1] = -(r + z * x[1]) / m;
         for c in [2, 4] {
@@ -158,7 +158,7 @@ impl System for Variational<'_, '_> {
         f.jacobians.set(f.jacobians.get() + 1);
         let (_, k) = f.force(f.origin + x[0], t);
         let z = f.damping(t);
-        let m = f.model.mass;
+        let m = f.model.mass();
         for c in [0, 2, 4] {
             y[c] = v[c + 1];
             y[c + 1] = -(k * v[c] + z * v[c + 1]) / m;

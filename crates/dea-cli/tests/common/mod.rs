@@ -1,0 +1,14 @@
+//! What the binary's test files share.
+
+use std::process::{Command, Output};
+
+/// The paper's scene, as shipped.
+pub const PAPER: &str = include_str!("../../../../scenes/paper.toml");
+
+/// Runs the `dea` binary with `args`.
+pub fn dea(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_dea"))
+        .args(args)
+        .output()
+        .expect("run dea")
+}
