@@ -1,7 +1,8 @@
 //! Project automation, run as `cargo xtask <command>` (an alias in .cargo/config.toml).
 //!
-//! - `reproduce-figures`: recomputes the paper's model figures and writes their SVG charts,
-//!   CSV data and the report docs/figures.md.
+//! - `reproduce-figures`: runs the studies of `scenes/paper.toml` through the scene engine and
+//!   writes the paper's model figures: SVG charts, CSV data, the report docs/figures.md, and
+//!   the synthetic amplitudes of the Fig. 7a round trip (`scenes/paper-amplitudes.csv`).
 //! - `reproduce-figures --check`: recomputes everything and compares it with the committed
 //!   CSV data, failing where a number differs by more than the stated tolerance.
 //! - `work-precision` (run it on the release build: `cargo run --release -p xtask --
@@ -9,7 +10,6 @@
 
 mod figures;
 mod perf;
-mod plot;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -28,7 +28,7 @@ fn root() -> PathBuf {
 }
 
 fn main() -> ExitCode {
-    if let Err(e) = dea_cli::files::remove_temporaries_on_signal() {
+    if let Err(e) = dea_scene::files::remove_temporaries_on_signal() {
         eprintln!("xtask: cannot install the signal handler: {e}");
     }
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -53,18 +53,20 @@ fn main() -> ExitCode {
 
 fn reproduce(check: bool) -> Result<(), String> {
     let start = Instant::now();
+    let scene = figures::paper_scene().map_err(|e| e.to_string())?;
     let mut all = Vec::new();
     let mut timings = Vec::new();
     for (name, compute) in figures::groups() {
         eprint!("{name} ... ");
         let t = Instant::now();
-        let figs = compute().map_err(|e| format!("{name}: {e}"))?;
+        let figs = compute(&scene).map_err(|e| format!("{name}: {e}"))?;
         let secs = t.elapsed().as_secs_f64();
         eprintln!("done in {secs:.2} s");
         timings.push((name, figs.len(), secs));
         all.extend(figs);
     }
-    let compute_secs = start.elapsed().as_secs_f64();
+    let amplitudes = figures::synthetic_amplitudes(&scene).map_err(|e| e.to_string())?;
+    let amplitudes_path = root().join("scenes").join("paper-amplitudes.csv");
     let dir = root().join("docs").join("figures");
     if check {
         let mut problems = Vec::new();
@@ -73,7 +75,8 @@ fn reproduce(check: bool) -> Result<(), String> {
                 problems.extend(compare(t, &dir.join(format!("{}.csv", t.name))));
             }
         }
-        print_summary(&timings, compute_secs);
+        problems.extend(compare_amplitudes(&amplitudes, &amplitudes_path));
+        print_summary(&timings, start.elapsed().as_secs_f64());
         if problems.is_empty() {
             eprintln!(
                 "check: every table matches the committed data (relative tolerance {CHECK_RELATIVE:e})"
@@ -95,17 +98,56 @@ fn reproduce(check: bool) -> Result<(), String> {
             write(&dir.join(format!("{}.csv", t.name)), t.csv().as_bytes())?;
         }
     }
-    let total = start.elapsed().as_secs_f64();
+    write(&amplitudes_path, amplitudes_csv(&amplitudes).as_bytes())?;
     write(
         &root().join("docs").join("figures.md"),
-        report(&all, &timings, compute_secs, total).as_bytes(),
+        report(&all).as_bytes(),
     )?;
-    print_summary(&timings, total);
+    // The timings go to the terminal only, so that running the main job leaves the checkout
+    // as it was.
+    print_summary(&timings, start.elapsed().as_secs_f64());
     Ok(())
 }
 
+/// The synthetic measurements of the Fig. 7a round trip, as the scene's data file.
+fn amplitudes_csv(points: &[[f64; 2]]) -> String {
+    let mut s = String::from(
+        "# Synthetic steady amplitudes (m) of the paper's actuator at 2 kV under Eq. 12, at five\n\
+         # frequencies (Hz): the model's own, for the round trip of Fig. 7a (the paper's measured\n\
+         # amplitudes are not published). Written by cargo xtask reproduce-figures.\n\
+         frequency,amplitude\n",
+    );
+    for [f, a] in points {
+        s.push_str(&format!("{f},{a:e}\n"));
+    }
+    s
+}
+
+fn compare_amplitudes(points: &[[f64; 2]], path: &Path) -> Vec<String> {
+    let name = path.display();
+    let text = std::fs::read_to_string(path).unwrap_or_default();
+    match dea_scene::data::parse_amplitudes(&text, &name.to_string()) {
+        Ok(committed) if committed.len() == points.len() => committed
+            .iter()
+            .zip(points)
+            .filter(|(a, b)| {
+                a.iter()
+                    .zip(b.iter())
+                    .any(|(x, y)| (x - y).abs() > CHECK_RELATIVE * x.abs().max(y.abs()))
+            })
+            .map(|(a, b)| format!("{name}: committed {a:?}, computed {b:?}"))
+            .collect(),
+        Ok(c) => vec![format!(
+            "{name}: {} rows committed, {} computed",
+            c.len(),
+            points.len()
+        )],
+        Err(e) => vec![format!("{name}: {e} (run cargo xtask reproduce-figures)")],
+    }
+}
+
 fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {
-    dea_cli::write_atomically(path, bytes)
+    dea_scene::files::write_whole(path, bytes)
         .map_err(|e| format!("cannot write {}: {e}", path.display()))
 }
 
@@ -123,13 +165,21 @@ fn print_summary(timings: &[(&str, usize, f64)], total: f64) {
 
 /// Changes to the committed figure data that a commit made on purpose, newest first.
 const CHANGES: &str = "\n## Changes to the figure data\n\n\
+- 2026-12-13: the figures are computed by running the studies of `scenes/paper.toml` through \
+the scene engine of `dea run`. Their grids are now written as the scene's ranges \
+`START:STOP:N`, whose points START + (STOP - START) i/(N - 1) differ from the hand-written \
+START + step i by one unit in the last place at some points (B = 27 mm, λa(p) = 1.7, the \
+factors 0.86, 0.87, … of the Fig. 8 frequency grids). The inputs move by at most 3.0e-16 \
+relative and the outputs with them: fig4a displacements by at most 1.5e-11 relative (a cell \
+near zero), fig4b, the Fig. 5 frame–support map and every Fig. 8 table by at most 7.4e-14. \
+Every other table, and every number the report quotes, is unchanged.\n\
 - 2026-12-13: the reference position D0 is found by the workspace's one bracketed Newton \
 (`dea_numerics::roots::newton_bracketed`) instead of a variant of its own, whose stopping test \
 differed. D0 moves by at most 3e-16 m, within its tolerance of 1e-14 L0; 32 cells of \
 fig4a, fig4b and the two Fig. 5 tables change in their last digits (at most 3.4e-12 \
 relative, 2.5e-16 m). The paper's design and every other table are unchanged.\n";
 
-fn report(all: &[Figure], timings: &[(&str, usize, f64)], compute: f64, total: f64) -> String {
+fn report(all: &[Figure]) -> String {
     let mut s = String::from(
         "# The paper's figures, reproduced\n\n\
          Generated by `cargo xtask reproduce-figures` from `scenes/paper.toml`; do not edit by hand.\n\
@@ -138,14 +188,12 @@ fn report(all: &[Figure], timings: &[(&str, usize, f64)], compute: f64, total: f
          Where the model and the paper disagree, the model's number is reported and the\n\
          difference explained; see also [errata.md](errata.md).\n\n",
     );
-    s.push_str(&format!(
-        "The whole reproduction took {total:.2} s on this machine ({compute:.2} s of computation, the rest writing files), \
-         with the dev profile of the workspace (dependencies and the workspace's numerical crates optimised).\n\n\
-         | group | figures | time (s) |\n|---|---|---|\n"
-    ));
-    for (name, count, secs) in timings {
-        s.push_str(&format!("| {name} | {count} | {secs:.2} |\n"));
-    }
+    s.push_str(
+        "Every number comes from running the studies of `scenes/paper.toml` through the scene\n\
+         engine that `dea run` uses; `dea run scenes/paper.toml --out DIR` gives the same numbers\n\
+         as SI tables, with charts for any design. The time the reproduction takes is printed on\n\
+         the terminal (and measured in [performance.md](performance.md)), not written here.\n",
+    );
     s.push_str(CHANGES);
     for f in all {
         s.push_str(&format!(

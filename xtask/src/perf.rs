@@ -17,7 +17,7 @@ use dea_dynamics::{
 use dea_geometry::Geometry;
 use dea_material::Material;
 
-use crate::plot::{Mark, Series, chart};
+use dea_scene::plot::{Mark, Series, chart};
 
 type R<T> = Result<T, String>;
 

@@ -27,6 +27,22 @@ pub struct Cli {
 /// The subcommands.
 #[derive(Debug, Subcommand)]
 pub enum Command {
+    /// Every study of a scene (its `[[study]]` tables), written to a directory whole or not at
+    /// all: a CSV per table, an SVG per chart, report.md and summary.json.
+    Run {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// The output directory: new, empty, or a previous run (which is replaced whole).
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+        /// Run only the study of this name.
+        #[arg(long, value_name = "NAME")]
+        only: Option<String>,
+        /// Write the studies that finished, and a report naming those that failed, instead of
+        /// writing nothing when one fails.
+        #[arg(long)]
+        keep_going: bool,
+    },
     /// The static equilibrium at a voltage: position D (m), displacement D − D0 (m), radial
     /// stretches, stability. Needs only the `[actuator]` and `[material]` tables.
     Equilibrium {
@@ -115,42 +131,11 @@ pub enum MethodArg {
     Shooting,
 }
 
-/// A range START:STOP:N: N ≥ 1 points from START to STOP, both included.
+/// A range START:STOP:N: N ≥ 1 points from START to STOP, both included (the scene's range
+/// rule, [`dea_scene::values::parse_range`]).
 pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
-    let bad = |why: &str| {
-        CliError::Input(format!(
-            "invalid --{name} {text:?}: {why} (expected START:STOP:N)"
-        ))
-    };
-    let parts: Vec<&str> = text.split(':').collect();
-    let [a, b, n] = parts.as_slice() else {
-        return Err(bad("three fields separated by ':'"));
-    };
-    let a: f64 = a.trim().parse().map_err(|_| bad("START is not a number"))?;
-    let b: f64 = b.trim().parse().map_err(|_| bad("STOP is not a number"))?;
-    let n: usize = n
-        .trim()
-        .parse()
-        .map_err(|_| bad("N is not a whole number"))?;
-    if !(a.is_finite() && b.is_finite()) {
-        return Err(bad("START and STOP must be finite"));
-    }
-    if n == 0 || n > 1_000_000 {
-        return Err(bad("N must be between 1 and 1000000"));
-    }
-    if n == 1 {
-        return Ok(vec![a]);
-    }
-    #[allow(clippy::cast_precision_loss)]
-    Ok((0..n)
-        .map(|i| {
-            if i + 1 == n {
-                b
-            } else {
-                a + (b - a) * i as f64 / (n - 1) as f64
-            }
-        })
-        .collect())
+    dea_scene::values::parse_range(&format!("--{name}"), text)
+        .map_err(|e| CliError::Input(e.to_string().replace("scene file: ", "")))
 }
 
 pub(crate) fn finite_arg(name: &str, v: f64) -> Result<f64, CliError> {

@@ -1,7 +1,8 @@
 //! # dea-cli
 //!
-//! The `dea` command's library: scene files ([`scene`]) and the subcommands ([`run`]), so that
-//! the command, the figure reproduction and the tests share one implementation.
+//! The `dea` command's library: argument parsing ([`Cli`]) and output formatting for the
+//! subcommands ([`run`]). Scene files, studies and what a run writes live in `dea-scene`,
+//! which `cargo xtask reproduce-figures` shares.
 //!
 //! Every subcommand prints JSON on stdout (or CSV with `--csv`), with SI units in every field.
 //! Input errors (a bad scene, a bad argument) exit with status 2, computations that cannot give
@@ -12,9 +13,8 @@
 
 mod args;
 mod error;
-pub mod files;
 mod output;
-pub mod scene;
+mod study;
 
 use std::io::{IsTerminal, Write};
 use std::path::Path;
@@ -28,29 +28,28 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate};
 
 pub use args::{Cli, Command, MethodArg, parse_range};
+pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Output, write_atomically};
-pub use scene::{Scene, SceneError};
 
 use args::finite_arg;
 use output::{EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 
 /// Reads and parses a scene file (`-`: standard input), reading at most
-/// [`scene::MAX_SCENE_BYTES`] whatever the file is.
+/// [`dea_scene::scene::MAX_SCENE_BYTES`] whatever the file is.
 pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
-    let limit = scene::MAX_SCENE_BYTES as u64;
-    let bytes = files::read_bounded(path, limit).map_err(|e| match e {
-        files::ReadError::Io(e) => {
-            CliError::Input(format!("cannot read scene file {}: {e}", path.display()))
-        }
-        too_large => CliError::Input(format!("scene file {} is {too_large}", path.display())),
-    })?;
-    Ok(Scene::from_bytes(&bytes)?)
+    Ok(Scene::read(path)?)
 }
 
 /// Runs a subcommand and returns its output.
 pub fn run(command: &Command) -> Result<Output, CliError> {
     match command {
+        Command::Run {
+            scene,
+            out,
+            only,
+            keep_going,
+        } => study::run(scene, out, only.as_deref(), *keep_going),
         Command::Equilibrium { scene, voltage } => {
             let a = read_scene(scene)?.actuator()?;
             let e: EquilibriumOut = equilibrium(
@@ -104,9 +103,8 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             })
         }
         Command::NaturalFrequency { scene, bias } => {
-            let s = read_scene(scene)?;
-            let mass = s.mass("the natural frequency needs the block mass")?;
-            let oscillator = dea_dynamics::Oscillator::new(s.actuator()?, mass)?;
+            let oscillator =
+                read_scene(scene)?.oscillator("the natural frequency needs the block mass")?;
             let n = natural_frequency(&oscillator, finite_arg("bias", *bias)?)?;
             let csv = csv_table(
                 "frequency,position,bias",

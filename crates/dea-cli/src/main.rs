@@ -6,7 +6,7 @@ use clap::Parser;
 
 fn main() -> ExitCode {
     // An interrupted write leaves no temporary file behind.
-    if let Err(e) = dea_cli::files::remove_temporaries_on_signal() {
+    if let Err(e) = dea_scene::files::remove_temporaries_on_signal() {
         eprintln!("dea: cannot install the signal handler: {e}");
     }
     let cli = dea_cli::Cli::parse();

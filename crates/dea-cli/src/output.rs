@@ -69,7 +69,7 @@ pub(crate) const EQUILIBRIUM_HEADER: &str =
     "voltage,position,displacement,active_radial_stretch,passive_radial_stretch,stiffness,stable";
 
 /// Writes `contents` to `path` whole or not at all, keeping what the path names (see
-/// [`crate::files::write_whole`]).
+/// [`dea_scene::files::write_whole`]).
 pub fn write_atomically(path: &Path, contents: &[u8]) -> std::io::Result<()> {
-    crate::files::write_whole(path, contents)
+    dea_scene::files::write_whole(path, contents)
 }

@@ -205,7 +205,7 @@ fn standard_input_is_a_scene_and_endless_input_is_refused_at_the_limit() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains(&dea_cli::scene::MAX_SCENE_BYTES.to_string()),
+        err.contains(&dea_scene::scene::MAX_SCENE_BYTES.to_string()),
         "{err}"
     );
 }

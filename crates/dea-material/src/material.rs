@@ -229,6 +229,27 @@ impl Material {
         }
     }
 
+    /// The names of the presets [`Material::preset`] knows, as scene files spell them.
+    pub const PRESETS: [&'static str; 2] = ["oppo-band-8003", "vhb-4910"];
+
+    /// The preset of that name ([`Material::PRESETS`]), or `None`.
+    ///
+    /// # Example
+    /// ```
+    /// use dea_material::Material;
+    /// assert_eq!(Material::preset("vhb-4910"), Some(Material::vhb_4910()));
+    /// assert!(Material::PRESETS.iter().all(|n| Material::preset(n).is_some()));
+    /// assert_eq!(Material::preset("silicone"), None);
+    /// ```
+    #[must_use]
+    pub fn preset(name: &str) -> Option<Self> {
+        match name {
+            "oppo-band-8003" => Some(Self::oppo_band_8003()),
+            "vhb-4910" => Some(Self::vhb_4910()),
+            _ => None,
+        }
+    }
+
     /// The elastic law.
     #[must_use]
     pub fn elastic(&self) -> &ElasticModel {

@@ -1,13 +1,15 @@
 //! Charting: the SVG of each figure, drawn from its data.
 
-use dea_analysis::AnalysisError;
 use dea_analysis::failure::{Failure, FailureMode};
 use dea_analysis::maps::Grid;
 use dea_analysis::response::FrequencyResponse;
+use dea_scene::engine::Answer;
 
-use super::compute::{DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study, Transient};
+use super::compute::{
+    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+};
 use super::{FigureError, KV, MM, cell, tables};
-use crate::plot::{Mark, Series, chart};
+use dea_scene::plot::{Mark, Series, chart};
 
 type R<T> = Result<T, FigureError>;
 
@@ -27,7 +29,7 @@ pub fn fig3b(d: &StaticCurve) -> R<String> {
 
 /// One line per column of a map of displacements, over its rows; `row_unit` scales the rows.
 pub fn displacement_lines(
-    grid: &Grid<Result<f64, AnalysisError>>,
+    grid: &Grid<Answer<f64>>,
     row_unit: f64,
     label: impl Fn(f64) -> String,
 ) -> R<Vec<Series>> {
@@ -65,10 +67,10 @@ pub fn fig4b(d: &DisplacementMaps) -> R<String> {
 }
 
 /// The failure mode of each cell of a map, as marks over its (row, column) axes.
-fn mode_series(grid: &Grid<Result<Failure, AnalysisError>>, unit: f64) -> R<Vec<Series>> {
+fn mode_series(grid: &Grid<Answer<Failure>>, unit: f64) -> R<Vec<Series>> {
     let mut points = Vec::new();
     for ((i, j), f) in grid.iter() {
-        let f = f.as_ref().map_err(|e| FigureError::Analysis(e.clone()))?;
+        let f = f.as_ref().map_err(|e| FigureError::Point(e.clone()))?;
         points.push((grid.rows()[i] * unit, grid.columns()[j] * unit, f.mode));
     }
     let pick = |keep: &dyn Fn(FailureMode) -> bool| {
@@ -118,7 +120,7 @@ pub fn fig5b(d: &FailureMaps) -> R<String> {
 /// One line of `value(failure)` per `step`-th column of a failure map, over its rows (the
 /// cells that failed to compute are left out).
 pub fn failure_lines(
-    grid: &Grid<Result<Failure, AnalysisError>>,
+    grid: &Grid<Answer<Failure>>,
     row_unit: f64,
     step: usize,
     label: impl Fn(f64) -> String,

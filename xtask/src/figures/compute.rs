@@ -1,38 +1,43 @@
-//! Computing: every number of the paper's figures, from the shipped scene, as typed data. No
-//! table, chart or prose here.
+//! Computing: every number of the paper's figures, by running the studies of the shipped
+//! scene (`scenes/paper.toml`) through the scene engine that `dea run` uses, and taking out the
+//! typed results each figure draws. No table, chart or prose here.
 
-use dea_analysis::AnalysisError;
-use dea_analysis::failure::{Failure, FailureOptions, failure};
-use dea_analysis::forcing::{SineDrive, SineForcing};
-use dea_analysis::identify::{IdentifyOptions, identify_damping};
-use dea_analysis::linear::natural_frequency;
-use dea_analysis::maps::{Grid, frame_support_grid, map_designs, prestretch_grid};
-use dea_analysis::poincare::{PoincareOptions, PoincareSection, poincare_section};
-use dea_analysis::response::{
-    FrequencyResponse, ResponseOptions, frequency_response, frequency_responses,
-};
+use dea_analysis::failure::Failure;
+use dea_analysis::forcing::SineForcing;
+use dea_analysis::maps::Grid;
+use dea_analysis::poincare::PoincareSection;
+use dea_analysis::response::FrequencyResponse;
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
-use dea_analysis::spectrum::{Sweep, SweepOptions, SweptResponse, swept_sine};
-use dea_analysis::statics::{EquilibriumOptions, equilibrium};
-use dea_dynamics::{
-    Actuator, Damping, Model, PolynomialFit, Sampling, SimulationOptions, Trajectory,
-    fit_polynomial, simulate,
-};
-use dea_geometry::{Geometry, GeometryParameters};
-use dea_material::Material;
-use rayon::prelude::*;
+use dea_analysis::spectrum::SweptResponse;
+use dea_dynamics::{Damping, PolynomialFit, Trajectory};
+use dea_scene::engine::{self, Answer, Outcome, ResponseCurve, TransientRun};
+use dea_scene::study::{Data, StudyKind};
+use dea_scene::{Scene, Study};
 
 use super::FigureError;
 
 type R<T> = Result<T, FigureError>;
 
-/// The shipped scene of the paper's actuator; every figure starts from it.
-fn paper_scene() -> R<dea_cli::Scene> {
+/// The shipped scene of the paper's actuator, whose studies make every figure.
+pub fn paper_scene() -> R<Scene> {
     let path = crate::root().join("scenes").join("paper.toml");
-    dea_cli::read_scene(&path).map_err(|e| FigureError::Scene {
+    Scene::read(&path).map_err(|e| FigureError::Scene {
         path: path.display().to_string(),
         message: e.to_string(),
     })
+}
+
+/// Runs the study `name` of the scene.
+fn run(scene: &Scene, name: &str) -> R<Outcome> {
+    run_study(scene, scene.study(name).map_err(scene_error)?)
+}
+
+fn run_study(scene: &Scene, study: &Study) -> R<Outcome> {
+    let plan = engine::prepare(scene, study).map_err(scene_error)?;
+    Ok(plan
+        .run(&|_| {})
+        .map_err(|e| FigureError::Study(e.to_string()))?
+        .outcome)
 }
 
 fn scene_error(e: impl std::fmt::Display) -> FigureError {
@@ -42,86 +47,102 @@ fn scene_error(e: impl std::fmt::Display) -> FigureError {
     }
 }
 
-pub fn paper_model() -> R<Model> {
-    paper_scene()?.model().map_err(scene_error)
-}
-
-/// The scene's geometry and material.
-fn paper_parts() -> R<(Geometry, Material)> {
-    let s = paper_scene()?;
-    Ok((
-        s.geometry().map_err(scene_error)?,
-        s.material().map_err(scene_error)?,
-    ))
-}
-
-fn displacement_at(a: &Actuator, phi: f64) -> Result<f64, AnalysisError> {
-    Ok(equilibrium(a, phi, &EquilibriumOptions::default())?.displacement)
+fn wrong(name: &'static str) -> FigureError {
+    FigureError::Missing(name)
 }
 
 /// Fig. 3b: the static curve (V, m), the displacement at 3, 6 and 10 kV, and the failure.
 pub struct StaticCurve {
     pub points: Vec<(f64, f64)>,
-    pub at: [(f64, Result<f64, AnalysisError>); 3],
+    pub at: [(f64, Answer<f64>); 3],
     pub failure: Failure,
 }
 
-pub fn fig3b() -> R<StaticCurve> {
-    let a = paper_model()?.actuator().to_owned();
-    let points = (0..=100)
-        .map(|i| {
-            let phi = 100.0 * f64::from(i);
-            Ok((phi, displacement_at(&a, phi)?))
-        })
-        .collect::<Result<_, AnalysisError>>()?;
+pub fn fig3b(scene: &Scene) -> R<StaticCurve> {
+    let Outcome::StaticCurve {
+        points, failure, ..
+    } = run(scene, "fig3b")?
+    else {
+        return Err(wrong("the static curve of study fig3b"));
+    };
+    let at = |v: f64| -> (f64, Answer<f64>) {
+        let d = points
+            .iter()
+            .find(|p| p.0.total_cmp(&v).is_eq())
+            .map_or_else(
+                || Err(off_grid()),
+                |p| p.1.as_ref().map(|e| e.displacement).map_err(Clone::clone),
+            );
+        (v, d)
+    };
     Ok(StaticCurve {
-        points,
-        at: [3e3, 6e3, 1e4].map(|v| (v, displacement_at(&a, v))),
-        failure: failure(&a, &FailureOptions::default())?,
+        at: [at(3e3), at(6e3), at(1e4)],
+        points: points
+            .iter()
+            .map(|(v, e)| {
+                Ok((
+                    *v,
+                    e.as_ref()
+                        .map_err(|e| FigureError::Point(e.clone()))?
+                        .displacement,
+                ))
+            })
+            .collect::<R<_>>()?,
+        failure: failure.map_err(FigureError::Point)?,
     })
+}
+
+fn off_grid() -> dea_scene::engine::PointError {
+    dea_scene::engine::PointError::Design(dea_scene::SceneError::Parse(
+        "the voltage is not on the study's grid".into(),
+    ))
 }
 
 /// Fig. 4: the displacement (m) at `voltage` over (B, L0) and over the pre-stretches.
 pub struct DisplacementMaps {
     pub voltage: f64,
-    pub frame_support: Grid<Result<f64, AnalysisError>>,
-    pub prestretch: Grid<Result<f64, AnalysisError>>,
+    pub frame_support: Grid<Answer<f64>>,
+    pub prestretch: Grid<Answer<f64>>,
 }
 
-pub fn fig4() -> R<DisplacementMaps> {
-    let phi = 3e3;
-    let (base, m) = paper_parts()?;
-    let b: Vec<f64> = (0..=30).map(|i| 0.020 + 0.001 * f64::from(i)).collect();
-    let l: Vec<f64> = [20.0, 24.0, 28.0, 32.0, 36.0, 40.0]
-        .iter()
-        .map(|x| x * 1e-3)
-        .collect();
-    let la: Vec<f64> = (0..=20).map(|i| 1.0 + 0.1 * f64::from(i)).collect();
-    let lp = [1.0, 1.5, 2.0, 2.5, 3.0];
-    let at = |a: &Actuator| displacement_at(a, phi);
+fn displacement_map(scene: &Scene, name: &'static str) -> R<(f64, Grid<Answer<f64>>)> {
+    let Outcome::DesignMap { voltage, map } = run(scene, name)? else {
+        return Err(wrong("a design map of Fig. 4"));
+    };
+    Ok((
+        voltage,
+        map.grid
+            .map(|c| c.as_ref().map(|e| e.displacement).map_err(Clone::clone)),
+    ))
+}
+
+pub fn fig4(scene: &Scene) -> R<DisplacementMaps> {
+    let (voltage, frame_support) = displacement_map(scene, "fig4a")?;
+    let (_, prestretch) = displacement_map(scene, "fig4b")?;
     Ok(DisplacementMaps {
-        voltage: phi,
-        frame_support: map_designs(&frame_support_grid(&base, &b, &l), &m, at),
-        prestretch: map_designs(&prestretch_grid(&base, &la, &lp), &m, at),
+        voltage,
+        frame_support,
+        prestretch,
     })
 }
 
 /// Fig. 5: the first failure over (B, L0) and over the pre-stretches.
 pub struct FailureMaps {
-    pub frame_support: Grid<Result<Failure, AnalysisError>>,
-    pub prestretch: Grid<Result<Failure, AnalysisError>>,
+    pub frame_support: Grid<Answer<Failure>>,
+    pub prestretch: Grid<Answer<Failure>>,
 }
 
-pub fn fig5() -> R<FailureMaps> {
-    let (base, m) = paper_parts()?;
-    let opts = FailureOptions::default();
-    let b: Vec<f64> = (0..=6).map(|i| 0.020 + 0.005 * f64::from(i)).collect();
-    let l: Vec<f64> = (0..=10).map(|i| 0.020 + 0.002 * f64::from(i)).collect();
-    let pre: Vec<f64> = (0..=8).map(|i| 1.0 + 0.25 * f64::from(i)).collect();
-    let first = |a: &Actuator| failure(a, &opts);
+fn failure_map(scene: &Scene, name: &'static str) -> R<Grid<Answer<Failure>>> {
+    let Outcome::FailureMap(map) = run(scene, name)? else {
+        return Err(wrong("a failure map of Fig. 5"));
+    };
+    Ok(map.grid)
+}
+
+pub fn fig5(scene: &Scene) -> R<FailureMaps> {
     Ok(FailureMaps {
-        frame_support: map_designs(&frame_support_grid(&base, &b, &l), &m, first),
-        prestretch: map_designs(&prestretch_grid(&base, &pre, &pre), &m, first),
+        frame_support: failure_map(scene, "fig5-frame-support")?,
+        prestretch: failure_map(scene, "fig5-prestretch")?,
     })
 }
 
@@ -134,34 +155,21 @@ pub struct Transient {
     pub cycle: Trajectory,
 }
 
-pub fn fig6() -> R<Transient> {
-    let model = paper_model()?;
-    let forcing = SineForcing::new(0.0, 2e3, 24.1)?;
-    // 48 forcing periods of 1/(2f), about 1 s, at 1 kHz-like density (20 samples a period).
-    let section = poincare_section(
-        &model,
-        &forcing,
-        &PoincareOptions {
-            periods: 48,
-            samples_per_period: 20,
-            ..PoincareOptions::default()
-        },
-    )?;
-    let o = &section.orbit;
-    let cycle = simulate(
-        &model,
-        &forcing.to_drive(),
-        &Sampling::Times((0..=200).map(|i| o.period * f64::from(i) / 200.0).collect()),
-        &SimulationOptions {
-            initial: Some(o.start),
-            solver: ShootingOptions::default().solver,
-            ..SimulationOptions::default()
-        },
-    )?;
+pub fn fig6(scene: &Scene) -> R<Transient> {
+    let Outcome::Transient {
+        reference_position,
+        bias,
+        amplitude,
+        frequency: Some(frequency),
+        run: TransientRun::Periodic { section, cycle },
+    } = run(scene, "fig6")?
+    else {
+        return Err(wrong("the sine transient of study fig6"));
+    };
     Ok(Transient {
-        reference_position: model.actuator().reference_position(),
-        forcing,
-        section,
+        reference_position,
+        forcing: SineForcing::new(bias, amplitude, frequency)?,
+        section: *section,
         cycle,
     })
 }
@@ -170,7 +178,7 @@ pub fn fig6() -> R<Transient> {
 /// Eq. 12 and with the constant ζ, and the swept sine with its spectrum.
 pub struct Resonance {
     pub law: Damping,
-    pub identified_at: [f64; 5],
+    pub identified_at: Vec<f64>,
     pub identified: Vec<f64>,
     pub fit: PolynomialFit,
     pub eq12: FrequencyResponse,
@@ -180,58 +188,95 @@ pub struct Resonance {
     pub natural_frequency: f64,
 }
 
-pub fn fig7() -> R<Resonance> {
-    let paper = paper_model()?;
+/// The frequencies of the identification round trip of Fig. 7a.
+const IDENTIFIED_AT: [f64; 5] = [21.0, 22.5, 23.5, 24.5, 26.0];
+
+/// The model's own steady amplitudes (m) at [`IDENTIFIED_AT`] under Eq. 12, each computed
+/// with ζ held at Eq. 12's value there: the "measurements" of the round trip (the paper's are
+/// not published). `cargo xtask reproduce-figures` writes them as
+/// `scenes/paper-amplitudes.csv`, the data file of the scene's `fig7a` study.
+pub fn synthetic_amplitudes(scene: &Scene) -> R<Vec<[f64; 2]>> {
+    let model = scene.model().map_err(scene_error)?;
     let law = Damping::paper_eq12();
-    let model = paper.with_damping(law.clone())?;
-    // The identification step run on the model's own amplitudes at five frequencies (a round
-    // trip: the paper's measured amplitudes are not published).
-    let identified_at = [21.0, 22.5, 23.5, 24.5, 26.0];
     let shooting = ShootingOptions::default();
-    let identify = IdentifyOptions {
-        shooting,
-        ..IdentifyOptions::default()
-    };
-    let mut identified = Vec::new();
-    for &f in &identified_at {
-        let m = model.with_damping(Damping::Constant(law.at_frequency(f)))?;
-        let forcing = SineForcing::new(0.0, 2e3, f)?;
-        let amp = periodic_orbit(&m, &forcing, None, &shooting)?.amplitude;
-        identified.push(identify_damping(&model, &forcing, amp, &identify)?);
-    }
-    let fit = fit_polynomial(&identified_at, &identified, 2)?;
-    let freqs: Vec<f64> = (0..=80).map(|i| 15.0 + 0.25 * f64::from(i)).collect();
-    let drive = SineDrive::new(0.0, 2e3)?;
-    let models = [model.clone(), paper.clone()];
-    let mut rs =
-        frequency_responses(&models, &drive, &freqs, &ResponseOptions::default()).into_iter();
-    let (Some(eq12), Some(constant)) = (rs.next(), rs.next()) else {
-        return Err(FigureError::Missing("a frequency response of Fig. 7b"));
-    };
-    let sweep = swept_sine(
-        &model,
-        &Sweep::paper(0.0, 2e3)?,
-        &SweepOptions {
-            duration: 50.0,
-            sample_rate: 1e3,
-            simulation: SimulationOptions::default(),
-        },
-    )?;
-    Ok(Resonance {
-        law,
-        identified_at,
-        identified,
-        fit,
-        eq12: eq12?,
-        constant: constant?,
-        sweep,
-        reference_position: model.actuator().reference_position(),
-        natural_frequency: natural_frequency(&paper.oscillator(), 0.0)?.frequency,
+    IDENTIFIED_AT
+        .iter()
+        .map(|&f| {
+            let m = model.with_damping(Damping::Constant(law.at_frequency(f)))?;
+            let forcing = SineForcing::new(0.0, 2e3, f)?;
+            Ok([f, periodic_orbit(&m, &forcing, None, &shooting)?.amplitude])
+        })
+        .collect()
+}
+
+/// A whole frequency response (every point with an answer).
+fn whole(c: ResponseCurve) -> R<FrequencyResponse> {
+    Ok(FrequencyResponse {
+        points: c
+            .points
+            .into_iter()
+            .map(|(_, p)| p.map_err(FigureError::Point))
+            .collect::<R<_>>()?,
+        resonance: c.resonance.ok_or(FigureError::Missing("a resonance"))?,
+        stats: c.stats,
     })
 }
 
-/// One parameter study of Fig. 8: the frequency response at each value of a parameter.
-pub struct Study {
+fn response(scene: &Scene, name: &str) -> R<FrequencyResponse> {
+    let Outcome::FrequencyResponse(c) = run(scene, name)? else {
+        return Err(wrong("a frequency response of Fig. 7b"));
+    };
+    whole(c)
+}
+
+pub fn fig7(scene: &Scene) -> R<Resonance> {
+    // The round trip runs the scene's fig7a study on amplitudes computed here and now, so the
+    // figure never depends on a file this command writes.
+    let mut study = scene.study("fig7a").map_err(scene_error)?.clone();
+    let data = synthetic_amplitudes(scene)?;
+    if let StudyKind::IdentifyDamping { data: d, .. } = &mut study.kind {
+        *d = Data::Points(data.clone());
+    }
+    let Outcome::IdentifyDamping { damping, fit, .. } = run_study(scene, &study)? else {
+        return Err(wrong("the identification of study fig7a"));
+    };
+    let Outcome::SweptSine {
+        result,
+        reference_position,
+        ..
+    } = run(scene, "fig7cd")?
+    else {
+        return Err(wrong("the swept sine of study fig7cd"));
+    };
+    let Outcome::NaturalFrequency { points } = run(scene, "natural-frequency")? else {
+        return Err(wrong("the natural frequency"));
+    };
+    let natural = points
+        .first()
+        .ok_or(FigureError::Missing("the natural frequency at 0 V"))?
+        .1
+        .as_ref()
+        .map_err(|e| FigureError::Point(e.clone()))?
+        .frequency;
+    Ok(Resonance {
+        law: Damping::paper_eq12(),
+        identified_at: data.iter().map(|p| p[0]).collect(),
+        identified: damping
+            .into_iter()
+            .map(|z| z.map_err(FigureError::Point))
+            .collect::<R<_>>()?,
+        fit: fit.map_err(FigureError::Point)?,
+        eq12: response(scene, "fig7b-eq12")?,
+        constant: response(scene, "fig7b-constant")?,
+        sweep: *result,
+        reference_position,
+        natural_frequency: natural,
+    })
+}
+
+/// One parameter study of Fig. 8: the frequency response at each value of a parameter, the
+/// values in the figure's unit.
+pub struct Study8 {
     pub id: &'static str,
     pub name: &'static str,
     pub unit: &'static str,
@@ -239,60 +284,30 @@ pub struct Study {
     pub responses: Vec<FrequencyResponse>,
 }
 
-/// Frequency responses of several models (each with its bias), in parallel; each grid is
-/// centred on half the model's natural frequency (the 2f resonance), ± 20 %.
-fn responses(models: &[Model], bias: &[f64]) -> R<Vec<FrequencyResponse>> {
-    let opts = ResponseOptions::default();
-    models
-        .par_iter()
-        .zip(bias.par_iter())
-        .map(|(m, &b)| {
-            let centre = 0.5 * natural_frequency(&m.oscillator(), b)?.frequency;
-            let f: Vec<f64> = (0..=40)
-                .map(|i| centre * (0.8 + 0.01 * f64::from(i)))
-                .collect();
-            Ok(frequency_response(m, &SineDrive::new(b, 2e3)?, &f, &opts)?)
-        })
-        .collect()
-}
-
-pub fn fig8() -> R<Vec<Study>> {
-    let base = paper_model()?.with_damping(Damping::paper_eq12())?;
-    let (g, material) = paper_parts()?;
-    let model_of = |edit: &dyn Fn(&mut GeometryParameters)| -> R<Model> {
-        let mut p: GeometryParameters = g.into();
-        edit(&mut p);
-        let a = Actuator::new(Geometry::new(p)?, material)?;
-        Ok(Model::new(a, base.mass(), Damping::paper_eq12())?)
-    };
-    let study = |id, name, unit, values: &[f64], models: Vec<Model>, bias: &[f64]| -> R<Study> {
-        Ok(Study {
+pub fn fig8(scene: &Scene) -> R<Vec<Study8>> {
+    let one = |id: &'static str, name, unit, factor: f64| -> R<Study8> {
+        let Outcome::ResonanceStudy { curves, .. } = run(scene, &format!("fig{id}"))? else {
+            return Err(wrong("a resonance study of Fig. 8"));
+        };
+        let mut values = Vec::new();
+        let mut responses = Vec::new();
+        for (v, c) in curves {
+            // A label in the figure's unit (mm), free of the conversion's last-digit noise.
+            values.push((v * factor * 1e9).round() / 1e9);
+            responses.push(whole(c.map_err(FigureError::Point)?)?);
+        }
+        Ok(Study8 {
             id,
             name,
             unit,
-            values: values.to_vec(),
-            responses: responses(&models, bias)?,
+            values,
+            responses,
         })
     };
-    let biases = [0.0, 500.0, 1000.0, 1500.0, 2000.0];
-    let a = study("8a", "Φdc", "V", &biases, vec![base.clone(); 5], &biases)?;
-    let l0 = [24.0, 26.0, 28.0, 30.0, 32.0];
-    let models = l0
-        .iter()
-        .map(|&l| model_of(&|p| p.support_length = l * 1e-3))
-        .collect::<R<_>>()?;
-    let b = study("8b", "L0", "mm", &l0, models, &[0.0; 5])?;
-    let bb = [30.0, 32.5, 35.0, 37.5, 40.0];
-    let models = bb
-        .iter()
-        .map(|&x| model_of(&|p| p.frame_radius = x * 1e-3))
-        .collect::<R<_>>()?;
-    let c = study("8c", "B", "mm", &bb, models, &[0.0; 5])?;
-    let la = [1.3, 1.4, 1.5, 1.6, 1.7];
-    let models = la
-        .iter()
-        .map(|&x| model_of(&|p| p.active_prestretch = x))
-        .collect::<R<_>>()?;
-    let d = study("8d", "λa(p)", "", &la, models, &[0.0; 5])?;
-    Ok(vec![a, b, c, d])
+    Ok(vec![
+        one("8a", "Φdc", "V", 1.0)?,
+        one("8b", "L0", "mm", 1e3)?,
+        one("8c", "B", "mm", 1e3)?,
+        one("8d", "λa(p)", "", 1.0)?,
+    ])
 }

@@ -8,10 +8,14 @@ mod compute;
 mod tables;
 mod text;
 
+pub use compute::{paper_scene, synthetic_amplitudes};
+
 use dea_analysis::AnalysisError;
 use dea_analysis::maps::Grid;
 use dea_dynamics::DynamicsError;
 use dea_geometry::GeometryError;
+use dea_scene::Scene;
+use dea_scene::engine::{Answer, PointError};
 use thiserror::Error;
 
 use text::Prose;
@@ -30,6 +34,12 @@ pub enum FigureError {
     /// An analysis failed.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// A point of a study has no answer.
+    #[error(transparent)]
+    Point(#[from] PointError),
+    /// A study gave no result.
+    #[error("{0}")]
+    Study(String),
     /// The model or a fit failed.
     #[error(transparent)]
     Dynamics(#[from] DynamicsError),
@@ -100,11 +110,11 @@ fn n(x: f64) -> Cell {
 }
 
 /// The cell (i, j) of a map, or the error there.
-fn cell<T>(grid: &Grid<Result<T, AnalysisError>>, i: usize, j: usize) -> Result<&T, FigureError> {
+fn cell<T>(grid: &Grid<Answer<T>>, i: usize, j: usize) -> Result<&T, FigureError> {
     grid.get(i, j)
         .ok_or(FigureError::Missing("a cell of a map"))?
         .as_ref()
-        .map_err(|e| FigureError::Analysis(e.clone()))
+        .map_err(|e| FigureError::Point(e.clone()))
 }
 
 const MM: f64 = 1e3;
@@ -140,7 +150,7 @@ fn figure(id: &'static str, svg: String, tables: Vec<Table>, prose: Prose) -> Fi
 type R<T> = Result<T, FigureError>;
 
 /// A group of figures computed together, with its name in the report.
-pub type Group = (&'static str, fn() -> R<Vec<Figure>>);
+pub type Group = (&'static str, fn(&Scene) -> R<Vec<Figure>>);
 
 /// Every group, in the paper's order.
 pub fn groups() -> Vec<Group> {
@@ -154,8 +164,8 @@ pub fn groups() -> Vec<Group> {
     ]
 }
 
-fn fig3() -> R<Vec<Figure>> {
-    let d = compute::fig3b()?;
+fn fig3(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::fig3b(scene)?;
     Ok(vec![figure(
         "3b",
         charts::fig3b(&d)?,
@@ -164,8 +174,8 @@ fn fig3() -> R<Vec<Figure>> {
     )])
 }
 
-fn fig4() -> R<Vec<Figure>> {
-    let d = compute::fig4()?;
+fn fig4(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::fig4(scene)?;
     Ok(vec![
         figure(
             "4a",
@@ -182,8 +192,8 @@ fn fig4() -> R<Vec<Figure>> {
     ])
 }
 
-fn fig5() -> R<Vec<Figure>> {
-    let d = compute::fig5()?;
+fn fig5(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::fig5(scene)?;
     Ok(vec![
         figure(
             "5a",
@@ -208,8 +218,8 @@ fn fig5() -> R<Vec<Figure>> {
     ])
 }
 
-fn fig6() -> R<Vec<Figure>> {
-    let d = compute::fig6()?;
+fn fig6(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::fig6(scene)?;
     Ok(vec![
         figure(
             "6a",
@@ -227,8 +237,8 @@ fn fig6() -> R<Vec<Figure>> {
     ])
 }
 
-fn fig7() -> R<Vec<Figure>> {
-    let d = compute::fig7()?;
+fn fig7(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::fig7(scene)?;
     Ok(vec![
         figure(
             "7a",
@@ -257,8 +267,8 @@ fn fig7() -> R<Vec<Figure>> {
     ])
 }
 
-fn fig8() -> R<Vec<Figure>> {
-    compute::fig8()?
+fn fig8(scene: &Scene) -> R<Vec<Figure>> {
+    compute::fig8(scene)?
         .iter()
         .map(|s| {
             Ok(figure(

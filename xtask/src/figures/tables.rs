@@ -1,10 +1,12 @@
 //! Tabulating: the CSV data of each figure, in the units of its column names.
 
-use dea_analysis::AnalysisError;
 use dea_analysis::failure::Failure;
 use dea_analysis::maps::Grid;
+use dea_scene::engine::Answer;
 
-use super::compute::{DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study, Transient};
+use super::compute::{
+    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+};
 use super::{Cell, FigureError, KV, MM, Table, cell, n};
 
 type R<T> = Result<T, FigureError>;
@@ -21,7 +23,7 @@ pub fn fig3b(d: &StaticCurve) -> Table {
 fn displacement_table(
     name: &str,
     header: [&'static str; 3],
-    grid: &Grid<Result<f64, AnalysisError>>,
+    grid: &Grid<Answer<f64>>,
     unit: f64,
 ) -> R<Table> {
     let mut t = Table::new(name, header.to_vec());
@@ -56,7 +58,7 @@ pub fn fig4b(d: &DisplacementMaps) -> R<Table> {
 fn failure_table(
     name: &str,
     axes: [&'static str; 2],
-    grid: &Grid<Result<Failure, AnalysisError>>,
+    grid: &Grid<Answer<Failure>>,
     unit: f64,
 ) -> R<Table> {
     let mut t = Table::new(

@@ -1,11 +1,13 @@
 //! The paper-comparison text: each figure's title, what the paper states, and what the model
 //! gives, written from the data. Where a number could not be computed the text says so.
 
-use dea_analysis::AnalysisError;
 use dea_analysis::failure::FailureMode;
 use dea_analysis::maps::Grid;
+use dea_scene::engine::Answer;
 
-use super::compute::{DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study, Transient};
+use super::compute::{
+    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+};
 use super::{KV, MM};
 
 /// A figure's title, the paper's statement and the model's.
@@ -35,7 +37,7 @@ impl std::fmt::Display for Maybe {
     }
 }
 
-fn mm(grid: &Grid<Result<f64, AnalysisError>>, i: usize, j: usize) -> Maybe {
+fn mm(grid: &Grid<Answer<f64>>, i: usize, j: usize) -> Maybe {
     Maybe(
         grid.get(i, j).and_then(|r| r.as_ref().ok()).map(|x| x * MM),
         4,
@@ -60,7 +62,7 @@ pub fn fig3b(d: &StaticCurve) -> Prose {
 
 /// Whether every cell is a number that rises along the rows (at each column) and along the
 /// columns (at each row).
-fn monotone(grid: &Grid<Result<f64, AnalysisError>>) -> (bool, bool) {
+fn monotone(grid: &Grid<Answer<f64>>) -> (bool, bool) {
     let v = |i: usize, j: usize| grid.get(i, j).and_then(|r| r.as_ref().ok()).copied();
     let (n, m) = (grid.rows().len(), grid.columns().len());
     let rising = |a: Option<f64>, b: Option<f64>| matches!((a, b), (Some(a), Some(b)) if b > a);
@@ -88,7 +90,7 @@ pub fn fig4a(d: &DisplacementMaps) -> Prose {
 }
 
 /// The spread (largest minus smallest) of the numbers among `cells`.
-fn spread<'a>(cells: impl Iterator<Item = &'a Result<f64, AnalysisError>>) -> f64 {
+fn spread<'a>(cells: impl Iterator<Item = &'a Answer<f64>>) -> f64 {
     let (lo, hi) = cells
         .filter_map(|r| r.as_ref().ok())
         .fold((f64::MAX, f64::MIN), |(lo, hi), &x| {
@@ -118,7 +120,7 @@ pub fn fig4b(d: &DisplacementMaps) -> Prose {
 
 /// The (row, column) axis values, scaled by `unit`, of the cells that fail by loss of tension.
 fn loss_of_tension_cells(
-    grid: &Grid<Result<dea_analysis::failure::Failure, AnalysisError>>,
+    grid: &Grid<Answer<dea_analysis::failure::Failure>>,
     unit: f64,
     show: impl Fn(f64, f64) -> String,
 ) -> String {

@@ -15,6 +15,16 @@
 //! over the target, and the directory is synced, so a crash leaves the old file or the new
 //! one. The temporary file is removed on every error path, and on SIGINT or SIGTERM once
 //! [`remove_temporaries_on_signal`] has been called (the `dea` binary calls it first thing).
+//!
+//! **Run directories.** [`write_directory`] writes a set of files as one directory, all or
+//! nothing: the files go into a new temporary directory beside the target (each synced), which
+//! then takes the target's place in one step (on Linux, `renameat2(RENAME_EXCHANGE)` swaps it
+//! with the previous run, which is then removed; a missing target is a plain rename). After
+//! any interruption the target holds the previous complete run or the new one, never a mix; a
+//! SIGKILL may leave a `.NAME.*.tmp` directory beside it, which SIGINT and SIGTERM do not. A
+//! target that exists must be a previous run (it holds the marker file [`RUN_MARKER`]) or an
+//! empty directory: anything else is refused, so a mistyped `--out` never deletes a user's
+//! files.
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
@@ -39,7 +49,7 @@ pub enum ReadError {
 ///
 /// # Example
 /// ```
-/// use dea_cli::files::{read_bounded, ReadError};
+/// use dea_scene::files::{read_bounded, ReadError};
 /// let dir = tempfile::tempdir()?;
 /// let p = dir.path().join("scene.toml");
 /// std::fs::write(&p, b"0123456789")?;
@@ -91,7 +101,7 @@ fn resolve_links(path: &Path) -> io::Result<PathBuf> {
 ///
 /// # Example
 /// ```
-/// use dea_cli::files::write_whole;
+/// use dea_scene::files::write_whole;
 /// let dir = tempfile::tempdir()?;
 /// let target = dir.path().join("result.json");
 /// let link = dir.path().join("link.json");
@@ -162,6 +172,148 @@ fn keep_owner(file: &File, old: &fs::Metadata) {
     let _ = std::os::unix::fs::fchown(file, Some(old.uid()), Some(old.gid()));
 }
 
+/// The file that marks a directory as a run written by [`write_directory`].
+pub const RUN_MARKER: &str = ".dea-run";
+
+/// Writes `files` (name and bytes; plain names, no directories) as the directory `dir`, whole
+/// or not at all: see the module docs. A `dir` that exists and is neither a previous run nor
+/// empty is an error of kind `AlreadyExists`; a name with a path separator is `InvalidInput`.
+///
+/// # Example
+/// ```
+/// use dea_scene::files::write_directory;
+/// let tmp = tempfile::tempdir()?;
+/// let out = tmp.path().join("out");
+/// write_directory(&out, &[("a.csv".into(), b"x\n".to_vec())])?;
+/// write_directory(&out, &[("b.csv".into(), b"y\n".to_vec())])?;
+/// // The second run replaced the first whole.
+/// assert!(!out.join("a.csv").exists());
+/// assert_eq!(std::fs::read(out.join("b.csv"))?, b"y\n");
+/// // A directory of someone's own files is never replaced.
+/// let mine = tmp.path().join("mine");
+/// std::fs::create_dir(&mine)?;
+/// std::fs::write(mine.join("thesis.tex"), b"...")?;
+/// assert!(write_directory(&mine, &[]).is_err());
+/// # Ok::<(), std::io::Error>(())
+/// ```
+pub fn write_directory(dir: &Path, files: &[(String, Vec<u8>)]) -> io::Result<()> {
+    for (name, _) in files {
+        if name.is_empty()
+            || name.contains('/')
+            || name == "."
+            || name == ".."
+            || name == RUN_MARKER
+        {
+            return Err(io::Error::new(
+                io::ErrorKind::InvalidInput,
+                format!("{name:?} is not a plain file name"),
+            ));
+        }
+    }
+    let (target, exists) = run_target(dir)?;
+    let parent = match target.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    let name = target
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let tmp = tempfile::Builder::new()
+        .prefix(&format!(".{name}."))
+        .suffix(".tmp")
+        .tempdir_in(&parent)?;
+    let tmp_path = tmp.path().to_path_buf();
+    register(&tmp_path);
+    let result = (|| {
+        for (file, bytes) in files {
+            let mut f = OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(tmp_path.join(file))?;
+            f.write_all(bytes)?;
+            f.sync_all()?;
+        }
+        File::create(tmp_path.join(RUN_MARKER))?.sync_all()?;
+        File::open(&tmp_path)?.sync_all()?;
+        // The signal handler takes this lock before it removes temporaries, so it never
+        // removes a directory while it is being swapped into place.
+        let swap = TEMPORARIES.lock();
+        if exists {
+            exchange(&tmp_path, &target)?;
+        } else {
+            fs::rename(&tmp_path, &target)?;
+        }
+        drop(swap);
+        File::open(&parent)?.sync_all()
+    })();
+    // After an exchange the temporary path holds the previous run; either way it goes.
+    let _ = fs::remove_dir_all(&tmp_path);
+    unregister(&tmp_path);
+    drop(tmp);
+    result
+}
+
+/// Checks that `dir` may receive a run: it is missing, empty, or a previous run (see
+/// [`write_directory`]); `--out` is checked this way before any study is computed.
+pub fn check_directory(dir: &Path) -> io::Result<()> {
+    run_target(dir).map(|_| ())
+}
+
+/// The final target of a run directory, and whether it exists (as an empty directory or a
+/// previous run).
+fn run_target(dir: &Path) -> io::Result<(PathBuf, bool)> {
+    let target = resolve_links(dir)?;
+    let exists = match fs::metadata(&target) {
+        Ok(m) if m.is_dir() => {
+            let previous = target.join(RUN_MARKER).is_file();
+            if !previous && fs::read_dir(&target)?.next().is_some() {
+                return Err(io::Error::new(
+                    io::ErrorKind::AlreadyExists,
+                    format!(
+                        "{} exists and is not a dea run (no {RUN_MARKER} in it): choose a new directory, or empty it",
+                        target.display()
+                    ),
+                ));
+            }
+            true
+        }
+        Ok(_) => {
+            return Err(io::Error::new(
+                io::ErrorKind::AlreadyExists,
+                format!("{} exists and is not a directory", target.display()),
+            ));
+        }
+        Err(e) if e.kind() == io::ErrorKind::NotFound => false,
+        Err(e) => return Err(e),
+    };
+    Ok((target, exists))
+}
+
+/// Swaps two directories in one step.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> io::Result<()> {
+    use rustix::fs::{CWD, RenameFlags, renameat_with};
+    match renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE) {
+        Ok(()) => Ok(()),
+        // A file system without the exchange: two renames, with a moment without the target.
+        Err(rustix::io::Errno::INVAL | rustix::io::Errno::NOSYS) => exchange_by_renames(a, b),
+        Err(e) => Err(e.into()),
+    }
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(a: &Path, b: &Path) -> io::Result<()> {
+    exchange_by_renames(a, b)
+}
+
+fn exchange_by_renames(a: &Path, b: &Path) -> io::Result<()> {
+    let old = a.with_extension("old");
+    fs::rename(b, &old)?;
+    fs::rename(a, b)?;
+    fs::rename(&old, a)
+}
+
 fn register(path: &Path) {
     if let Ok(mut t) = TEMPORARIES.lock() {
         t.push(path.to_path_buf());
@@ -180,7 +332,11 @@ pub fn remove_temporaries_on_signal() -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(|| {
         if let Ok(t) = TEMPORARIES.lock() {
             for p in t.iter() {
-                let _ = fs::remove_file(p);
+                if p.is_dir() {
+                    let _ = fs::remove_dir_all(p);
+                } else {
+                    let _ = fs::remove_file(p);
+                }
             }
         }
         std::process::exit(130);

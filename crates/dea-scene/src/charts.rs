@@ -1,0 +1,446 @@
+//! A study's results as SVG charts, in the units a designer reads (mm, kV, Hz): the charts of
+//! docs/figures.md, for any design.
+
+use dea_analysis::failure::FailureMode;
+
+use crate::engine::{Answer, Map, Outcome, ResponseCurve, StudyResult, TransientRun};
+use crate::plot::{Mark, Series, chart};
+use crate::study::Quantity;
+
+const MM: f64 = 1e3;
+const KV: f64 = 1e-3;
+
+/// One chart: the stem of its file, its title, and the SVG text.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chart {
+    /// The file stem.
+    pub name: String,
+    /// The title.
+    pub title: String,
+    /// The SVG document.
+    pub svg: String,
+}
+
+/// How a key path is shown on an axis: its label and the factor from SI.
+#[must_use]
+pub fn axis_of(key: &str) -> (String, f64) {
+    let field = key.rsplit('.').next().unwrap_or(key).replace('_', " ");
+    match key {
+        "actuator.block_radius"
+        | "actuator.frame_radius"
+        | "actuator.support_length"
+        | "actuator.thickness" => (format!("{field} (mm)"), MM),
+        "actuator.mass" => (format!("{field} (g)"), 1e3),
+        "material.shear_modulus" => (format!("{field} (kPa)"), 1e-3),
+        "material.breakdown_strength" => (format!("{field} (MV/m)"), 1e-6),
+        "drive.bias" | "drive.amplitude" => (format!("{field} (kV)"), KV),
+        "drive.frequency" => (format!("{field} (Hz)"), 1.0),
+        "damping.coefficient" => (format!("{field} (N s/m)"), 1.0),
+        _ => (key.to_string(), 1.0),
+    }
+}
+
+/// The charts of a study's result. A chart that cannot be drawn is an error naming it.
+pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
+    let name = &result.name;
+    let mut out = Vec::new();
+    let mut add = |suffix: &str, title: String, x: &str, y: &str, series: Vec<Series>| {
+        let svg = chart(&title, x, y, &series).map_err(|e| format!("chart {name}{suffix}: {e}"))?;
+        out.push(Chart {
+            name: format!("{name}{suffix}"),
+            title,
+            svg,
+        });
+        Ok::<(), String>(())
+    };
+    match &result.outcome {
+        Outcome::StaticCurve {
+            points, failure, ..
+        } => {
+            let pts = ok_points(points, |v, e| (v * KV, e.displacement * MM));
+            let mut s = vec![Series::line("static equilibrium", pts)];
+            if let Ok(f) = failure {
+                s.push(Series::marks(
+                    format!("first failure: {}", f.mode.name()),
+                    vec![(f.voltage * KV, f.displacement * MM)],
+                    Mark::Triangle,
+                ));
+            }
+            add(
+                "",
+                format!("{name}: static displacement"),
+                "voltage (kV)",
+                "displacement D - D0 (mm)",
+                s,
+            )?;
+        }
+        Outcome::DesignMap { voltage, map } => {
+            let s = lines(map, |e| Some(e.displacement * MM));
+            let (x, _) = axis_of(&map.x_key);
+            add(
+                "",
+                format!("{name}: displacement at {:.3} kV", voltage * KV),
+                &x,
+                "displacement (mm)",
+                s,
+            )?;
+        }
+        Outcome::FailureMap(map) => {
+            let (x, xu) = axis_of(&map.x_key);
+            let (y, yu) = axis_of(&map.y_key);
+            let pick = |keep: &dyn Fn(FailureMode) -> bool| -> Vec<(f64, f64)> {
+                map.grid
+                    .iter()
+                    .filter_map(|((i, j), f)| {
+                        let f = f.as_ref().ok()?;
+                        keep(f.mode).then(|| (map.grid.rows()[i] * xu, map.grid.columns()[j] * yu))
+                    })
+                    .collect()
+            };
+            let s = vec![
+                Series::marks(
+                    "loss of tension",
+                    pick(&|m| m == FailureMode::LossOfTension),
+                    Mark::Square,
+                ),
+                Series::marks(
+                    "electrical breakdown",
+                    pick(&|m| m == FailureMode::ElectricalBreakdown),
+                    Mark::Triangle,
+                ),
+                Series::marks(
+                    "pull-in or none",
+                    pick(&|m| matches!(m, FailureMode::PullIn | FailureMode::None)),
+                    Mark::Dot,
+                ),
+            ];
+            add("", format!("{name}: first failure mode"), &x, &y, s)?;
+            add(
+                "_voltage",
+                format!("{name}: critical voltage"),
+                &x,
+                "critical voltage (kV)",
+                lines(map, |f| Some(f.voltage * KV)),
+            )?;
+            add(
+                "_displacement",
+                format!("{name}: largest displacement"),
+                &x,
+                "displacement at failure (mm)",
+                lines(map, |f| Some(f.displacement * MM)),
+            )?;
+        }
+        Outcome::ParameterStudy {
+            key,
+            report,
+            points,
+            ..
+        } => {
+            let (x, xu) = axis_of(key);
+            let series = |f: &dyn Fn(&crate::engine::ParameterPoint) -> Option<f64>| {
+                points
+                    .iter()
+                    .filter_map(|(v, p)| Some((v * xu, f(p.as_ref().ok()?)?)))
+                    .collect::<Vec<_>>()
+            };
+            add(
+                "_reference_position",
+                format!("{name}: reference position D0"),
+                &x,
+                "D0 (mm)",
+                vec![Series::line(
+                    "D0",
+                    series(&|p| Some(p.reference_position * MM)),
+                )],
+            )?;
+            if report.contains(&Quantity::Displacement) {
+                add(
+                    "_displacement",
+                    format!("{name}: static displacement"),
+                    &x,
+                    "displacement (mm)",
+                    vec![Series::line(
+                        "D - D0",
+                        series(&|p| p.displacement.map(|d| d * MM)),
+                    )],
+                )?;
+            }
+            if report.contains(&Quantity::Failure) {
+                add(
+                    "_failure",
+                    format!("{name}: critical voltage"),
+                    &x,
+                    "critical voltage (kV)",
+                    vec![Series::line(
+                        "first failure",
+                        series(&|p| p.failure.map(|f| f.voltage * KV)),
+                    )],
+                )?;
+            }
+            if report.contains(&Quantity::NaturalFrequency) {
+                add(
+                    "_natural_frequency",
+                    format!("{name}: natural frequency"),
+                    &x,
+                    "natural frequency (Hz)",
+                    vec![Series::line(
+                        "small signal",
+                        series(&|p| p.natural_frequency),
+                    )],
+                )?;
+            }
+        }
+        Outcome::Transient {
+            reference_position: d0,
+            run,
+            ..
+        } => {
+            let (transient, cycle, section) = match run {
+                TransientRun::Plain(t) => (t, None, None),
+                TransientRun::Periodic { section, cycle } => {
+                    (&section.transient, Some(cycle), Some(section))
+                }
+            };
+            let time: Vec<(f64, f64)> = transient
+                .time
+                .iter()
+                .zip(&transient.position)
+                .map(|(t, d)| (*t, (d - d0) * MM))
+                .collect();
+            add(
+                "",
+                format!("{name}: displacement"),
+                "time (s)",
+                "displacement D - D0 (mm)",
+                vec![Series::line("transient from rest", time)],
+            )?;
+            let phase = |t: &dea_dynamics::Trajectory| -> Vec<(f64, f64)> {
+                t.position
+                    .iter()
+                    .zip(&t.velocity)
+                    .map(|(d, v)| ((d - d0) * MM, v * MM))
+                    .collect()
+            };
+            let mut s = vec![Series::line("transient", phase(transient))];
+            if let Some(c) = cycle {
+                s.push(Series::line("periodic orbit", phase(c)));
+            }
+            add(
+                "_phase",
+                format!("{name}: phase portrait"),
+                "displacement (mm)",
+                "velocity (mm/s)",
+                s,
+            )?;
+            if let Some(p) = section {
+                let pts = p
+                    .section
+                    .iter()
+                    .map(|[d, v]| ((d - d0) * MM, v * MM))
+                    .collect();
+                let fixed = vec![((p.orbit.start[0] - d0) * MM, p.orbit.start[1] * MM)];
+                add(
+                    "_section",
+                    format!("{name}: Poincaré section"),
+                    "displacement (mm)",
+                    "velocity (mm/s)",
+                    vec![
+                        Series::marks("section, once a period", pts, Mark::Dot),
+                        Series::marks("fixed point (shooting)", fixed, Mark::Triangle),
+                    ],
+                )?;
+            }
+        }
+        Outcome::FrequencyResponse(c) => {
+            add(
+                "",
+                format!("{name}: steady amplitude"),
+                "drive frequency (Hz)",
+                "amplitude (mm)",
+                response_series(c, ""),
+            )?;
+        }
+        Outcome::ResonanceStudy { key, curves } => {
+            let (x, xu) = axis_of(key);
+            let mut s = Vec::new();
+            let mut peaks = Vec::new();
+            for (v, c) in curves {
+                if let Ok(c) = c {
+                    let label = format!("{} = {}", x, crate::tables::number(v * xu));
+                    s.push(Series::line(
+                        label,
+                        ok_points(&c.points, |f, p| (f, p.amplitude * MM)),
+                    ));
+                    if let Some(r) = c.resonance {
+                        peaks.push((v * xu, r.frequency, r.amplitude * MM));
+                    }
+                }
+            }
+            add(
+                "",
+                format!("{name}: steady amplitude"),
+                "drive frequency (Hz)",
+                "amplitude (mm)",
+                s,
+            )?;
+            add(
+                "_resonance",
+                format!("{name}: resonance"),
+                &x,
+                "resonance frequency (Hz)",
+                vec![Series::line(
+                    "resonance",
+                    peaks.iter().map(|p| (p.0, p.1)).collect(),
+                )],
+            )?;
+            add(
+                "_peak",
+                format!("{name}: peak amplitude"),
+                &x,
+                "peak amplitude (mm)",
+                vec![Series::line(
+                    "peak",
+                    peaks.iter().map(|p| (p.0, p.2)).collect(),
+                )],
+            )?;
+        }
+        Outcome::SweptSine {
+            reference_position: d0,
+            result,
+            ..
+        } => {
+            let r = &result.response;
+            add(
+                "",
+                format!("{name}: swept-sine response"),
+                "time (s)",
+                "displacement D - D0 (mm)",
+                vec![Series::line(
+                    "response",
+                    r.time
+                        .iter()
+                        .zip(&r.position)
+                        .map(|(t, d)| (*t, (d - d0) * MM))
+                        .collect(),
+                )],
+            )?;
+            add(
+                "_spectrum",
+                format!("{name}: amplitude spectrum"),
+                "frequency (Hz)",
+                "magnitude (mm)",
+                vec![Series::line(
+                    "spectrum",
+                    result
+                        .frequencies
+                        .iter()
+                        .zip(&result.magnitudes)
+                        .map(|(f, m)| (*f, m * MM))
+                        .collect(),
+                )],
+            )?;
+        }
+        Outcome::IdentifyDamping {
+            data, damping, fit, ..
+        } => {
+            let pts = data
+                .iter()
+                .zip(damping)
+                .filter_map(|(p, z)| z.as_ref().ok().map(|z| (p[0], *z)))
+                .collect();
+            let mut s = vec![Series::marks("identified", pts, Mark::Square)];
+            if let (Ok(f), Some(first), Some(last)) = (fit, data.first(), data.last()) {
+                let law = f.damping();
+                let (a, b) = (first[0], last[0]);
+                s.push(Series::line(
+                    "fit",
+                    (0..=100)
+                        .map(|i| {
+                            let x = a + (b - a) * f64::from(i) / 100.0;
+                            (x, law.at_frequency(x))
+                        })
+                        .collect(),
+                ));
+            }
+            add(
+                "",
+                format!("{name}: identified damping"),
+                "drive frequency (Hz)",
+                "ζ (N s/m)",
+                s,
+            )?;
+        }
+        Outcome::NaturalFrequency { points } => {
+            add(
+                "",
+                format!("{name}: natural frequency"),
+                "bias (kV)",
+                "natural frequency (Hz)",
+                vec![Series::line(
+                    "small signal",
+                    ok_points(points, |b, n| (b * KV, n.frequency)),
+                )],
+            )?;
+        }
+    }
+    Ok(out)
+}
+
+fn ok_points<T>(points: &[(f64, Answer<T>)], f: impl Fn(f64, &T) -> (f64, f64)) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .filter_map(|(x, a)| a.as_ref().ok().map(|a| f(*x, a)))
+        .collect()
+}
+
+/// One line per column of a map, over its rows.
+fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<Series> {
+    let (_, xu) = axis_of(&map.x_key);
+    let (y, yu) = axis_of(&map.y_key);
+    (0..map.grid.columns().len())
+        .map(|j| {
+            let pts = map
+                .grid
+                .rows()
+                .iter()
+                .zip(map.grid.column(j))
+                .filter_map(|(&x, c)| Some((x * xu, value(c.as_ref().ok()?)?)))
+                .collect();
+            Series::line(
+                format!(
+                    "{y} = {}",
+                    crate::tables::number(map.grid.columns()[j] * yu)
+                ),
+                pts,
+            )
+        })
+        .collect()
+}
+
+fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
+    let unstable: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .filter_map(|(f, p)| {
+            p.as_ref()
+                .ok()
+                .filter(|p| !p.stable)
+                .map(|p| (*f, p.amplitude * MM))
+        })
+        .collect();
+    let mut s = vec![Series::line(
+        format!("{label}steady amplitude"),
+        ok_points(&c.points, |f, p| (f, p.amplitude * MM)),
+    )];
+    if !unstable.is_empty() {
+        s.push(Series::marks("unstable", unstable, Mark::Dot));
+    }
+    if let Some(r) = c.resonance {
+        s.push(Series::marks(
+            "resonance",
+            vec![(r.frequency, r.amplitude * MM)],
+            Mark::Triangle,
+        ));
+    }
+    s
+}

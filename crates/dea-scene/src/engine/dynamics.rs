@@ -1,0 +1,715 @@
+//! The dynamic kinds: transients, frequency responses, resonance studies, swept sines and the
+//! identification of damping. Each builds only what it needs: identification needs no damping
+//! law, a steady state no long transient.
+
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::identify::{IdentifyOptions, identify_damping};
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::poincare::{PoincareOptions, poincare_section};
+use dea_analysis::response::{
+    Resonance, ResponseOptions, SteadyMethod, frequency_response, frequency_response_observed,
+};
+use dea_analysis::shooting::ShootingOptions;
+use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
+use dea_dynamics::{
+    Damping, Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate,
+};
+use rayon::prelude::*;
+
+use super::{
+    Answer, MAX_CELLS, Outcome, PointError, ResponseCurve, TransientRun, axis, with_value,
+};
+use crate::SceneError;
+use crate::data::read_amplitudes;
+use crate::scene::Scene;
+use crate::study::{Data, Frequencies, SteadyChoice, StudyKind};
+use crate::values::Values;
+
+/// The most samples a transient or a swept sine may record.
+pub const MAX_SAMPLES: usize = 2_000_000;
+
+/// Samples of the periodic orbit's one drawn cycle.
+const CYCLE_SAMPLES: u32 = 200;
+
+#[derive(Debug, Clone)]
+pub(crate) enum FrequencyPlan {
+    Hz(Vec<f64>),
+    Relative { natural: f64, factors: Vec<f64> },
+}
+
+#[derive(Debug, Clone)]
+pub(crate) enum DynamicsPlan {
+    Transient {
+        model: Box<Model>,
+        bias: f64,
+        amplitude: f64,
+        timing: Timing,
+        simulation: SimulationOptions,
+    },
+    Response {
+        scene: Box<Scene>,
+        frequencies: FrequencyPlan,
+        options: ResponseOptions,
+    },
+    Resonance {
+        scene: Box<Scene>,
+        key: String,
+        values: Vec<f64>,
+        frequencies: FrequencyPlan,
+    },
+    Swept {
+        model: Box<Model>,
+        sweep: Sweep,
+        options: SweepOptions,
+    },
+    Identify {
+        model: Box<Model>,
+        drive: SineDrive,
+        data: Vec<[f64; 2]>,
+        degree: usize,
+    },
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Timing {
+    Periodic {
+        frequency: f64,
+        periods: usize,
+        samples_per_period: usize,
+    },
+    Plain {
+        duration: f64,
+        sample_rate: f64,
+    },
+}
+
+/// The scene with the study's own drive fields written into `[drive]`, so that a sweep of
+/// `drive.bias` starts from them.
+fn with_drive(scene: &Scene, fields: [(&str, Option<f64>); 3]) -> Result<Scene, SceneError> {
+    let mut s = scene.clone();
+    for (key, v) in fields {
+        if let Some(v) = v {
+            s.set(&format!("drive.{key}"), v)?;
+        }
+    }
+    s.validate().map_err(|e| match e {
+        SceneError::Invalid {
+            key,
+            value,
+            requirement,
+        } => SceneError::Invalid {
+            key: key.trim_start_matches("drive.").to_string(),
+            value,
+            requirement,
+        },
+        other => other,
+    })?;
+    Ok(s)
+}
+
+fn bias(s: &Scene) -> f64 {
+    s.drive.and_then(|d| d.bias).unwrap_or(0.0)
+}
+
+fn amplitude(s: &Scene, why: &str) -> Result<f64, SceneError> {
+    s.drive
+        .and_then(|d| d.amplitude)
+        .ok_or_else(|| SceneError::missing("amplitude", format!("{why} (or [drive] amplitude)")))
+}
+
+fn invalid(e: impl Into<dea_analysis::AnalysisError>) -> SceneError {
+    match e.into() {
+        dea_analysis::AnalysisError::InvalidParameter(p) => {
+            SceneError::invalid(p.name, p.value, p.requirement)
+        }
+        other => SceneError::Parse(other.to_string()),
+    }
+}
+
+fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPlan, SceneError> {
+    let checked = |v: &Values, key: &'static str| -> Result<Vec<f64>, SceneError> {
+        let v = v.resolve(key)?;
+        if v.len() > MAX_CELLS {
+            return Err(SceneError::invalid(
+                key,
+                format!("({} values)", v.len()),
+                format!("at most {MAX_CELLS} values"),
+            ));
+        }
+        dea_numerics::check::increasing_positive(key, &v)
+            .map_err(|e| SceneError::invalid(key, e.value, e.requirement))?;
+        Ok(v)
+    };
+    Ok(match f {
+        Frequencies::Hz(v) => FrequencyPlan::Hz(checked(v, "frequencies")?),
+        Frequencies::Relative { natural, factors } => {
+            dea_numerics::check::positive("frequencies.natural", *natural)
+                .map_err(|e| SceneError::invalid(e.name, e.value, e.requirement))?;
+            scene.oscillator("frequencies relative to the natural frequency need the mass")?;
+            FrequencyPlan::Relative {
+                natural: *natural,
+                factors: checked(factors, "frequencies.factors")?,
+            }
+        }
+    })
+}
+
+fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
+    Ok(SimulationOptions {
+        solver: scene.solver()?,
+        ..SimulationOptions::default()
+    })
+}
+
+fn samples(count: f64, key: &str) -> Result<(), SceneError> {
+    #[allow(clippy::cast_precision_loss)]
+    if count > MAX_SAMPLES as f64 {
+        return Err(SceneError::invalid(
+            key,
+            format!("({count} samples)"),
+            format!("a record of at most {MAX_SAMPLES} samples"),
+        ));
+    }
+    Ok(())
+}
+
+/// The plan of a dynamic kind.
+#[allow(clippy::too_many_lines)]
+pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, SceneError> {
+    Ok(match kind {
+        StudyKind::Transient {
+            bias: b,
+            amplitude: a,
+            frequency: f,
+            duration,
+            periods,
+            sample_rate,
+            samples_per_period,
+        } => {
+            let s = with_drive(scene, [("bias", *b), ("amplitude", *a), ("frequency", *f)])?;
+            let model = s.model()?;
+            let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
+            let one_of = |a: bool, b: bool, keys: &str| {
+                if a == b {
+                    Err(SceneError::invalid(
+                        keys.split(' ').next().unwrap_or(keys),
+                        if a { "both given" } else { "neither given" },
+                        format!("exactly one of {keys}"),
+                    ))
+                } else {
+                    Ok(())
+                }
+            };
+            let timing = if amplitude == 0.0 {
+                let (Some(duration), Some(rate)) = (*duration, *sample_rate) else {
+                    return Err(SceneError::missing(
+                        "duration",
+                        "a transient under a constant voltage needs duration and sample_rate",
+                    ));
+                };
+                let duration =
+                    dea_numerics::check::positive("duration", duration).map_err(invalid)?;
+                let rate = dea_numerics::check::positive("sample_rate", rate).map_err(invalid)?;
+                samples(duration * rate, "sample_rate")?;
+                Timing::Plain {
+                    duration,
+                    sample_rate: rate,
+                }
+            } else {
+                let frequency = s.drive.and_then(|d| d.frequency).ok_or_else(|| {
+                    SceneError::missing(
+                        "frequency",
+                        "a sine transient needs its frequency (or [drive] frequency)",
+                    )
+                })?;
+                let period = SineForcing::new(bias(&s), amplitude, frequency)
+                    .map_err(invalid)?
+                    .period();
+                one_of(duration.is_some(), periods.is_some(), "duration periods")?;
+                one_of(
+                    sample_rate.is_some(),
+                    samples_per_period.is_some(),
+                    "sample_rate samples_per_period",
+                )?;
+                #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+                let whole = |x: f64, key: &'static str| -> Result<usize, SceneError> {
+                    let n = dea_numerics::check::positive(key, x)
+                        .map_err(invalid)?
+                        .round();
+                    if n < 1.0 || n > MAX_SAMPLES as f64 {
+                        return Err(SceneError::invalid(
+                            key,
+                            x,
+                            "enough for at least one whole forcing period (or sample a period)",
+                        ));
+                    }
+                    Ok(n as usize)
+                };
+                let periods = match (periods, duration) {
+                    (Some(n), _) => {
+                        dea_numerics::check::at_least_one("periods", *n).map_err(invalid)?
+                    }
+                    (None, Some(d)) => whole(d / period, "duration")?,
+                    (None, None) => 0,
+                };
+                let spp = match (samples_per_period, sample_rate) {
+                    (Some(n), _) => dea_numerics::check::at_least_one("samples_per_period", *n)
+                        .map_err(invalid)?,
+                    (None, Some(r)) => whole(r * period, "sample_rate")?,
+                    (None, None) => 0,
+                };
+                #[allow(clippy::cast_precision_loss)]
+                samples((periods * spp) as f64, "samples_per_period")?;
+                Timing::Periodic {
+                    frequency,
+                    periods,
+                    samples_per_period: spp,
+                }
+            };
+            DynamicsPlan::Transient {
+                bias: bias(&s),
+                amplitude,
+                model: Box::new(model),
+                timing,
+                simulation: simulation(&s)?,
+            }
+        }
+        StudyKind::FrequencyResponse {
+            bias: b,
+            amplitude: a,
+            frequencies: f,
+            method,
+            harmonics,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", *a), ("frequency", None)],
+            )?;
+            s.model()?;
+            amplitude(&s, "a frequency response needs Phi_ac")?;
+            let harmonics = harmonics.unwrap_or(8);
+            if !(1..=256).contains(&harmonics) {
+                return Err(SceneError::invalid(
+                    "harmonics",
+                    harmonics,
+                    "between 1 and 256",
+                ));
+            }
+            let options = ResponseOptions {
+                method: match method.unwrap_or(SteadyChoice::HarmonicBalance) {
+                    SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
+                    SteadyChoice::Shooting => SteadyMethod::Shooting,
+                },
+                ..ResponseOptions::default()
+            };
+            DynamicsPlan::Response {
+                frequencies: frequencies(&s, f)?,
+                scene: Box::new(s),
+                options,
+            }
+        }
+        StudyKind::ResonanceStudy {
+            parameter,
+            values,
+            bias: b,
+            amplitude: a,
+            frequencies: f,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", *a), ("frequency", None)],
+            )?;
+            s.model()?;
+            amplitude(&s, "a resonance study needs Phi_ac")?;
+            let values = axis(&s, parameter, values, "values").map_err(|e| match e {
+                SceneError::Invalid {
+                    key,
+                    value,
+                    requirement,
+                } if key == "values.key" => SceneError::Invalid {
+                    key: "parameter".into(),
+                    value,
+                    requirement,
+                },
+                other => other,
+            })?;
+            DynamicsPlan::Resonance {
+                frequencies: frequencies(&s, f)?,
+                scene: Box::new(s),
+                key: parameter.clone(),
+                values,
+            }
+        }
+        StudyKind::SweptSine {
+            bias: b,
+            amplitude: a,
+            start,
+            rate,
+            duration,
+            sample_rate,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", *a), ("frequency", None)],
+            )?;
+            let model = s.model()?;
+            let sweep = Sweep::new(
+                bias(&s),
+                amplitude(&s, "a swept sine needs Phi_ac")?,
+                *start,
+                *rate,
+            )
+            .map_err(|e| match invalid(e) {
+                SceneError::Invalid {
+                    key,
+                    value,
+                    requirement,
+                } if key == "start_frequency" => SceneError::Invalid {
+                    key: "start".into(),
+                    value,
+                    requirement,
+                },
+                other => other,
+            })?;
+            let duration = dea_numerics::check::positive("duration", *duration).map_err(invalid)?;
+            let rate =
+                dea_numerics::check::positive("sample_rate", *sample_rate).map_err(invalid)?;
+            samples(duration * rate, "sample_rate")?;
+            if sweep.frequency_at(duration) < 0.0 {
+                return Err(SceneError::invalid(
+                    "duration",
+                    duration,
+                    "short enough that a sweep down stays at or above 0 Hz",
+                ));
+            }
+            DynamicsPlan::Swept {
+                options: SweepOptions {
+                    duration,
+                    sample_rate: rate,
+                    simulation: simulation(&s)?,
+                },
+                model: Box::new(model),
+                sweep,
+            }
+        }
+        StudyKind::IdentifyDamping {
+            data,
+            bias: b,
+            amplitude: a,
+            degree,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", *a), ("frequency", None)],
+            )?;
+            // The law is what is identified: the model's own damping is never used.
+            let oscillator = s.oscillator("identifying the damping needs the block mass")?;
+            let model = Model::new(
+                *oscillator.actuator(),
+                oscillator.mass(),
+                Damping::Constant(0.0),
+            )
+            .map_err(crate::error::dynamics_error)?;
+            let points = match data {
+                Data::File(path) => read_amplitudes(s.directory.as_deref(), path)?,
+                Data::Points(p) => crate::data::check_amplitudes(p.clone(), "data")?,
+            };
+            if *degree + 1 > points.len() {
+                return Err(SceneError::invalid(
+                    "degree",
+                    degree,
+                    format!("below the number of data points ({})", points.len()),
+                ));
+            }
+            DynamicsPlan::Identify {
+                drive: SineDrive::new(
+                    bias(&s),
+                    amplitude(
+                        &s,
+                        "identifying the damping needs the Phi_ac of the measurement",
+                    )?,
+                )
+                .map_err(invalid)?,
+                model: Box::new(model),
+                data: points,
+                degree: *degree,
+            }
+        }
+        _ => unreachable_kind(kind)?,
+    })
+}
+
+fn unreachable_kind(kind: &StudyKind) -> Result<DynamicsPlan, SceneError> {
+    Err(SceneError::invalid(
+        "kind",
+        kind.name(),
+        "a dynamic study kind",
+    ))
+}
+
+/// The frequency response of `model` under `drive` at `frequencies`. When the whole curve has
+/// no answer (a frequency without a periodic orbit), each frequency is solved alone so that
+/// the points with an answer keep it and the others say why.
+fn curve(
+    model: &Model,
+    drive: &SineDrive,
+    frequencies: &[f64],
+    options: &ResponseOptions,
+    tick: &(dyn Fn(usize) + Sync),
+) -> ResponseCurve {
+    let whole =
+        frequency_response_observed(model, drive, frequencies, options, &mut |_, _| tick(1));
+    match whole {
+        Ok(r) => ResponseCurve {
+            bias: drive.bias(),
+            amplitude: drive.amplitude(),
+            points: r.points.iter().map(|p| (p.frequency, Ok(*p))).collect(),
+            resonance: Some(r.resonance),
+            stats: r.stats,
+        },
+        Err(_) => {
+            let mut stats = RunStats::default();
+            let points: Vec<_> = frequencies
+                .iter()
+                .map(|&f| {
+                    let r = frequency_response(model, drive, &[f], options);
+                    if let Ok(r) = &r {
+                        stats = stats + r.stats;
+                    }
+                    (f, r.map(|r| r.points[0]).map_err(PointError::from))
+                })
+                .collect();
+            let resonance = points
+                .iter()
+                .filter_map(|(_, p)| p.as_ref().ok())
+                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+                .map(|p| Resonance {
+                    frequency: p.frequency,
+                    amplitude: p.amplitude,
+                    bracketed: false,
+                });
+            ResponseCurve {
+                bias: drive.bias(),
+                amplitude: drive.amplitude(),
+                points,
+                resonance,
+                stats,
+            }
+        }
+    }
+}
+
+/// The grid of a frequency plan for `model` at `bias`.
+fn grid(plan: &FrequencyPlan, model: &Model, bias: f64) -> Answer<Vec<f64>> {
+    Ok(match plan {
+        FrequencyPlan::Hz(f) => f.clone(),
+        FrequencyPlan::Relative { natural, factors } => {
+            let centre = natural * natural_frequency(&model.oscillator(), bias)?.frequency;
+            factors.iter().map(|k| centre * k).collect()
+        }
+    })
+}
+
+fn curve_of(
+    scene: &Scene,
+    plan: &FrequencyPlan,
+    options: &ResponseOptions,
+    tick: &(dyn Fn(usize) + Sync),
+) -> Answer<ResponseCurve> {
+    let model = scene.model()?;
+    let b = bias(scene);
+    let drive = SineDrive::new(b, amplitude(scene, "")?)?;
+    let f = grid(plan, &model, b)?;
+    Ok(curve(&model, &drive, &f, options, tick))
+}
+
+/// ζ at each measured amplitude `data` (`[f, amplitude]`, Hz and m) under `drive`, each found
+/// alone (in parallel), and the polynomial of `degree` fitted to the points that have an
+/// answer.
+pub fn identify(
+    model: &Model,
+    drive: &SineDrive,
+    data: &[[f64; 2]],
+    degree: usize,
+    tick: &(dyn Fn(usize) + Sync),
+) -> (Vec<Answer<f64>>, Answer<dea_dynamics::PolynomialFit>) {
+    let options = IdentifyOptions {
+        shooting: ShootingOptions::default(),
+        ..IdentifyOptions::default()
+    };
+    let damping: Vec<Answer<f64>> = data
+        .par_iter()
+        .map(|&[f, amp]| {
+            let r = drive
+                .at(f)
+                .and_then(|forcing| identify_damping(model, &forcing, amp, &options))
+                .map_err(PointError::from);
+            tick(1);
+            r
+        })
+        .collect();
+    let (f, z): (Vec<f64>, Vec<f64>) = data
+        .iter()
+        .zip(&damping)
+        .filter_map(|(p, z)| z.as_ref().ok().map(|z| (p[0], *z)))
+        .unzip();
+    let fit = fit_polynomial(&f, &z, degree).map_err(PointError::from);
+    (damping, fit)
+}
+
+impl DynamicsPlan {
+    pub(crate) fn size(&self) -> usize {
+        match self {
+            Self::Transient { .. } | Self::Swept { .. } => 1,
+            Self::Response { frequencies, .. } => frequency_count(frequencies),
+            Self::Resonance {
+                values,
+                frequencies,
+                ..
+            } => values.len() * frequency_count(frequencies),
+            Self::Identify { data, .. } => data.len(),
+        }
+    }
+
+    pub(crate) fn run(&self, tick: &(dyn Fn(usize) + Sync)) -> Result<Outcome, PointError> {
+        Ok(match self {
+            Self::Transient {
+                model,
+                bias,
+                amplitude,
+                timing,
+                simulation,
+            } => {
+                let run = match *timing {
+                    Timing::Periodic {
+                        frequency,
+                        periods,
+                        samples_per_period,
+                    } => {
+                        let forcing = SineForcing::new(*bias, *amplitude, frequency)?;
+                        let section = poincare_section(
+                            model,
+                            &forcing,
+                            &PoincareOptions {
+                                periods,
+                                samples_per_period,
+                                simulation: *simulation,
+                                shooting: ShootingOptions::default(),
+                            },
+                        )?;
+                        let o = &section.orbit;
+                        let cycle = simulate(
+                            model,
+                            &forcing.to_drive(),
+                            &Sampling::Times(
+                                (0..=CYCLE_SAMPLES)
+                                    .map(|i| o.period * f64::from(i) / f64::from(CYCLE_SAMPLES))
+                                    .collect(),
+                            ),
+                            &SimulationOptions {
+                                initial: Some(o.start),
+                                solver: ShootingOptions::default().solver,
+                                ..SimulationOptions::default()
+                            },
+                        )?;
+                        TransientRun::Periodic {
+                            section: Box::new(section),
+                            cycle,
+                        }
+                    }
+                    Timing::Plain {
+                        duration,
+                        sample_rate,
+                    } => {
+                        let t = simulate(
+                            model,
+                            &Drive::Constant { voltage: *bias },
+                            &Sampling::Rate {
+                                rate: sample_rate,
+                                duration,
+                            },
+                            simulation,
+                        )?;
+                        if let Some(ev) = t.event {
+                            return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
+                        }
+                        TransientRun::Plain(t)
+                    }
+                };
+                tick(1);
+                Outcome::Transient {
+                    reference_position: model.actuator().reference_position(),
+                    bias: *bias,
+                    amplitude: *amplitude,
+                    frequency: match timing {
+                        Timing::Periodic { frequency, .. } => Some(*frequency),
+                        Timing::Plain { .. } => None,
+                    },
+                    run,
+                }
+            }
+            Self::Response {
+                scene,
+                frequencies,
+                options,
+            } => Outcome::FrequencyResponse(curve_of(scene, frequencies, options, tick)?),
+            Self::Resonance {
+                scene,
+                key,
+                values,
+                frequencies,
+            } => {
+                let options = ResponseOptions::default();
+                let curves = values
+                    .par_iter()
+                    .map(|&v| {
+                        let c = with_value(scene, key, v)
+                            .and_then(|s| curve_of(&s, frequencies, &options, tick));
+                        (v, c)
+                    })
+                    .collect();
+                Outcome::ResonanceStudy {
+                    key: key.clone(),
+                    curves,
+                }
+            }
+            Self::Swept {
+                model,
+                sweep,
+                options,
+            } => {
+                let result = swept_sine(model, sweep, options)?;
+                tick(1);
+                Outcome::SweptSine {
+                    reference_position: model.actuator().reference_position(),
+                    sweep: *sweep,
+                    duration: options.duration,
+                    sample_rate: options.sample_rate,
+                    result: Box::new(result),
+                }
+            }
+            Self::Identify {
+                model,
+                drive,
+                data,
+                degree,
+            } => {
+                let (damping, fit) = identify(model, drive, data, *degree, tick);
+                Outcome::IdentifyDamping {
+                    bias: drive.bias(),
+                    amplitude: drive.amplitude(),
+                    data: data.clone(),
+                    damping,
+                    fit,
+                }
+            }
+        })
+    }
+}
+
+fn frequency_count(f: &FrequencyPlan) -> usize {
+    match f {
+        FrequencyPlan::Hz(v) => v.len(),
+        FrequencyPlan::Relative { factors, .. } => factors.len(),
+    }
+}

@@ -1,0 +1,200 @@
+//! The scene's numeric keys by path (`actuator.frame_radius`, `damping.polynomial[1]`): what a
+//! study sweeps and what a study's `set` table overrides.
+
+use crate::SceneError;
+use crate::scene::{DampingTable, DriveTable, Scene};
+
+/// Every numeric key path a study may name, apart from the elements of
+/// `damping.polynomial`, which are `damping.polynomial[0]`, `damping.polynomial[1]`, ….
+pub const NUMERIC_KEYS: [&str; 19] = [
+    "actuator.block_radius",
+    "actuator.frame_radius",
+    "actuator.support_length",
+    "actuator.thickness",
+    "actuator.active_prestretch",
+    "actuator.passive_prestretch",
+    "actuator.mass",
+    "material.shear_modulus",
+    "material.limiting_stretch",
+    "material.relative_permittivity",
+    "material.breakdown_strength",
+    "material.breakdown_exponent",
+    "damping.coefficient",
+    "drive.bias",
+    "drive.amplitude",
+    "drive.frequency",
+    "solver.rtol",
+    "solver.atol",
+    "damping.polynomial[i]",
+];
+
+fn unknown(key: &str) -> SceneError {
+    SceneError::invalid(
+        "key",
+        format!("{key:?}"),
+        format!("a numeric key of the scene, one of {:?}", &NUMERIC_KEYS[..]),
+    )
+}
+
+/// The index of `damping.polynomial[i]`.
+fn polynomial_index(key: &str) -> Option<usize> {
+    key.strip_prefix("damping.polynomial[")?
+        .strip_suffix(']')?
+        .parse()
+        .ok()
+}
+
+impl Scene {
+    /// Whether `key` names a numeric key of this scene that [`Scene::set`] can change.
+    pub fn check_key(&self, key: &str) -> Result<(), SceneError> {
+        let mut probe = self.clone();
+        let value = probe.get(key)?;
+        probe.set(key, value.unwrap_or(1.0))
+    }
+
+    /// The value at `key`, or `None` where the scene leaves it to a preset or a default (a
+    /// material field under a preset, an absent drive field).
+    pub fn get(&self, key: &str) -> Result<Option<f64>, SceneError> {
+        let g = &self.actuator.geometry;
+        let m = &self.material;
+        let d = self.drive.unwrap_or_default();
+        Ok(match key {
+            "actuator.block_radius" => Some(g.block_radius),
+            "actuator.frame_radius" => Some(g.frame_radius),
+            "actuator.support_length" => Some(g.support_length),
+            "actuator.thickness" => Some(g.thickness),
+            "actuator.active_prestretch" => Some(g.active_prestretch),
+            "actuator.passive_prestretch" => Some(g.passive_prestretch),
+            "actuator.mass" => self.actuator.mass,
+            "material.shear_modulus" => m.shear_modulus,
+            "material.limiting_stretch" => m.limiting_stretch,
+            "material.relative_permittivity" => m.relative_permittivity,
+            "material.breakdown_strength" => m.breakdown_strength,
+            "material.breakdown_exponent" => m.breakdown_exponent,
+            "damping.coefficient" => self.damping.as_ref().and_then(|t| t.coefficient),
+            "drive.bias" => d.bias,
+            "drive.amplitude" => d.amplitude,
+            "drive.frequency" => d.frequency,
+            "solver.rtol" => Some(self.solver.unwrap_or_default().rtol),
+            "solver.atol" => Some(self.solver.unwrap_or_default().atol),
+            _ => match polynomial_index(key) {
+                Some(i) => {
+                    let c = self.damping.as_ref().and_then(|t| t.polynomial.as_ref());
+                    match c.and_then(|c| c.get(i)) {
+                        Some(&v) => Some(v),
+                        None => return Err(no_coefficient(key, c.map_or(0, Vec::len))),
+                    }
+                }
+                None => return Err(unknown(key)),
+            },
+        })
+    }
+
+    /// Sets `key` to `value`. Setting `damping.coefficient` makes the damping constant (it
+    /// replaces a polynomial); `damping.polynomial[i]` must name a coefficient the scene has.
+    /// The value is checked when the scene's parts are built, so an invalid design is an error
+    /// of the analysis at that point, not here.
+    pub fn set(&mut self, key: &str, value: f64) -> Result<(), SceneError> {
+        let g = &mut self.actuator.geometry;
+        let m = &mut self.material;
+        let drive = || DriveTable::default();
+        match key {
+            "actuator.block_radius" => g.block_radius = value,
+            "actuator.frame_radius" => g.frame_radius = value,
+            "actuator.support_length" => g.support_length = value,
+            "actuator.thickness" => g.thickness = value,
+            "actuator.active_prestretch" => g.active_prestretch = value,
+            "actuator.passive_prestretch" => g.passive_prestretch = value,
+            "actuator.mass" => self.actuator.mass = Some(value),
+            "material.shear_modulus" => m.shear_modulus = Some(value),
+            "material.limiting_stretch" => m.limiting_stretch = Some(value),
+            "material.relative_permittivity" => m.relative_permittivity = Some(value),
+            "material.breakdown_strength" => m.breakdown_strength = Some(value),
+            "material.breakdown_exponent" => m.breakdown_exponent = Some(value),
+            "damping.coefficient" => {
+                self.damping = Some(DampingTable {
+                    coefficient: Some(value),
+                    polynomial: None,
+                });
+            }
+            "drive.bias" => self.drive.get_or_insert_with(drive).bias = Some(value),
+            "drive.amplitude" => self.drive.get_or_insert_with(drive).amplitude = Some(value),
+            "drive.frequency" => self.drive.get_or_insert_with(drive).frequency = Some(value),
+            "solver.rtol" => self.solver.get_or_insert_with(Default::default).rtol = value,
+            "solver.atol" => self.solver.get_or_insert_with(Default::default).atol = value,
+            _ => {
+                let i = polynomial_index(key).ok_or_else(|| unknown(key))?;
+                let c = self.damping.as_mut().and_then(|t| t.polynomial.as_mut());
+                let n = c.as_ref().map_or(0, |c| c.len());
+                match c.and_then(|c| c.get_mut(i)) {
+                    Some(slot) => *slot = value,
+                    None => return Err(no_coefficient(key, n)),
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Scene {
+    /// Sets `key` to a study's `set` value: a number ([`Scene::set`]), or the list of
+    /// `damping.polynomial`, which makes the damping that polynomial.
+    pub fn apply(&mut self, key: &str, value: &crate::study::Setting) -> Result<(), SceneError> {
+        match value {
+            crate::study::Setting::Number(x) => self.set(key, *x),
+            crate::study::Setting::List(c) if key == "damping.polynomial" => {
+                self.damping = Some(DampingTable {
+                    coefficient: None,
+                    polynomial: Some(c.clone()),
+                });
+                Ok(())
+            }
+            crate::study::Setting::List(_) => Err(SceneError::invalid(
+                "key",
+                format!("{key:?}"),
+                "a number (only damping.polynomial takes a list)",
+            )),
+        }
+    }
+}
+
+fn no_coefficient(key: &str, len: usize) -> SceneError {
+    SceneError::invalid(
+        "key",
+        format!("{key:?}"),
+        format!("an element of damping.polynomial, which has {len} coefficients"),
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_named_key_reads_and_writes_itself() {
+        let mut s = Scene::paper();
+        s.damping = Some(DampingTable {
+            coefficient: None,
+            polynomial: Some(vec![1.0, 2.0, 3.0]),
+        });
+        for key in NUMERIC_KEYS
+            .iter()
+            .filter(|k| !k.ends_with("[i]") && **k != "damping.coefficient")
+            .chain(&["damping.polynomial[2]"])
+        {
+            s.set(key, 0.125).unwrap();
+            assert_eq!(s.get(key).unwrap(), Some(0.125), "{key}");
+        }
+        s.set("damping.coefficient", 0.5).unwrap();
+        assert_eq!(s.damping().unwrap(), dea_dynamics::Damping::Constant(0.5));
+    }
+
+    #[test]
+    fn unknown_keys_and_missing_coefficients_are_named() {
+        let mut s = Scene::paper();
+        for key in ["actuator.colour", "damping.polynomial[0]", "material", ""] {
+            let e = s.set(key, 1.0).unwrap_err().to_string();
+            assert!(e.contains(&format!("{key:?}")), "{e}");
+        }
+    }
+}

@@ -1,0 +1,524 @@
+//! A study's results as CSV tables (SI units, column names below) and its key numbers as
+//! JSON. A point with no answer keeps its row: its numbers are empty and its `status` (or, in a
+//! failure map, its `mode`) says why.
+//!
+//! | kind | file | columns (units) |
+//! |---|---|---|
+//! | static-curve | NAME.csv | voltage (V), position (m), displacement (m), active_radial_stretch, passive_radial_stretch, stiffness (N/m), stable, status |
+//! | design-map | NAME.csv | X, Y (key paths), position (m), displacement (m), stable, status |
+//! | failure-map | NAME.csv | X, Y, mode, voltage (V), displacement (m) |
+//! | parameter-study | NAME.csv | KEY, reference_position (m), displacement (m), mode, critical_voltage (V), critical_displacement (m), natural_frequency (Hz) (those reported), status |
+//! | transient | NAME.csv, NAME_section.csv, NAME_cycle.csv | time (s) or period (count), displacement (m, D − D0), velocity (m/s) |
+//! | frequency-response | NAME.csv | frequency (Hz), amplitude (m), mean (m, D − D0), stable, status |
+//! | resonance-study | NAME.csv, NAME_resonance.csv | KEY, frequency (Hz), amplitude (m), mean (m), stable, status; KEY, resonance_frequency (Hz), resonance_amplitude (m), bracketed, status |
+//! | swept-sine | NAME.csv, NAME_spectrum.csv | time (s), displacement (m), drive_frequency (Hz); frequency (Hz), magnitude (m) |
+//! | identify-damping | NAME.csv | frequency (Hz), amplitude (m), damping (N s/m), fitted_damping (N s/m), status |
+//! | natural-frequency | NAME.csv | bias (V), frequency (Hz), position (m), status |
+
+use serde_json::{Value, json};
+
+use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
+use crate::study::Quantity;
+
+/// One CSV table.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Table {
+    /// The file stem.
+    pub name: String,
+    /// The column names.
+    pub header: Vec<String>,
+    /// The rows, as text.
+    pub rows: Vec<Vec<String>>,
+}
+
+impl Table {
+    fn new(name: impl Into<String>, header: &[&str]) -> Self {
+        Self {
+            name: name.into(),
+            header: header.iter().map(|h| (*h).to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// The CSV text: the header row, then one line per row.
+    #[must_use]
+    pub fn csv(&self) -> String {
+        let mut s = self.header.join(",");
+        s.push('\n');
+        for r in &self.rows {
+            s.push_str(&r.join(","));
+            s.push('\n');
+        }
+        s
+    }
+}
+
+/// A number as a CSV cell: the shortest text that reads back as the same `f64`, in plain
+/// notation between 1e-4 and 1e15 and in exponent notation outside.
+#[must_use]
+pub fn number(x: f64) -> String {
+    let a = x.abs();
+    if x == 0.0 || (1e-4..1e15).contains(&a) || !x.is_finite() {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
+}
+
+fn status<T>(a: &Answer<T>) -> String {
+    match a {
+        Ok(_) => "ok".into(),
+        Err(e) => e.label().into(),
+    }
+}
+
+/// Cells from an answer, or as many empty cells.
+fn cells<T>(a: &Answer<T>, n: usize, f: impl Fn(&T) -> Vec<String>) -> Vec<String> {
+    a.as_ref().map_or_else(|_| vec![String::new(); n], f)
+}
+
+/// The tables of a study's result.
+#[must_use]
+pub fn tables(result: &StudyResult) -> Vec<Table> {
+    let name = &result.name;
+    match &result.outcome {
+        Outcome::StaticCurve { points, .. } => {
+            let mut t = Table::new(
+                name,
+                &[
+                    "voltage",
+                    "position",
+                    "displacement",
+                    "active_radial_stretch",
+                    "passive_radial_stretch",
+                    "stiffness",
+                    "stable",
+                    "status",
+                ],
+            );
+            for (v, e) in points {
+                let mut row = vec![number(*v)];
+                row.extend(cells(e, 6, |e| {
+                    vec![
+                        number(e.position),
+                        number(e.displacement),
+                        number(e.active_radial_stretch),
+                        number(e.passive_radial_stretch),
+                        number(e.stiffness),
+                        e.stable.to_string(),
+                    ]
+                }));
+                row.push(status(e));
+                t.rows.push(row);
+            }
+            vec![t]
+        }
+        Outcome::DesignMap { map, .. } => {
+            let mut t = Table::new(
+                name,
+                &[
+                    &map.x_key,
+                    &map.y_key,
+                    "position",
+                    "displacement",
+                    "stable",
+                    "status",
+                ],
+            );
+            for ((i, j), e) in map.grid.iter() {
+                let mut row = vec![number(map.grid.rows()[i]), number(map.grid.columns()[j])];
+                row.extend(cells(e, 3, |e| {
+                    vec![
+                        number(e.position),
+                        number(e.displacement),
+                        e.stable.to_string(),
+                    ]
+                }));
+                row.push(status(e));
+                t.rows.push(row);
+            }
+            vec![t]
+        }
+        Outcome::FailureMap(map) => {
+            let mut t = Table::new(
+                name,
+                &[&map.x_key, &map.y_key, "mode", "voltage", "displacement"],
+            );
+            for ((i, j), f) in map.grid.iter() {
+                let mut row = vec![number(map.grid.rows()[i]), number(map.grid.columns()[j])];
+                match f {
+                    Ok(f) => row.extend([
+                        f.mode.name().to_string(),
+                        number(f.voltage),
+                        number(f.displacement),
+                    ]),
+                    Err(e) => row.extend([e.label().to_string(), String::new(), String::new()]),
+                }
+                t.rows.push(row);
+            }
+            vec![t]
+        }
+        Outcome::ParameterStudy {
+            key,
+            report,
+            points,
+            ..
+        } => vec![parameter_table(name, key, report, points)],
+        Outcome::Transient {
+            reference_position: d0,
+            run,
+            ..
+        } => {
+            let header = ["time", "displacement", "velocity"];
+            let trajectory = |n: String, t: &dea_dynamics::Trajectory| {
+                let mut table = Table::new(n, &header);
+                for ((t, d), v) in t.time.iter().zip(&t.position).zip(&t.velocity) {
+                    table
+                        .rows
+                        .push(vec![number(*t), number(d - d0), number(*v)]);
+                }
+                table
+            };
+            match run {
+                TransientRun::Plain(t) => vec![trajectory(name.clone(), t)],
+                TransientRun::Periodic { section, cycle } => {
+                    let mut s = Table::new(
+                        format!("{name}_section"),
+                        &["period", "displacement", "velocity"],
+                    );
+                    for (k, [d, v]) in section.section.iter().enumerate() {
+                        s.rows.push(vec![k.to_string(), number(d - d0), number(*v)]);
+                    }
+                    vec![
+                        trajectory(name.clone(), &section.transient),
+                        s,
+                        trajectory(format!("{name}_cycle"), cycle),
+                    ]
+                }
+            }
+        }
+        Outcome::FrequencyResponse(c) => {
+            let mut t = Table::new(
+                name,
+                &["frequency", "amplitude", "mean", "stable", "status"],
+            );
+            response_rows(&mut t, None, c);
+            vec![t]
+        }
+        Outcome::ResonanceStudy { key, curves } => {
+            let mut t = Table::new(
+                name,
+                &[key, "frequency", "amplitude", "mean", "stable", "status"],
+            );
+            let mut r = Table::new(
+                format!("{name}_resonance"),
+                &[
+                    key,
+                    "resonance_frequency",
+                    "resonance_amplitude",
+                    "bracketed",
+                    "status",
+                ],
+            );
+            for (v, c) in curves {
+                match c {
+                    Ok(c) => {
+                        response_rows(&mut t, Some(*v), c);
+                        let mut row = vec![number(*v)];
+                        match &c.resonance {
+                            Some(p) => row.extend([
+                                number(p.frequency),
+                                number(p.amplitude),
+                                p.bracketed.to_string(),
+                                "ok".into(),
+                            ]),
+                            None => row.extend([
+                                String::new(),
+                                String::new(),
+                                String::new(),
+                                "no-periodic-orbit".into(),
+                            ]),
+                        }
+                        r.rows.push(row);
+                    }
+                    Err(e) => {
+                        let mut row = vec![number(*v), String::new(), String::new(), String::new()];
+                        row.push(e.label().into());
+                        r.rows.push(row);
+                    }
+                }
+            }
+            vec![t, r]
+        }
+        Outcome::SweptSine {
+            reference_position: d0,
+            sweep,
+            result,
+            ..
+        } => {
+            let mut t = Table::new(name, &["time", "displacement", "drive_frequency"]);
+            for (t_, d) in result.response.time.iter().zip(&result.response.position) {
+                t.rows.push(vec![
+                    number(*t_),
+                    number(d - d0),
+                    number(sweep.frequency_at(*t_)),
+                ]);
+            }
+            let mut s = Table::new(format!("{name}_spectrum"), &["frequency", "magnitude"]);
+            for (f, m) in result.frequencies.iter().zip(&result.magnitudes) {
+                s.rows.push(vec![number(*f), number(*m)]);
+            }
+            vec![t, s]
+        }
+        Outcome::IdentifyDamping {
+            data, damping, fit, ..
+        } => {
+            let mut t = Table::new(
+                name,
+                &[
+                    "frequency",
+                    "amplitude",
+                    "damping",
+                    "fitted_damping",
+                    "status",
+                ],
+            );
+            let law = fit.as_ref().ok().map(dea_dynamics::PolynomialFit::damping);
+            for ([f, a], z) in data.iter().zip(damping) {
+                t.rows.push(vec![
+                    number(*f),
+                    number(*a),
+                    z.as_ref().map(|z| number(*z)).unwrap_or_default(),
+                    law.as_ref()
+                        .map(|l| number(l.at_frequency(*f)))
+                        .unwrap_or_default(),
+                    status(z),
+                ]);
+            }
+            vec![t]
+        }
+        Outcome::NaturalFrequency { points } => {
+            let mut t = Table::new(name, &["bias", "frequency", "position", "status"]);
+            for (b, n) in points {
+                let mut row = vec![number(*b)];
+                row.extend(cells(n, 2, |n| {
+                    vec![number(n.frequency), number(n.position)]
+                }));
+                row.push(status(n));
+                t.rows.push(row);
+            }
+            vec![t]
+        }
+    }
+}
+
+fn response_rows(t: &mut Table, value: Option<f64>, c: &ResponseCurve) {
+    for (f, p) in &c.points {
+        let mut row: Vec<String> = value.map(number).into_iter().collect();
+        row.push(number(*f));
+        row.extend(cells(p, 3, |p| {
+            vec![number(p.amplitude), number(p.mean), p.stable.to_string()]
+        }));
+        row.push(status(p));
+        t.rows.push(row);
+    }
+}
+
+fn parameter_table(
+    name: &str,
+    key: &str,
+    report: &[Quantity],
+    points: &[(f64, Answer<ParameterPoint>)],
+) -> Table {
+    let mut header = vec![key, "reference_position"];
+    let wants = |q| report.contains(&q);
+    if wants(Quantity::Displacement) {
+        header.push("displacement");
+    }
+    if wants(Quantity::Failure) {
+        header.extend(["mode", "critical_voltage", "critical_displacement"]);
+    }
+    if wants(Quantity::NaturalFrequency) {
+        header.push("natural_frequency");
+    }
+    header.push("status");
+    let mut t = Table::new(name, &header);
+    let n = header.len() - 2;
+    for (v, p) in points {
+        let mut row = vec![number(*v)];
+        row.extend(cells(p, n, |p| {
+            let mut r = vec![number(p.reference_position)];
+            r.extend(p.displacement.map(number));
+            if let Some(f) = p.failure {
+                r.extend([
+                    f.mode.name().into(),
+                    number(f.voltage),
+                    number(f.displacement),
+                ]);
+            }
+            r.extend(p.natural_frequency.map(number));
+            r
+        }));
+        row.push(status(p));
+        t.rows.push(row);
+    }
+    t
+}
+
+fn failed(points: usize, total: usize) -> Value {
+    json!({ "points": total, "without_answer": points })
+}
+
+fn count_err<'a, T: 'a>(it: impl Iterator<Item = &'a Answer<T>>) -> (usize, usize) {
+    it.fold((0, 0), |(bad, n), a| (bad + usize::from(a.is_err()), n + 1))
+}
+
+fn resonance_json(c: &ResponseCurve) -> Value {
+    let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
+    json!({
+        "bias": c.bias,
+        "amplitude": c.amplitude,
+        "resonance": c.resonance.map(|r| json!({
+            "frequency": r.frequency, "amplitude": r.amplitude, "bracketed": r.bracketed })),
+        "points": failed(bad, n),
+    })
+}
+
+/// The key numbers of a study, for `summary.json`.
+#[must_use]
+pub fn summary(result: &StudyResult) -> Value {
+    match &result.outcome {
+        Outcome::StaticCurve {
+            reference_position,
+            points,
+            failure,
+        } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({
+                "kind": "static-curve",
+                "reference_position": reference_position,
+                "failure": failure_json(failure),
+                "points": failed(bad, n),
+            })
+        }
+        Outcome::DesignMap { voltage, map } => {
+            let (bad, n) = count_err(map.grid.iter().map(|c| c.1));
+            let best = map
+                .grid
+                .iter()
+                .filter_map(|((i, j), e)| e.as_ref().ok().map(|e| (i, j, e.displacement)))
+                .max_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+            json!({
+                "kind": "design-map",
+                "voltage": voltage,
+                "largest_displacement": best.map(|(i, j, d)| json!({
+                    map.x_key.clone(): map.grid.rows()[i],
+                    map.y_key.clone(): map.grid.columns()[j],
+                    "displacement": d })),
+                "cells": failed(bad, n),
+            })
+        }
+        Outcome::FailureMap(map) => {
+            let (bad, n) = count_err(map.grid.iter().map(|c| c.1));
+            let mut modes = serde_json::Map::new();
+            for (_, f) in map.grid.iter() {
+                let k = match f {
+                    Ok(f) => f.mode.name(),
+                    Err(e) => e.label(),
+                };
+                let c = modes.entry(k).or_insert(json!(0));
+                *c = json!(c.as_u64().unwrap_or(0) + 1);
+            }
+            let best = map
+                .grid
+                .iter()
+                .filter_map(|((i, j), f)| f.as_ref().ok().map(|f| (i, j, f)))
+                .max_by(|a, b| a.2.displacement.abs().total_cmp(&b.2.displacement.abs()));
+            json!({
+                "kind": "failure-map",
+                "modes": modes,
+                "largest_displacement": best.map(|(i, j, f)| json!({
+                    map.x_key.clone(): map.grid.rows()[i],
+                    map.y_key.clone(): map.grid.columns()[j],
+                    "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement })),
+                "cells": failed(bad, n),
+            })
+        }
+        Outcome::ParameterStudy { key, points, .. } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({ "kind": "parameter-study", "parameter": key, "points": failed(bad, n) })
+        }
+        Outcome::Transient {
+            bias,
+            amplitude,
+            frequency,
+            run,
+            reference_position,
+        } => {
+            let orbit = match run {
+                TransientRun::Periodic { section, .. } => {
+                    let o = &section.orbit;
+                    json!({
+                        "period": o.period, "amplitude": o.amplitude,
+                        "mean": o.mean - reference_position,
+                        "multipliers": o.multipliers.iter().map(|m| json!({"re": m.re, "im": m.im})).collect::<Vec<_>>(),
+                        "stable": o.stable, "crosses_failure": o.crosses_failure,
+                    })
+                }
+                TransientRun::Plain(t) => json!({
+                    "final_displacement": t.position.last().map(|d| d - reference_position),
+                }),
+            };
+            json!({ "kind": "transient", "bias": bias, "amplitude": amplitude,
+                    "frequency": frequency, "orbit": orbit })
+        }
+        Outcome::FrequencyResponse(c) => {
+            let mut v = resonance_json(c);
+            v["kind"] = json!("frequency-response");
+            v
+        }
+        Outcome::ResonanceStudy { key, curves } => json!({
+            "kind": "resonance-study",
+            "parameter": key,
+            "values": curves.iter().map(|(v, c)| json!({
+                "value": v,
+                "response": c.as_ref().map(resonance_json).unwrap_or_else(|e| json!({"error": e.to_string()})),
+            })).collect::<Vec<_>>(),
+        }),
+        Outcome::SweptSine { result, .. } => json!({
+            "kind": "swept-sine",
+            "peak_time": result.peak_time,
+            "peak_drive_frequency": result.peak_drive_frequency,
+            "spectral_peak": result.spectral_peak,
+        }),
+        Outcome::IdentifyDamping { damping, fit, .. } => {
+            let (bad, n) = count_err(damping.iter());
+            json!({
+                "kind": "identify-damping",
+                "fit": match fit {
+                    Ok(f) => json!({ "coefficients": f.coefficients, "rms_residual": f.rms_residual,
+                                     "condition_number": f.condition_number }),
+                    Err(e) => json!({ "error": e.to_string() }),
+                },
+                "points": failed(bad, n),
+            })
+        }
+        Outcome::NaturalFrequency { points } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({
+                "kind": "natural-frequency",
+                "at": points.iter().filter_map(|(b, p)| p.as_ref().ok().map(|p| json!({"bias": b, "frequency": p.frequency}))).collect::<Vec<_>>(),
+                "points": failed(bad, n),
+            })
+        }
+    }
+}
+
+fn failure_json(f: &Answer<dea_analysis::failure::Failure>) -> Value {
+    match f {
+        Ok(f) => {
+            json!({ "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement })
+        }
+        Err(e) => json!({ "error": e.to_string() }),
+    }
+}
