@@ -71,6 +71,41 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// The most points a line is drawn with: a chart is 800 pixels wide.
+const MAX_LINE_POINTS: usize = 4000;
+
+/// A long line thinned for drawing: in each of `MAX_LINE_POINTS / 4` runs of consecutive
+/// points, the first, the lowest, the highest and the last are kept, in order, so the drawn
+/// envelope of an oscillation is the data's.
+fn envelope(points: Vec<(f64, f64)>) -> Vec<(f64, f64)> {
+    if points.len() <= MAX_LINE_POINTS {
+        return points;
+    }
+    let run = points.len().div_ceil(MAX_LINE_POINTS / 4);
+    let mut out = Vec::with_capacity(MAX_LINE_POINTS);
+    for chunk in points.chunks(run) {
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in chunk.iter().enumerate() {
+            if p.1 < chunk[lo].1 {
+                lo = i;
+            }
+            if p.1 > chunk[hi].1 {
+                hi = i;
+            }
+        }
+        let mut keep = [0, lo.min(hi), lo.max(hi), chunk.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(chunk[k]);
+                last = k;
+            }
+        }
+    }
+    out
+}
+
 /// Draws a chart and returns the SVG text.
 pub fn chart(
     title: &str,
@@ -105,6 +140,10 @@ pub fn chart(
                 .copied()
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
+            let pts = match s.mark {
+                Mark::Line => envelope(pts),
+                _ => pts,
+            };
             let name = s.name.clone();
             let e = |e: DrawingAreaErrorKind<_>| e.to_string();
             match s.mark {

@@ -321,18 +321,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
             )?;
             s.model()?;
             amplitude(&s, "a resonance study needs Phi_ac")?;
-            let values = axis(&s, parameter, values, "values").map_err(|e| match e {
-                SceneError::Invalid {
-                    key,
-                    value,
-                    requirement,
-                } if key == "values.key" => SceneError::Invalid {
-                    key: "parameter".into(),
-                    value,
-                    requirement,
-                },
-                other => other,
-            })?;
+            let values = axis(&s, parameter, values, "parameter", "values")?;
             DynamicsPlan::Resonance {
                 frequencies: frequencies(&s, f)?,
                 scene: Box::new(s),

@@ -304,28 +304,29 @@ pub(crate) fn with_value(scene: &Scene, key: &str, value: f64) -> Answer<Scene> 
     Ok(s)
 }
 
-/// The values of a key path, checked: the key exists, the values are finite, at most
-/// [`MAX_CELLS`].
+/// The values of a key path, checked: the key (`key_at` names it in an error) exists, the
+/// values (`values_at`) are finite, at most [`MAX_CELLS`].
 pub(crate) fn axis(
     scene: &Scene,
     key: &str,
     values: &crate::values::Values,
-    at: &str,
+    key_at: &str,
+    values_at: &str,
 ) -> Result<Vec<f64>, SceneError> {
     scene.check_key(key).map_err(|e| match e {
         SceneError::Invalid {
             value, requirement, ..
         } => SceneError::Invalid {
-            key: at.replace("values", "key"),
+            key: key_at.to_string(),
             value,
             requirement,
         },
         other => other,
     })?;
-    let v = values.resolve(at)?;
+    let v = values.resolve(values_at)?;
     if v.len() > MAX_CELLS {
         return Err(SceneError::invalid(
-            at,
+            values_at,
             format!("({} values)", v.len()),
             format!("at most {MAX_CELLS} values"),
         ));

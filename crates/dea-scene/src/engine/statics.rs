@@ -57,8 +57,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Option<Result<StaticsPlan
             voltage,
             report,
         } => (|| {
-            let values = axis(scene, parameter, values, "values")
-                .map_err(|e| rename(e, "values.key", "parameter"))?;
+            let values = axis(scene, parameter, values, "parameter", "values")?;
             if report.is_empty() {
                 return Err(SceneError::invalid("report", "[]", "at least one quantity"));
             }
@@ -96,21 +95,6 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Option<Result<StaticsPlan
     })
 }
 
-fn rename(e: SceneError, from: &str, to: &str) -> SceneError {
-    match e {
-        SceneError::Invalid {
-            key,
-            value,
-            requirement,
-        } => SceneError::Invalid {
-            key: if key == from { to.into() } else { key },
-            value,
-            requirement,
-        },
-        other => other,
-    }
-}
-
 fn limit(key: &str, n: usize) -> Result<(), SceneError> {
     if n > MAX_CELLS {
         return Err(SceneError::invalid(
@@ -123,8 +107,8 @@ fn limit(key: &str, n: usize) -> Result<(), SceneError> {
 }
 
 fn map(scene: &Scene, x: &Axis, y: &Axis, voltage: Option<f64>) -> Result<StaticsPlan, SceneError> {
-    let xs = axis(scene, &x.key, &x.values, "x.values")?;
-    let ys = axis(scene, &y.key, &y.values, "y.values")?;
+    let xs = axis(scene, &x.key, &x.values, "x.key", "x.values")?;
+    let ys = axis(scene, &y.key, &y.values, "y.key", "y.values")?;
     if x.key == y.key {
         return Err(SceneError::invalid(
             "y.key",

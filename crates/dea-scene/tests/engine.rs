@@ -1,0 +1,467 @@
+//! Each study kind, run through the engine on the paper's scene, gives exactly the numbers of
+//! the direct library call (one engine, no second implementation).
+
+use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::identify::{IdentifyOptions, identify_damping};
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::poincare::{PoincareOptions, poincare_section};
+use dea_analysis::response::{ResponseOptions, frequency_response};
+use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
+use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_dynamics::{Actuator, Damping, Model, SimulationOptions, fit_polynomial};
+use dea_geometry::{Geometry, GeometryParameters};
+use dea_material::Material;
+use dea_scene::engine::{Outcome, TransientRun, prepare};
+use dea_scene::{Scene, SceneError};
+
+const DESIGN: &str = r#"
+[actuator]
+block_radius = 0.015
+frame_radius = 0.035
+support_length = 0.028
+thickness = 0.224e-3
+active_prestretch = 1.5
+passive_prestretch = 1.5
+mass = 0.01516
+[material]
+preset = "oppo-band-8003"
+[damping]
+coefficient = 0.181
+[drive]
+amplitude = 2000.0
+"#;
+
+/// The outcome of the scene's one study, written after the design.
+fn outcome(study: &str) -> Outcome {
+    let scene = Scene::from_toml(&format!("{DESIGN}\n[[study]]\nname = \"s\"\n{study}")).unwrap();
+    prepare(&scene, &scene.studies[0])
+        .unwrap()
+        .run(&|_| {})
+        .unwrap()
+        .outcome
+}
+
+fn paper() -> Actuator {
+    Actuator::paper()
+}
+
+fn model() -> Model {
+    Model::paper()
+}
+
+fn design(edit: impl Fn(&mut GeometryParameters)) -> Actuator {
+    let mut p: GeometryParameters = Geometry::paper().into();
+    edit(&mut p);
+    Actuator::new(Geometry::new(p).unwrap(), Material::oppo_band_8003()).unwrap()
+}
+
+#[test]
+fn static_curve_is_the_library_equilibrium_and_failure() {
+    let Outcome::StaticCurve {
+        points, failure: f, ..
+    } = outcome("kind = \"static-curve\"\nvoltages = [0.0, 2500.0, 7000.0, 20000.0]")
+    else {
+        panic!("kind")
+    };
+    let a = paper();
+    for (v, e) in &points {
+        match equilibrium(&a, *v, &EquilibriumOptions::default()) {
+            Ok(direct) => assert_eq!(e.as_ref().unwrap(), &direct),
+            // Past failure: the point says so, and the study completes.
+            Err(_) => assert!(e.is_err()),
+        }
+    }
+    assert_eq!(f.unwrap(), failure(&a, &FailureOptions::default()).unwrap());
+}
+
+#[test]
+fn maps_are_the_library_calls_cell_by_cell() {
+    let Outcome::DesignMap { map, .. } = outcome(
+        "kind = \"design-map\"\nvoltage = 3000.0\n\
+         x = { key = \"actuator.frame_radius\", values = [0.01, 0.03, 0.045] }\n\
+         y = { key = \"actuator.support_length\", values = \"0.02:0.03:2\" }",
+    ) else {
+        panic!("kind")
+    };
+    for ((i, j), cell) in map.grid.iter() {
+        let (b, l) = (map.grid.rows()[i], map.grid.columns()[j]);
+        if b < 0.015 {
+            // The frame inside the block is an invalid design in its cell.
+            assert!(matches!(
+                cell,
+                Err(dea_scene::engine::PointError::Design(_))
+            ));
+            continue;
+        }
+        let a = design(|p| {
+            p.frame_radius = b;
+            p.support_length = l;
+        });
+        let direct = equilibrium(&a, 3000.0, &EquilibriumOptions::default()).unwrap();
+        assert_eq!(cell.as_ref().unwrap(), &direct);
+    }
+    let Outcome::FailureMap(map) = outcome(
+        "kind = \"failure-map\"\n\
+         x = { key = \"actuator.active_prestretch\", values = \"1:3:3\" }\n\
+         y = { key = \"material.shear_modulus\", values = [3e5, 6.2e5] }",
+    ) else {
+        panic!("kind")
+    };
+    for ((i, j), cell) in map.grid.iter() {
+        let la = map.grid.rows()[i];
+        let mu = map.grid.columns()[j];
+        let g = Geometry::new(GeometryParameters {
+            active_prestretch: la,
+            ..Geometry::paper().into()
+        })
+        .unwrap();
+        let m = Material::new(
+            dea_material::ElasticModel::Gent(dea_material::Gent::new(mu, 538.0).unwrap()),
+            2.7,
+            dea_material::BreakdownLaw::new(97e6, 0.52).unwrap(),
+        )
+        .unwrap();
+        let direct = failure(&Actuator::new(g, m).unwrap(), &FailureOptions::default()).unwrap();
+        assert_eq!(cell.as_ref().unwrap(), &direct);
+    }
+}
+
+#[test]
+fn parameter_study_and_natural_frequency_are_the_library_calls() {
+    let Outcome::ParameterStudy { points, .. } = outcome(
+        "kind = \"parameter-study\"\nparameter = \"actuator.thickness\"\nvalues = [1e-4, 3e-4]\n\
+         voltage = 2000.0\nreport = [\"displacement\", \"failure\", \"natural-frequency\"]",
+    ) else {
+        panic!("kind")
+    };
+    for (h, p) in &points {
+        let a = design(|p| p.thickness = *h);
+        let p = p.as_ref().unwrap();
+        assert_eq!(p.reference_position, a.reference_position());
+        let e = equilibrium(&a, 2000.0, &EquilibriumOptions::default()).unwrap();
+        assert_eq!(p.displacement, Some(e.displacement));
+        assert_eq!(
+            p.failure,
+            Some(failure(&a, &FailureOptions::default()).unwrap())
+        );
+        let o = dea_dynamics::Oscillator::new(a, 0.01516).unwrap();
+        assert_eq!(
+            p.natural_frequency,
+            Some(natural_frequency(&o, 0.0).unwrap().frequency)
+        );
+    }
+    let Outcome::NaturalFrequency { points } =
+        outcome("kind = \"natural-frequency\"\nbiases = \"0:3000:3\"")
+    else {
+        panic!("kind")
+    };
+    for (b, n) in &points {
+        assert_eq!(
+            n.as_ref().unwrap(),
+            &natural_frequency(&model().oscillator(), *b).unwrap()
+        );
+    }
+}
+
+#[test]
+fn transient_is_the_library_poincare_section() {
+    let Outcome::Transient { run, .. } =
+        outcome("kind = \"transient\"\nfrequency = 24.1\nperiods = 6\nsamples_per_period = 10")
+    else {
+        panic!("kind")
+    };
+    let TransientRun::Periodic { section, cycle } = run else {
+        panic!("a sine transient has its section")
+    };
+    let direct = poincare_section(
+        &model(),
+        &SineForcing::new(0.0, 2e3, 24.1).unwrap(),
+        &PoincareOptions {
+            periods: 6,
+            samples_per_period: 10,
+            ..PoincareOptions::default()
+        },
+    )
+    .unwrap();
+    assert_eq!(section.transient.position, direct.transient.position);
+    assert_eq!(section.section, direct.section);
+    assert_eq!(section.orbit.start, direct.orbit.start);
+    assert_eq!(cycle.time.len(), 201);
+    // The drawn cycle closes on the orbit: it ends where it starts.
+    let n = cycle.position.len() - 1;
+    assert!((cycle.position[n] - cycle.position[0]).abs() < 1e-9);
+    // A duration and a sample rate round to the same whole periods.
+    let Outcome::Transient { run, .. } =
+        outcome("kind = \"transient\"\nfrequency = 24.1\nduration = 0.125\nsample_rate = 482.0")
+    else {
+        panic!("kind")
+    };
+    let TransientRun::Periodic { section: again, .. } = run else {
+        panic!("section")
+    };
+    assert_eq!(again.transient.position, direct.transient.position);
+}
+
+#[test]
+fn responses_are_the_library_frequency_response() {
+    let Outcome::FrequencyResponse(c) =
+        outcome("kind = \"frequency-response\"\nfrequencies = \"22:26:9\"")
+    else {
+        panic!("kind")
+    };
+    let f: Vec<f64> = (0..9).map(|i| 22.0 + 4.0 * f64::from(i) / 8.0).collect();
+    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let direct = frequency_response(&model(), &drive, &f, &ResponseOptions::default()).unwrap();
+    let points: Vec<_> = c.points.iter().map(|p| *p.1.as_ref().unwrap()).collect();
+    assert_eq!(points, direct.points);
+    assert_eq!(c.resonance, Some(direct.resonance));
+
+    let Outcome::ResonanceStudy { curves, .. } = outcome(
+        "kind = \"resonance-study\"\nparameter = \"drive.bias\"\nvalues = [0.0, 1000.0]\n\
+         frequencies = { natural = 0.5, factors = \"0.9:1.1:5\" }",
+    ) else {
+        panic!("kind")
+    };
+    for (b, c) in &curves {
+        let centre = 0.5
+            * natural_frequency(&model().oscillator(), *b)
+                .unwrap()
+                .frequency;
+        let f: Vec<f64> = [0.9, 0.95, 1.0, 1.05, 1.1]
+            .iter()
+            .map(|k| centre * k)
+            .collect();
+        let c = c.as_ref().unwrap();
+        let got: Vec<f64> = c.points.iter().map(|p| p.0).collect();
+        for (a, b) in got.iter().zip(&f) {
+            assert!((a / b - 1.0).abs() < 1e-15);
+        }
+        let direct = frequency_response(
+            &model(),
+            &SineDrive::new(*b, 2e3).unwrap(),
+            &got,
+            &ResponseOptions::default(),
+        )
+        .unwrap();
+        assert_eq!(c.resonance, Some(direct.resonance));
+    }
+}
+
+#[test]
+fn swept_sine_and_identification_are_the_library_calls() {
+    let Outcome::SweptSine { result, .. } = outcome(
+        "kind = \"swept-sine\"\nstart = 20.0\nrate = 2.0\nduration = 3.0\nsample_rate = 500.0",
+    ) else {
+        panic!("kind")
+    };
+    let direct = swept_sine(
+        &model(),
+        &Sweep::new(0.0, 2e3, 20.0, 2.0).unwrap(),
+        &SweepOptions {
+            duration: 3.0,
+            sample_rate: 500.0,
+            simulation: SimulationOptions::default(),
+        },
+    )
+    .unwrap();
+    assert_eq!(*result, direct);
+
+    // The first amplitude is out of reach at 22 Hz whatever zeta: that point has no answer,
+    // and the fit uses the other three.
+    let data = [
+        [22.0, 2.0e-4],
+        [22.5, 2.2e-4],
+        [23.5, 8.0e-4],
+        [24.5, 2.5e-4],
+    ];
+    let Outcome::IdentifyDamping { damping, fit, .. } = outcome(&format!(
+        "kind = \"identify-damping\"\ndegree = 1\ndata = {data:?}"
+    )) else {
+        panic!("kind")
+    };
+    let m = model().with_damping(Damping::Constant(0.0)).unwrap();
+    let direct: Vec<_> = data
+        .iter()
+        .map(|&[f, a]| {
+            identify_damping(
+                &m,
+                &SineForcing::new(0.0, 2e3, f).unwrap(),
+                a,
+                &IdentifyOptions::default(),
+            )
+        })
+        .collect();
+    assert!(direct[0].is_err() && damping[0].is_err());
+    let z: Vec<f64> = direct[1..].iter().map(|z| *z.as_ref().unwrap()).collect();
+    let got: Vec<f64> = damping[1..].iter().map(|z| *z.as_ref().unwrap()).collect();
+    assert_eq!(got, z);
+    let f: Vec<f64> = data[1..].iter().map(|p| p[0]).collect();
+    assert_eq!(fit.unwrap(), fit_polynomial(&f, &z, 1).unwrap());
+}
+
+/// A scene error, from parsing or from preparing its one study.
+fn refusal(study: &str) -> SceneError {
+    let scene = match Scene::from_toml(&format!("{DESIGN}\n[[study]]\n{study}")) {
+        Ok(s) => s,
+        Err(e) => return e,
+    };
+    prepare(&scene, &scene.studies[0]).expect_err("the study is refused")
+}
+
+#[test]
+fn bad_studies_name_their_key_path() {
+    let cases = [
+        ("name = \"a\"\nkind = \"rainbow\"", "study[0].kind"),
+        (
+            "kind = \"static-curve\"\nvoltages = \"0:1:2\"",
+            "study[0].name",
+        ),
+        (
+            "name = \"../x\"\nkind = \"static-curve\"\nvoltages = \"0:1:2\"",
+            "study[0].name",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = \"0:1\"",
+            "study[0].voltages",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = \"0:1:0\"",
+            "study[0].voltages",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = []",
+            "study[0].voltages",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = \"0:1:2\"\ncolour = 3",
+            "colour",
+        ),
+        (
+            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"actuator.colour\", values = [1.0] }\ny = { key = \"actuator.thickness\", values = [1e-4] }",
+            "study[0].x.key",
+        ),
+        (
+            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"material.preset\", values = [1.0] }\ny = { key = \"actuator.thickness\", values = [1e-4] }",
+            "study[0].x.key",
+        ),
+        (
+            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"actuator.frame_radius\", values = \"0.02:0.05:x\" }\ny = { key = \"actuator.thickness\", values = [1e-4] }",
+            "study[0].x.values",
+        ),
+        (
+            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"actuator.frame_radius\", values = \"0.02:0.05:200\" }\ny = { key = \"actuator.thickness\", values = \"1e-4:3e-4:200\" }",
+            "study[0].y.values",
+        ),
+        (
+            "name = \"a\"\nkind = \"parameter-study\"\nparameter = \"damping.polynomial[3]\"\nvalues = [1.0]",
+            "study[0].parameter",
+        ),
+        (
+            "name = \"a\"\nkind = \"frequency-response\"\nfrequencies = \"30:20:3\"",
+            "study[0].frequencies",
+        ),
+        (
+            "name = \"a\"\nkind = \"frequency-response\"\nfrequencies = \"20:30:3\"\nharmonics = 0",
+            "study[0].harmonics",
+        ),
+        (
+            "name = \"a\"\nkind = \"transient\"\nfrequency = 24.1\nperiods = 3",
+            "study[0].sample_rate",
+        ),
+        (
+            "name = \"a\"\nkind = \"transient\"\nfrequency = -1.0\nperiods = 3\nsamples_per_period = 3",
+            "study[0].frequency",
+        ),
+        (
+            "name = \"a\"\nkind = \"identify-damping\"\ndata = \"missing.csv\"",
+            "study[0].data",
+        ),
+        (
+            "name = \"a\"\nkind = \"identify-damping\"\ndata = [[2.0, 1e-4], [1.0, 1e-4], [3.0, 1e-4]]",
+            "study[0].data[1].frequency",
+        ),
+        (
+            "name = \"a\"\nkind = \"identify-damping\"\ndata = [[2.0, 1e-4]]",
+            "study[0].degree",
+        ),
+        (
+            "name = \"a\"\nkind = \"swept-sine\"\nstart = -1.0\nrate = 1.0\nduration = 1.0\nsample_rate = 100.0",
+            "study[0].start",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = [1.0]\nset = { \"actuator.frame_radius\" = 0.001 }",
+            "study[0].set",
+        ),
+        (
+            "name = \"a\"\nkind = \"static-curve\"\nvoltages = [1.0]\nset = { \"actuator.nothing\" = 1.0 }",
+            "study[0].set.\"actuator.nothing\"",
+        ),
+    ];
+    for (study, key) in cases {
+        let e = refusal(study).to_string();
+        assert!(e.contains(key), "{study:?}: {key:?} not in {e:?}");
+    }
+}
+
+#[test]
+fn a_study_that_needs_a_table_the_scene_lacks_names_it() {
+    let static_only = DESIGN
+        .replace("mass = 0.01516\n", "")
+        .replace("[damping]\ncoefficient = 0.181\n", "");
+    for (study, key) in [
+        (
+            "kind = \"transient\"\nfrequency = 24.1\nperiods = 3\nsamples_per_period = 3",
+            "actuator.mass",
+        ),
+        (
+            "kind = \"natural-frequency\"\nbiases = [0.0]",
+            "actuator.mass",
+        ),
+        (
+            "kind = \"frequency-response\"\nfrequencies = [20.0]",
+            "actuator.mass",
+        ),
+    ] {
+        let scene =
+            Scene::from_toml(&format!("{static_only}\n[[study]]\nname = \"a\"\n{study}")).unwrap();
+        let e = prepare(&scene, &scene.studies[0]).unwrap_err().to_string();
+        assert!(e.contains(key), "{e}");
+    }
+    // Identification needs the mass but no damping law: it is what is identified.
+    let no_damping = DESIGN.replace("[damping]\ncoefficient = 0.181\n", "");
+    let scene = Scene::from_toml(&format!(
+        "{no_damping}\n[[study]]\nname = \"a\"\nkind = \"identify-damping\"\ndegree = 0\ndata = [[23.5, 6e-4]]"
+    ))
+    .unwrap();
+    assert!(prepare(&scene, &scene.studies[0]).is_ok());
+}
+
+#[test]
+fn a_response_with_frequencies_without_an_orbit_keeps_the_others() {
+    // At 6 kV with little damping the block reaches the frame near 23.4 Hz (issue 12's case):
+    // that point says so and the curve completes.
+    let Outcome::FrequencyResponse(c) = outcome(
+        "kind = \"frequency-response\"\namplitude = 6000.0\nfrequencies = [15.0, 23.38, 40.0]\n\
+         set = { \"damping.coefficient\" = 0.05 }",
+    ) else {
+        panic!("kind")
+    };
+    assert!(
+        c.points[0].1.is_ok() && c.points[2].1.is_ok(),
+        "{:?}",
+        c.points
+    );
+    assert!(c.points[1].1.is_err());
+    let r = c.resonance.unwrap();
+    assert!(!r.bracketed);
+    let model = model().with_damping(Damping::Constant(0.05)).unwrap();
+    let alone = frequency_response(
+        &model,
+        &SineDrive::new(0.0, 6e3).unwrap(),
+        &[15.0],
+        &ResponseOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(c.points[0].1.as_ref().unwrap(), &alone.points[0]);
+}
