@@ -1,6 +1,15 @@
 //! Each study kind, run through the engine on the paper's scene, gives exactly the numbers of
 //! the direct library call (one engine, no second implementation).
 
+// Exact equality is the point: the engine and the direct call are one computation.
+#![allow(
+    clippy::unwrap_used,
+    clippy::panic,
+    clippy::expect_used,
+    clippy::float_cmp,
+    missing_docs
+)]
+
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};

@@ -3,6 +3,7 @@
 use std::process::{Command, Output};
 
 /// The paper's scene, as shipped.
+#[allow(dead_code)]
 pub const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 /// Runs the `dea` binary with `args`.
