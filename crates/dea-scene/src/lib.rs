@@ -3,7 +3,7 @@
 //! Scene files for push-pull dielectric elastomer actuators: a design, its film, what its
 //! dynamics need, and any number of studies, as TOML data ([`scene`], [`study`]); the engine
 //! that runs every study through the library's own calls ([`engine`]); and what a run writes:
-//! CSV tables and key numbers ([`tables`]), SVG charts ([`charts`]), a Markdown report
+//! CSV tables ([`tables`]) and key numbers ([`summary`]), SVG charts ([`charts`]), a Markdown report
 //! ([`report`]), and files written whole or not at all ([`files`]).
 //!
 //! ```
@@ -44,6 +44,7 @@ pub mod plot;
 pub mod report;
 pub mod scene;
 pub mod study;
+pub mod summary;
 pub mod tables;
 pub mod values;
 

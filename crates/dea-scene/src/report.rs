@@ -5,7 +5,8 @@ use serde_json::{Value, json};
 
 use crate::charts::charts;
 use crate::engine::StudyResult;
-use crate::tables::{summary, tables};
+use crate::summary::summary;
+use crate::tables::tables;
 
 /// One output file: its name inside the run directory and its bytes.
 #[derive(Debug, Clone, PartialEq)]

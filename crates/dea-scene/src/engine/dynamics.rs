@@ -1,24 +1,14 @@
-//! The dynamic kinds: transients, frequency responses, resonance studies, swept sines and the
-//! identification of damping. Each builds only what it needs: identification needs no damping
-//! law, a steady state no long transient.
+//! Planning the dynamic kinds (transients, frequency responses, resonance studies, swept sines,
+//! identification of damping): every check before any work, and only what each needs
+//! (identification builds no damping law, a steady state no long transient). `compute` runs
+//! the plans.
 
 use dea_analysis::forcing::{SineDrive, SineForcing};
-use dea_analysis::identify::{IdentifyOptions, identify_damping};
-use dea_analysis::linear::natural_frequency;
-use dea_analysis::poincare::{PoincareOptions, poincare_section};
-use dea_analysis::response::{
-    Resonance, ResponseOptions, SteadyMethod, frequency_response, frequency_response_observed,
-};
-use dea_analysis::shooting::ShootingOptions;
-use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
-use dea_dynamics::{
-    Damping, Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate,
-};
-use rayon::prelude::*;
+use dea_analysis::response::{ResponseOptions, SteadyMethod};
+use dea_analysis::spectrum::{Sweep, SweepOptions};
+use dea_dynamics::{Damping, Model, SimulationOptions};
 
-use super::{
-    Answer, MAX_CELLS, Outcome, PointError, ResponseCurve, TransientRun, axis, with_value,
-};
+use super::{MAX_CELLS, axis};
 use crate::SceneError;
 use crate::data::read_amplitudes;
 use crate::scene::Scene;
@@ -27,9 +17,6 @@ use crate::values::Values;
 
 /// The most samples a transient or a swept sine may record.
 pub const MAX_SAMPLES: usize = 2_000_000;
-
-/// Samples of the periodic orbit's one drawn cycle.
-const CYCLE_SAMPLES: u32 = 200;
 
 #[derive(Debug, Clone)]
 pub(crate) enum FrequencyPlan {
@@ -107,11 +94,11 @@ fn with_drive(scene: &Scene, fields: [(&str, Option<f64>); 3]) -> Result<Scene, 
     Ok(s)
 }
 
-fn bias(s: &Scene) -> f64 {
+pub(crate) fn bias(s: &Scene) -> f64 {
     s.drive.and_then(|d| d.bias).unwrap_or(0.0)
 }
 
-fn amplitude(s: &Scene, why: &str) -> Result<f64, SceneError> {
+pub(crate) fn amplitude(s: &Scene, why: &str) -> Result<f64, SceneError> {
     s.drive
         .and_then(|d| d.amplitude)
         .ok_or_else(|| SceneError::missing("amplitude", format!("{why} (or [drive] amplitude)")))
@@ -434,271 +421,4 @@ fn unreachable_kind(kind: &StudyKind) -> Result<DynamicsPlan, SceneError> {
         kind.name(),
         "a dynamic study kind",
     ))
-}
-
-/// The frequency response of `model` under `drive` at `frequencies`. When the whole curve has
-/// no answer (a frequency without a periodic orbit), each frequency is solved alone so that
-/// the points with an answer keep it and the others say why.
-fn curve(
-    model: &Model,
-    drive: &SineDrive,
-    frequencies: &[f64],
-    options: &ResponseOptions,
-    tick: &(dyn Fn(usize) + Sync),
-) -> ResponseCurve {
-    let whole =
-        frequency_response_observed(model, drive, frequencies, options, &mut |_, _| tick(1));
-    match whole {
-        Ok(r) => ResponseCurve {
-            bias: drive.bias(),
-            amplitude: drive.amplitude(),
-            points: r.points.iter().map(|p| (p.frequency, Ok(*p))).collect(),
-            resonance: Some(r.resonance),
-            stats: r.stats,
-        },
-        Err(_) => {
-            let mut stats = RunStats::default();
-            let points: Vec<_> = frequencies
-                .iter()
-                .map(|&f| {
-                    let r = frequency_response(model, drive, &[f], options);
-                    if let Ok(r) = &r {
-                        stats = stats + r.stats;
-                    }
-                    (f, r.map(|r| r.points[0]).map_err(PointError::from))
-                })
-                .collect();
-            let resonance = points
-                .iter()
-                .filter_map(|(_, p)| p.as_ref().ok())
-                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-                .map(|p| Resonance {
-                    frequency: p.frequency,
-                    amplitude: p.amplitude,
-                    bracketed: false,
-                });
-            ResponseCurve {
-                bias: drive.bias(),
-                amplitude: drive.amplitude(),
-                points,
-                resonance,
-                stats,
-            }
-        }
-    }
-}
-
-/// The grid of a frequency plan for `model` at `bias`.
-fn grid(plan: &FrequencyPlan, model: &Model, bias: f64) -> Answer<Vec<f64>> {
-    Ok(match plan {
-        FrequencyPlan::Hz(f) => f.clone(),
-        FrequencyPlan::Relative { natural, factors } => {
-            let centre = natural * natural_frequency(&model.oscillator(), bias)?.frequency;
-            factors.iter().map(|k| centre * k).collect()
-        }
-    })
-}
-
-fn curve_of(
-    scene: &Scene,
-    plan: &FrequencyPlan,
-    options: &ResponseOptions,
-    tick: &(dyn Fn(usize) + Sync),
-) -> Answer<ResponseCurve> {
-    let model = scene.model()?;
-    let b = bias(scene);
-    let drive = SineDrive::new(b, amplitude(scene, "")?)?;
-    let f = grid(plan, &model, b)?;
-    Ok(curve(&model, &drive, &f, options, tick))
-}
-
-/// ζ at each measured amplitude `data` (`[f, amplitude]`, Hz and m) under `drive`, each found
-/// alone (in parallel), and the polynomial of `degree` fitted to the points that have an
-/// answer.
-pub fn identify(
-    model: &Model,
-    drive: &SineDrive,
-    data: &[[f64; 2]],
-    degree: usize,
-    tick: &(dyn Fn(usize) + Sync),
-) -> (Vec<Answer<f64>>, Answer<dea_dynamics::PolynomialFit>) {
-    let options = IdentifyOptions {
-        shooting: ShootingOptions::default(),
-        ..IdentifyOptions::default()
-    };
-    let damping: Vec<Answer<f64>> = data
-        .par_iter()
-        .map(|&[f, amp]| {
-            let r = drive
-                .at(f)
-                .and_then(|forcing| identify_damping(model, &forcing, amp, &options))
-                .map_err(PointError::from);
-            tick(1);
-            r
-        })
-        .collect();
-    let (f, z): (Vec<f64>, Vec<f64>) = data
-        .iter()
-        .zip(&damping)
-        .filter_map(|(p, z)| z.as_ref().ok().map(|z| (p[0], *z)))
-        .unzip();
-    let fit = fit_polynomial(&f, &z, degree).map_err(PointError::from);
-    (damping, fit)
-}
-
-impl DynamicsPlan {
-    pub(crate) fn size(&self) -> usize {
-        match self {
-            Self::Transient { .. } | Self::Swept { .. } => 1,
-            Self::Response { frequencies, .. } => frequency_count(frequencies),
-            Self::Resonance {
-                values,
-                frequencies,
-                ..
-            } => values.len() * frequency_count(frequencies),
-            Self::Identify { data, .. } => data.len(),
-        }
-    }
-
-    pub(crate) fn run(&self, tick: &(dyn Fn(usize) + Sync)) -> Result<Outcome, PointError> {
-        Ok(match self {
-            Self::Transient {
-                model,
-                bias,
-                amplitude,
-                timing,
-                simulation,
-            } => {
-                let run = match *timing {
-                    Timing::Periodic {
-                        frequency,
-                        periods,
-                        samples_per_period,
-                    } => {
-                        let forcing = SineForcing::new(*bias, *amplitude, frequency)?;
-                        let section = poincare_section(
-                            model,
-                            &forcing,
-                            &PoincareOptions {
-                                periods,
-                                samples_per_period,
-                                simulation: *simulation,
-                                shooting: ShootingOptions::default(),
-                            },
-                        )?;
-                        let o = &section.orbit;
-                        let cycle = simulate(
-                            model,
-                            &forcing.to_drive(),
-                            &Sampling::Times(
-                                (0..=CYCLE_SAMPLES)
-                                    .map(|i| o.period * f64::from(i) / f64::from(CYCLE_SAMPLES))
-                                    .collect(),
-                            ),
-                            &SimulationOptions {
-                                initial: Some(o.start),
-                                solver: ShootingOptions::default().solver,
-                                ..SimulationOptions::default()
-                            },
-                        )?;
-                        TransientRun::Periodic {
-                            section: Box::new(section),
-                            cycle,
-                        }
-                    }
-                    Timing::Plain {
-                        duration,
-                        sample_rate,
-                    } => {
-                        let t = simulate(
-                            model,
-                            &Drive::Constant { voltage: *bias },
-                            &Sampling::Rate {
-                                rate: sample_rate,
-                                duration,
-                            },
-                            simulation,
-                        )?;
-                        if let Some(ev) = t.event {
-                            return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
-                        }
-                        TransientRun::Plain(t)
-                    }
-                };
-                tick(1);
-                Outcome::Transient {
-                    reference_position: model.actuator().reference_position(),
-                    bias: *bias,
-                    amplitude: *amplitude,
-                    frequency: match timing {
-                        Timing::Periodic { frequency, .. } => Some(*frequency),
-                        Timing::Plain { .. } => None,
-                    },
-                    run,
-                }
-            }
-            Self::Response {
-                scene,
-                frequencies,
-                options,
-            } => Outcome::FrequencyResponse(curve_of(scene, frequencies, options, tick)?),
-            Self::Resonance {
-                scene,
-                key,
-                values,
-                frequencies,
-            } => {
-                let options = ResponseOptions::default();
-                let curves = values
-                    .par_iter()
-                    .map(|&v| {
-                        let c = with_value(scene, key, v)
-                            .and_then(|s| curve_of(&s, frequencies, &options, tick));
-                        (v, c)
-                    })
-                    .collect();
-                Outcome::ResonanceStudy {
-                    key: key.clone(),
-                    curves,
-                }
-            }
-            Self::Swept {
-                model,
-                sweep,
-                options,
-            } => {
-                let result = swept_sine(model, sweep, options)?;
-                tick(1);
-                Outcome::SweptSine {
-                    reference_position: model.actuator().reference_position(),
-                    sweep: *sweep,
-                    duration: options.duration,
-                    sample_rate: options.sample_rate,
-                    result: Box::new(result),
-                }
-            }
-            Self::Identify {
-                model,
-                drive,
-                data,
-                degree,
-            } => {
-                let (damping, fit) = identify(model, drive, data, *degree, tick);
-                Outcome::IdentifyDamping {
-                    bias: drive.bias(),
-                    amplitude: drive.amplitude(),
-                    data: data.clone(),
-                    damping,
-                    fit,
-                }
-            }
-        })
-    }
-}
-
-fn frequency_count(f: &FrequencyPlan) -> usize {
-    match f {
-        FrequencyPlan::Hz(v) => v.len(),
-        FrequencyPlan::Relative { factors, .. } => factors.len(),
-    }
 }

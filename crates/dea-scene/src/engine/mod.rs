@@ -10,6 +10,7 @@
 //! Work that is parallel (the cells of a map, the values of a study) runs on rayon's pool;
 //! each point is computed alone, so one thread or two give the same numbers.
 
+mod compute;
 mod dynamics;
 mod statics;
 
@@ -28,8 +29,8 @@ use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::{Quantity, Study};
 
+pub use compute::identify;
 pub(crate) use dynamics::DynamicsPlan;
-pub use dynamics::identify;
 pub(crate) use statics::StaticsPlan;
 
 /// The most cells a map (or points a study) may have: about 10 minutes of static work on two

@@ -1,0 +1,165 @@
+//! A study's key numbers as JSON, for `summary.json` and the report: the resonance, the
+//! failure mode and voltage, the spectrum peak, the orbit and its multipliers, and how many
+//! points had no answer.
+
+use serde_json::{Value, json};
+
+use crate::engine::{Answer, Outcome, ResponseCurve, StudyResult, TransientRun};
+
+fn failed(points: usize, total: usize) -> Value {
+    json!({ "points": total, "without_answer": points })
+}
+
+fn count_err<'a, T: 'a>(it: impl Iterator<Item = &'a Answer<T>>) -> (usize, usize) {
+    it.fold((0, 0), |(bad, n), a| (bad + usize::from(a.is_err()), n + 1))
+}
+
+fn resonance_json(c: &ResponseCurve) -> Value {
+    let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
+    json!({
+        "bias": c.bias,
+        "amplitude": c.amplitude,
+        "resonance": c.resonance.map(|r| json!({
+            "frequency": r.frequency, "amplitude": r.amplitude, "bracketed": r.bracketed })),
+        "points": failed(bad, n),
+    })
+}
+
+/// The key numbers of a study, for `summary.json`.
+#[must_use]
+pub fn summary(result: &StudyResult) -> Value {
+    match &result.outcome {
+        Outcome::StaticCurve {
+            reference_position,
+            points,
+            failure,
+        } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({
+                "kind": "static-curve",
+                "reference_position": reference_position,
+                "failure": failure_json(failure),
+                "points": failed(bad, n),
+            })
+        }
+        Outcome::DesignMap { voltage, map } => {
+            let (bad, n) = count_err(map.grid.iter().map(|c| c.1));
+            let best = map
+                .grid
+                .iter()
+                .filter_map(|((i, j), e)| e.as_ref().ok().map(|e| (i, j, e.displacement)))
+                .max_by(|a, b| a.2.abs().total_cmp(&b.2.abs()));
+            json!({
+                "kind": "design-map",
+                "voltage": voltage,
+                "largest_displacement": best.map(|(i, j, d)| json!({
+                    map.x_key.clone(): map.grid.rows()[i],
+                    map.y_key.clone(): map.grid.columns()[j],
+                    "displacement": d })),
+                "cells": failed(bad, n),
+            })
+        }
+        Outcome::FailureMap(map) => {
+            let (bad, n) = count_err(map.grid.iter().map(|c| c.1));
+            let mut modes = serde_json::Map::new();
+            for (_, f) in map.grid.iter() {
+                let k = match f {
+                    Ok(f) => f.mode.name(),
+                    Err(e) => e.label(),
+                };
+                let c = modes.entry(k).or_insert(json!(0));
+                *c = json!(c.as_u64().unwrap_or(0) + 1);
+            }
+            let best = map
+                .grid
+                .iter()
+                .filter_map(|((i, j), f)| f.as_ref().ok().map(|f| (i, j, f)))
+                .max_by(|a, b| a.2.displacement.abs().total_cmp(&b.2.displacement.abs()));
+            json!({
+                "kind": "failure-map",
+                "modes": modes,
+                "largest_displacement": best.map(|(i, j, f)| json!({
+                    map.x_key.clone(): map.grid.rows()[i],
+                    map.y_key.clone(): map.grid.columns()[j],
+                    "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement })),
+                "cells": failed(bad, n),
+            })
+        }
+        Outcome::ParameterStudy { key, points, .. } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({ "kind": "parameter-study", "parameter": key, "points": failed(bad, n) })
+        }
+        Outcome::Transient {
+            bias,
+            amplitude,
+            frequency,
+            run,
+            reference_position,
+        } => {
+            let orbit = match run {
+                TransientRun::Periodic { section, .. } => {
+                    let o = &section.orbit;
+                    json!({
+                        "period": o.period, "amplitude": o.amplitude,
+                        "mean": o.mean - reference_position,
+                        "multipliers": o.multipliers.iter().map(|m| json!({"re": m.re, "im": m.im})).collect::<Vec<_>>(),
+                        "stable": o.stable, "crosses_failure": o.crosses_failure,
+                    })
+                }
+                TransientRun::Plain(t) => json!({
+                    "final_displacement": t.position.last().map(|d| d - reference_position),
+                }),
+            };
+            json!({ "kind": "transient", "bias": bias, "amplitude": amplitude,
+                    "frequency": frequency, "orbit": orbit })
+        }
+        Outcome::FrequencyResponse(c) => {
+            let mut v = resonance_json(c);
+            v["kind"] = json!("frequency-response");
+            v
+        }
+        Outcome::ResonanceStudy { key, curves } => json!({
+            "kind": "resonance-study",
+            "parameter": key,
+            "values": curves.iter().map(|(v, c)| json!({
+                "value": v,
+                "response": c.as_ref().map(resonance_json).unwrap_or_else(|e| json!({"error": e.to_string()})),
+            })).collect::<Vec<_>>(),
+        }),
+        Outcome::SweptSine { result, .. } => json!({
+            "kind": "swept-sine",
+            "peak_time": result.peak_time,
+            "peak_drive_frequency": result.peak_drive_frequency,
+            "spectral_peak": result.spectral_peak,
+        }),
+        Outcome::IdentifyDamping { damping, fit, .. } => {
+            let (bad, n) = count_err(damping.iter());
+            json!({
+                "kind": "identify-damping",
+                "fit": match fit {
+                    Ok(f) => json!({ "coefficients": f.coefficients, "rms_residual": f.rms_residual,
+                                     "condition_number": f.condition_number }),
+                    Err(e) => json!({ "error": e.to_string() }),
+                },
+                "points": failed(bad, n),
+            })
+        }
+        Outcome::NaturalFrequency { points } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            json!({
+                "kind": "natural-frequency",
+                "at": points.iter().filter_map(|(b, p)| p.as_ref().ok().map(|p| json!({"bias": b, "frequency": p.frequency}))).collect::<Vec<_>>(),
+                "points": failed(bad, n),
+            })
+        }
+    }
+}
+
+fn failure_json(f: &Answer<dea_analysis::failure::Failure>) -> Value {
+    match f {
+        Ok(f) => {
+            json!({ "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement })
+        }
+        Err(e) => json!({ "error": e.to_string() }),
+    }
+}
