@@ -1,7 +1,8 @@
 //! A study's results as SVG charts, in the units a designer reads (mm, kV, Hz): the charts of
 //! docs/figures.md, for any design.
 
-use dea_analysis::failure::FailureMode;
+use dea_analysis::failure::{Failure, FailureMode};
+use dea_analysis::maps::Grid;
 
 use crate::engine::{Answer, Map, Outcome, ResponseCurve, StudyResult, TransientRun};
 use crate::plot::{Mark, Series, chart};
@@ -88,32 +89,7 @@ pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
         Outcome::FailureMap(map) => {
             let (x, xu) = axis_of(&map.x_key);
             let (y, yu) = axis_of(&map.y_key);
-            let pick = |keep: &dyn Fn(FailureMode) -> bool| -> Vec<(f64, f64)> {
-                map.grid
-                    .iter()
-                    .filter_map(|((i, j), f)| {
-                        let f = f.as_ref().ok()?;
-                        keep(f.mode).then(|| (map.grid.rows()[i] * xu, map.grid.columns()[j] * yu))
-                    })
-                    .collect()
-            };
-            let s = vec![
-                Series::marks(
-                    "loss of tension",
-                    pick(&|m| m == FailureMode::LossOfTension),
-                    Mark::Square,
-                ),
-                Series::marks(
-                    "electrical breakdown",
-                    pick(&|m| m == FailureMode::ElectricalBreakdown),
-                    Mark::Triangle,
-                ),
-                Series::marks(
-                    "pull-in or none",
-                    pick(&|m| matches!(m, FailureMode::PullIn | FailureMode::None)),
-                    Mark::Dot,
-                ),
-            ];
+            let s = failure_modes(&map.grid, xu, yu);
             add("", format!("{name}: first failure mode"), &x, &y, s)?;
             add(
                 "_voltage",
@@ -384,6 +360,39 @@ pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
         }
     }
     Ok(out)
+}
+
+/// The first failure mode of each cell of a map, as marks over its (row, column) axes scaled by
+/// `x_unit` and `y_unit`: squares for loss of tension, triangles for breakdown, dots for pull-in
+/// or none (a series drawn only where there are such cells). Cells without an answer are left
+/// out.
+#[must_use]
+pub fn failure_modes(grid: &Grid<Answer<Failure>>, x_unit: f64, y_unit: f64) -> Vec<Series> {
+    let pick = |keep: &dyn Fn(FailureMode) -> bool| -> Vec<(f64, f64)> {
+        grid.iter()
+            .filter_map(|((i, j), f)| {
+                let f = f.as_ref().ok()?;
+                keep(f.mode).then(|| (grid.rows()[i] * x_unit, grid.columns()[j] * y_unit))
+            })
+            .collect()
+    };
+    let mut s = vec![
+        Series::marks(
+            "loss of tension",
+            pick(&|m| m == FailureMode::LossOfTension),
+            Mark::Square,
+        ),
+        Series::marks(
+            "electrical breakdown",
+            pick(&|m| m == FailureMode::ElectricalBreakdown),
+            Mark::Triangle,
+        ),
+    ];
+    let other = pick(&|m| matches!(m, FailureMode::PullIn | FailureMode::None));
+    if !other.is_empty() {
+        s.push(Series::marks("pull-in or none", other, Mark::Dot));
+    }
+    s
 }
 
 fn ok_points<T>(points: &[(f64, Answer<T>)], f: impl Fn(f64, &T) -> (f64, f64)) -> Vec<(f64, f64)> {

@@ -131,9 +131,9 @@ pub fn write_whole(path: &Path, contents: &[u8]) -> io::Result<()> {
     }
 }
 
-/// Writes a temporary file beside `target` and renames it over `target`, keeping `old`'s
-/// permissions and, where allowed, its owner.
-fn replace(target: &Path, contents: &[u8], old: Option<&fs::Metadata>) -> io::Result<()> {
+/// The directory that holds `target` (`.` for a bare name) and `target`'s file name: where its
+/// temporary file or directory is made, and the stem of that temporary's name.
+fn beside(target: &Path) -> (PathBuf, String) {
     let dir = match target.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
@@ -142,6 +142,13 @@ fn replace(target: &Path, contents: &[u8], old: Option<&fs::Metadata>) -> io::Re
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
         .unwrap_or_default();
+    (dir, name)
+}
+
+/// Writes a temporary file beside `target` and renames it over `target`, keeping `old`'s
+/// permissions and, where allowed, its owner.
+fn replace(target: &Path, contents: &[u8], old: Option<&fs::Metadata>) -> io::Result<()> {
+    let (dir, name) = beside(target);
     // O_EXCL, O_NOFOLLOW and a random name: tempfile's guarantees.
     let mut tmp = tempfile::Builder::new()
         .prefix(&format!(".{name}."))
@@ -211,14 +218,7 @@ pub fn write_directory(dir: &Path, files: &[(String, Vec<u8>)]) -> io::Result<()
         }
     }
     let (target, exists) = run_target(dir)?;
-    let parent = match target.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = target
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_default();
+    let (parent, name) = beside(&target);
     let tmp = tempfile::Builder::new()
         .prefix(&format!(".{name}."))
         .suffix(".tmp")

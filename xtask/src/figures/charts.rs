@@ -1,6 +1,6 @@
 //! Charting: the SVG of each figure, drawn from its data.
 
-use dea_analysis::failure::{Failure, FailureMode};
+use dea_analysis::failure::Failure;
 use dea_analysis::maps::Grid;
 use dea_analysis::response::FrequencyResponse;
 use dea_scene::engine::Answer;
@@ -66,37 +66,12 @@ pub fn fig4b(d: &DisplacementMaps) -> R<String> {
     )
 }
 
-/// The failure mode of each cell of a map, as marks over its (row, column) axes.
+/// The failure mode of each cell of a map (every cell must have its answer).
 fn mode_series(grid: &Grid<Answer<Failure>>, unit: f64) -> R<Vec<Series>> {
-    let mut points = Vec::new();
-    for ((i, j), f) in grid.iter() {
-        let f = f.as_ref().map_err(|e| FigureError::Point(e.clone()))?;
-        points.push((grid.rows()[i] * unit, grid.columns()[j] * unit, f.mode));
+    if let Some((_, Err(e))) = grid.iter().find(|c| c.1.is_err()) {
+        return Err(FigureError::Point(e.clone()));
     }
-    let pick = |keep: &dyn Fn(FailureMode) -> bool| {
-        points
-            .iter()
-            .filter(|p| keep(p.2))
-            .map(|p| (p.0, p.1))
-            .collect::<Vec<_>>()
-    };
-    let mut s = vec![
-        Series::marks(
-            "loss of tension",
-            pick(&|m| m == FailureMode::LossOfTension),
-            Mark::Square,
-        ),
-        Series::marks(
-            "electrical breakdown",
-            pick(&|m| m == FailureMode::ElectricalBreakdown),
-            Mark::Triangle,
-        ),
-    ];
-    let other = pick(&|m| matches!(m, FailureMode::PullIn | FailureMode::None));
-    if !other.is_empty() {
-        s.push(Series::marks("pull-in or none", other, Mark::Dot));
-    }
-    Ok(s)
+    Ok(dea_scene::charts::failure_modes(grid, unit, unit))
 }
 
 pub fn fig5a(d: &FailureMaps) -> R<String> {

@@ -113,6 +113,27 @@ fn invalid(e: impl Into<dea_analysis::AnalysisError>) -> SceneError {
     }
 }
 
+/// The scene of a steady-state study: its drive fields written in, a model that builds, and
+/// Φac given (`why` says what needs it).
+fn steady_scene(
+    scene: &Scene,
+    bias: Option<f64>,
+    amplitude_: Option<f64>,
+    why: &str,
+) -> Result<Scene, SceneError> {
+    let s = with_drive(
+        scene,
+        [
+            ("bias", bias),
+            ("amplitude", amplitude_),
+            ("frequency", None),
+        ],
+    )?;
+    s.model()?;
+    amplitude(&s, why)?;
+    Ok(s)
+}
+
 fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPlan, SceneError> {
     let checked = |v: &Values, key: &'static str| -> Result<Vec<f64>, SceneError> {
         let v = v.resolve(key)?;
@@ -268,12 +289,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
             method,
             harmonics,
         } => {
-            let s = with_drive(
-                scene,
-                [("bias", *b), ("amplitude", *a), ("frequency", None)],
-            )?;
-            s.model()?;
-            amplitude(&s, "a frequency response needs Phi_ac")?;
+            let s = steady_scene(scene, *b, *a, "a frequency response needs Phi_ac")?;
             let harmonics = harmonics.unwrap_or(8);
             if !(1..=256).contains(&harmonics) {
                 return Err(SceneError::invalid(
@@ -302,12 +318,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
             amplitude: a,
             frequencies: f,
         } => {
-            let s = with_drive(
-                scene,
-                [("bias", *b), ("amplitude", *a), ("frequency", None)],
-            )?;
-            s.model()?;
-            amplitude(&s, "a resonance study needs Phi_ac")?;
+            let s = steady_scene(scene, *b, *a, "a resonance study needs Phi_ac")?;
             let values = axis(&s, parameter, values, "parameter", "values")?;
             DynamicsPlan::Resonance {
                 frequencies: frequencies(&s, f)?,
