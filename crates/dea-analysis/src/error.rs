@@ -86,6 +86,13 @@ pub enum AnalysisError {
         /// What the force balance reported.
         cause: Box<AnalysisError>,
     },
+    /// No grid frequency of a frequency response has a steady state inside the limits.
+    #[error("no steady state at any of the {} frequencies (the first: {})", failures.len(),
+        failures.first().map_or("", |p| p.failure.reason.as_str()))]
+    NoSteadyState {
+        /// Each grid frequency and why it has none.
+        failures: Vec<FailedPoint>,
+    },
     /// A transient integrated period by period did not settle.
     #[error("the transient did not settle to a change below {change} within {periods} periods")]
     NotSettled {
@@ -172,4 +179,71 @@ impl std::fmt::Display for FailureMode {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.write_str(self.name())
     }
+}
+
+/// The kind of a failed steady state, named as output files name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum FailureKind {
+    /// The cycle crosses the active film's loss of tension (Eq. 9).
+    LossOfTension,
+    /// The cycle crosses the active film's breakdown (Eq. 10).
+    ElectricalBreakdown,
+    /// The block reaches the active film's frame plane, D = 0.
+    LowerFrame,
+    /// The block reaches the passive film's frame plane, D = L0.
+    UpperFrame,
+    /// No periodic orbit was found.
+    NoOrbit,
+}
+
+impl FailureKind {
+    /// `loss-of-tension`, `electrical-breakdown`, `lower-frame`, `upper-frame` or `no-orbit`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::LossOfTension => "loss-of-tension",
+            Self::ElectricalBreakdown => "electrical-breakdown",
+            Self::LowerFrame => "lower-frame",
+            Self::UpperFrame => "upper-frame",
+            Self::NoOrbit => "no-orbit",
+        }
+    }
+}
+
+/// Why one drive frequency has no steady state, with what is known of where.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SteadyFailure {
+    /// What ended it.
+    pub kind: FailureKind,
+    /// When: the time in the cycle of the smallest margin (an orbit that crosses a film
+    /// limit), or of the event in the run that stopped, in s.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub time: Option<f64>,
+    /// D there, in m.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub position: Option<f64>,
+    /// Φ there, in V.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub voltage: Option<f64>,
+    /// The orbit's amplitude, in m, where an orbit was found (one that crosses a film limit).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    /// Newton iterations actually done, where shooting stalled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub iterations: Option<usize>,
+    /// The residual reached, where shooting stalled.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub residual: Option<f64>,
+    /// The whole story, on one line.
+    pub reason: String,
+}
+
+/// A grid frequency without a steady state inside the limits, and why.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FailedPoint {
+    /// The drive frequency, in Hz.
+    pub frequency: f64,
+    /// Why.
+    pub failure: SteadyFailure,
 }

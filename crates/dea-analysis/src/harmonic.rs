@@ -82,6 +82,10 @@ pub struct HarmonicOrbit {
     pub amplitude: f64,
     /// The mean of D (a0), in m.
     pub mean: f64,
+    /// The largest D over the period, in m.
+    pub max: f64,
+    /// The smallest D over the period, in m.
+    pub min: f64,
     /// (D, Ḋ) at τ = 0, in m and m/s: a starting point for shooting.
     pub start: [f64; 2],
     /// The largest residual force on the fine grid, in N.
@@ -92,6 +96,18 @@ pub struct HarmonicOrbit {
     pub iterations: usize,
     /// Evaluations of the force balance.
     pub force_evaluations: u64,
+}
+
+impl HarmonicOrbit {
+    /// D at time `time` (s) of the orbit, from its Fourier series, in m.
+    #[must_use]
+    pub fn position_at(&self, time: f64) -> f64 {
+        series_at(
+            &self.coefficients,
+            std::f64::consts::TAU / self.period,
+            time,
+        )[0]
+    }
 }
 
 /// The basis cos(kωτ_j), sin(kωτ_j) for k = 1..H on N equally spaced samples of a period,
@@ -424,6 +440,8 @@ pub fn harmonic_balance_in(
         period,
         amplitude: 0.5 * (max - min),
         mean: c[0],
+        max,
+        min,
         start: [d0, v0],
         residual_force: rmax,
         error_estimate: rmax / k_mean,

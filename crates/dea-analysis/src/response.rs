@@ -2,7 +2,9 @@
 //! starting from its neighbour's (continuation), by harmonic balance (the default, with one
 //! workspace for the whole response) or shooting, and the resonance refined between grid
 //! points by golden-section search on the amplitude, so the reported peak is not the largest
-//! grid value.
+//! grid value. Each point is an orbit with its extremes, multipliers and margins to failure,
+//! or a typed reason why there is none ([`crate::reasons`]): one failing point never aborts a
+//! curve.
 
 use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
 use dea_numerics::roots::golden_section_max;
@@ -11,12 +13,14 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::floquet::{is_stable, multipliers};
+use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::{SineDrive, SineForcing};
 use crate::harmonic::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, harmonic_balance_in};
+use crate::margins::{OrbitMargins, orbit_margins};
+pub use crate::reasons::{FailedPoint, SteadyFailure};
 use crate::shooting::{ShootingOptions, periodic_orbit};
 
-/// One point of a frequency response.
+/// One point of a frequency response: a periodic orbit inside every limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ResponsePoint {
     /// The drive frequency, in Hz.
@@ -27,6 +31,14 @@ pub struct ResponsePoint {
     pub mean: f64,
     /// Whether the orbit is stable.
     pub stable: bool,
+    /// The largest D over the cycle, in m.
+    pub max: f64,
+    /// The smallest D over the cycle, in m.
+    pub min: f64,
+    /// The Floquet multipliers.
+    pub multipliers: [Multiplier; 2],
+    /// The smallest margin over the cycle to each limit, and where.
+    pub margins: OrbitMargins,
 }
 
 /// The resonance of a frequency response, refined between grid points.
@@ -44,9 +56,11 @@ pub struct Resonance {
 /// A frequency response.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FrequencyResponse {
-    /// One point per grid frequency.
+    /// The grid frequencies with a steady state, in grid order.
     pub points: Vec<ResponsePoint>,
-    /// The resonance.
+    /// The grid frequencies without one, in grid order, with why.
+    pub failures: Vec<FailedPoint>,
+    /// The resonance of the points with a steady state.
     pub resonance: Resonance,
     /// The total cost.
     pub stats: RunStats,
@@ -125,6 +139,10 @@ impl Default for ResponseOptions {
     }
 }
 
+/// Samples of a harmonic-balance cycle on which its margins are found: the smallest margin of
+/// a smooth cycle is found to a relative error of about (π/256)² of its swing.
+const MARGIN_SAMPLES: usize = 256;
+
 /// One steady state, whichever method found it, with what continuation needs.
 #[derive(Debug, Clone)]
 struct Steady {
@@ -185,6 +203,10 @@ impl<'o> Solver<'o> {
                 amplitude: o.amplitude,
                 mean: o.mean,
                 stable: o.stable,
+                max: o.max,
+                min: o.min,
+                multipliers: o.multipliers,
+                margins: o.margins,
             },
             start: o.start,
             coefficients: None,
@@ -210,12 +232,23 @@ impl<'o> Solver<'o> {
         )?;
         let mut stats = map.stats;
         stats.force_evaluations += o.force_evaluations;
+        let mu = multipliers(map.jacobian);
+        #[allow(clippy::cast_precision_loss)]
+        let time: Vec<f64> = (0..=MARGIN_SAMPLES)
+            .map(|i| o.period * i as f64 / MARGIN_SAMPLES as f64)
+            .collect();
+        let position: Vec<f64> = time.iter().map(|&t| o.position_at(t)).collect();
+        let margins = orbit_margins(model.actuator(), &forcing.to_drive(), &time, &position)?;
         Ok(Steady {
             point: ResponsePoint {
                 frequency: forcing.frequency(),
                 amplitude: o.amplitude,
                 mean: o.mean,
-                stable: is_stable(&multipliers(map.jacobian)),
+                stable: is_stable(&mu),
+                max: o.max,
+                min: o.min,
+                multipliers: mu,
+                margins,
             },
             start: o.start,
             coefficients: Some(o.coefficients),
@@ -274,38 +307,62 @@ pub fn frequency_response_observed(
     let mut solver = Solver::new(options)?;
     let mut stats = RunStats::default();
     let mut states: Vec<Steady> = Vec::with_capacity(frequencies.len());
-    for &f in frequencies {
-        let s = solver.steady(model, drive, f, states.last())?;
-        stats = stats + s.stats;
-        states.push(s);
-        progress(states.len(), frequencies.len());
-    }
-    let imax = (0..states.len())
-        .max_by(|&i, &j| {
-            states[i]
-                .point
-                .amplitude
-                .total_cmp(&states[j].point.amplitude)
-        })
-        .unwrap_or(0);
-    let n = states.len();
-    let resonance = if imax == 0 || imax + 1 == n {
-        Resonance {
-            frequency: states[imax].point.frequency,
-            amplitude: states[imax].point.amplitude,
-            bracketed: false,
+    let mut failures = Vec::new();
+    for (i, &f) in frequencies.iter().enumerate() {
+        match solver.steady(model, drive, f, states.last()) {
+            Ok(s) => {
+                stats = stats + s.stats;
+                match SteadyFailure::crossing(&s.point.margins, s.point.amplitude) {
+                    Some(failure) => failures.push(FailedPoint {
+                        frequency: f,
+                        failure,
+                    }),
+                    None => states.push(s),
+                }
+            }
+            Err(e) => match SteadyFailure::from_error(&e) {
+                Some(failure) => failures.push(FailedPoint {
+                    frequency: f,
+                    failure,
+                }),
+                None => return Err(e),
+            },
         }
+        progress(i + 1, frequencies.len());
+    }
+    let Some(imax) = (0..states.len()).max_by(|&i, &j| {
+        states[i]
+            .point
+            .amplitude
+            .total_cmp(&states[j].point.amplitude)
+    }) else {
+        return Err(AnalysisError::NoSteadyState { failures });
+    };
+    let grid_peak = Resonance {
+        frequency: states[imax].point.frequency,
+        amplitude: states[imax].point.amplitude,
+        bracketed: false,
+    };
+    let resonance = if imax == 0 || imax + 1 == states.len() {
+        grid_peak
     } else {
-        let (f, amp, s) = refine_peak(&mut solver, model, drive, &states[imax - 1..=imax + 1])?;
-        stats = stats + s;
-        Resonance {
-            frequency: f,
-            amplitude: amp,
-            bracketed: true,
+        // A refinement that meets a frequency without a steady state keeps the grid's peak.
+        match refine_peak(&mut solver, model, drive, &states[imax - 1..=imax + 1]) {
+            Ok((f, amp, s)) => {
+                stats = stats + s;
+                Resonance {
+                    frequency: f,
+                    amplitude: amp,
+                    bracketed: true,
+                }
+            }
+            Err(e) if SteadyFailure::from_error(&e).is_some() => grid_peak,
+            Err(e) => return Err(e),
         }
     };
     Ok(FrequencyResponse {
         points: states.iter().map(|s| s.point).collect(),
+        failures,
         resonance,
         stats,
     })

@@ -25,6 +25,7 @@ use crate::error::AnalysisError;
 use crate::extremes::sampled_extremes;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::SineForcing;
+use crate::margins::{OrbitMargins, orbit_margins};
 
 /// Options of shooting: the trade of speed for accuracy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -95,6 +96,8 @@ pub struct PeriodicOrbit {
     pub stable: bool,
     /// Whether the film's failure margins (Eqs. 9–10) are crossed somewhere on the orbit.
     pub crosses_failure: bool,
+    /// The smallest margin over the cycle to each limit (film and frames), and where.
+    pub margins: OrbitMargins,
     /// Newton iterations taken.
     pub iterations: usize,
     /// The final relative residual of the period map.
@@ -191,7 +194,8 @@ pub fn periodic_orbit(
         min: sampled.min,
         multipliers,
         stable: is_stable(&multipliers),
-        crosses_failure: sampled.crosses_failure,
+        crosses_failure: sampled.margins.crosses_failure(),
+        margins: sampled.margins,
         iterations,
         residual,
         stats,
@@ -340,7 +344,7 @@ struct Sampled {
     max: f64,
     min: f64,
     mean: f64,
-    crosses_failure: bool,
+    margins: OrbitMargins,
     stats: RunStats,
 }
 
@@ -366,16 +370,12 @@ fn sample_orbit(
     // accurate; the last sample repeats the first.
     #[allow(clippy::cast_precision_loss)]
     let mean = d[..n].iter().sum::<f64>() / n as f64;
-    let a = model.actuator();
-    let crosses_failure = run.time.iter().zip(d).any(|(&t, &pos)| {
-        a.critical_voltages(pos)
-            .is_ok_and(|c| c.reached_by(drive.voltage(t)))
-    });
+    let margins = orbit_margins(model.actuator(), drive, &run.time, d)?;
     Ok(Sampled {
         max,
         min,
         mean,
-        crosses_failure,
+        margins,
         stats: run.stats,
     })
 }

@@ -159,22 +159,51 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 finite_arg("bias", *bias)?,
                 finite_arg("amplitude", *amplitude)?,
             )?;
-            let r = frequency_response_observed(&model, &drive, &f, &options, &mut progress)?;
+            // A curve whose every point fails is still a curve: each point says why.
+            let (points, failures, resonance, stats) =
+                match frequency_response_observed(&model, &drive, &f, &options, &mut progress) {
+                    Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
+                    Err(dea_analysis::AnalysisError::NoSteadyState { failures }) => (
+                        Vec::new(),
+                        failures,
+                        None,
+                        dea_dynamics::RunStats::default(),
+                    ),
+                    Err(e) => return Err(e.into()),
+                };
+            // Every grid frequency in order: its steady state, or why it has none.
+            let mut rows: Vec<(f64, serde_json::Value, Vec<String>)> = Vec::new();
+            for p in &points {
+                let cells = vec![
+                    p.frequency.to_string(),
+                    p.amplitude.to_string(),
+                    p.mean.to_string(),
+                    p.stable.to_string(),
+                    String::new(),
+                ];
+                rows.push((p.frequency, to_json(p)?, cells));
+            }
+            for p in &failures {
+                let json = serde_json::json!({ "frequency": p.frequency, "failure": to_json(&p.failure)? });
+                let cells = vec![
+                    p.frequency.to_string(),
+                    String::new(),
+                    String::new(),
+                    String::new(),
+                    p.failure.kind.name().to_string(),
+                ];
+                rows.push((p.frequency, json, cells));
+            }
+            rows.sort_by(|a, b| a.0.total_cmp(&b.0));
             let csv = csv_table(
-                "frequency,amplitude,mean,stable",
-                r.points.iter().map(|p| {
-                    vec![
-                        p.frequency.to_string(),
-                        p.amplitude.to_string(),
-                        p.mean.to_string(),
-                        p.stable.to_string(),
-                    ]
-                }),
+                "frequency,amplitude,mean,stable,failure",
+                rows.iter().map(|r| r.2.clone()),
             );
             let json = serde_json::json!({
-                "points": to_json(&r.points)?,
-                "resonance": { "frequency": r.resonance.frequency, "amplitude": r.resonance.amplitude, "bracketed": r.resonance.bracketed },
-                "stats": to_json(&r.stats)?,
+                "points": rows.into_iter().map(|r| r.1).collect::<Vec<_>>(),
+                "resonance": resonance.map(|r| serde_json::json!({
+                    "frequency": r.frequency, "amplitude": r.amplitude, "bracketed": r.bracketed })),
+                "stats": to_json(&stats)?,
             });
             Ok(Output {
                 json,

@@ -198,14 +198,6 @@ fn unanswerable_questions_exit_1() {
         vec!["equilibrium", path(&p), "--voltage", "1e6"],
         vec!["natural-frequency", path(&p), "--bias", "20000"],
         vec![
-            "response",
-            path(&p),
-            "--amplitude",
-            "30000",
-            "--frequencies",
-            "20:25:3",
-        ],
-        vec![
             "simulate",
             path(&p),
             "--amplitude",
@@ -507,4 +499,73 @@ proptest! {
             prop_assert!(out.stdout.is_empty());
         }
     }
+}
+
+/// A response past the static failure at every frequency is still a curve (exit 0): each
+/// point names the mode, and there is no resonance.
+#[test]
+fn a_response_past_failure_names_the_mode_at_every_point() {
+    let p = scene_file("paper-past.toml", PAPER.as_bytes());
+    let v = json(&dea(&[
+        "response",
+        path(&p),
+        "--amplitude",
+        "30000",
+        "--frequencies",
+        "20:25:3",
+    ]));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    for q in points {
+        assert_eq!(q["failure"]["kind"], "electrical-breakdown", "{q}");
+    }
+    assert!(v["resonance"].is_null());
+}
+
+/// A response at a drive where the block reaches a frame at one frequency: exit 0, that point
+/// names the failure, the others keep their steady state.
+#[test]
+fn response_points_without_a_steady_state_say_why() {
+    let scene = scene_file(
+        "light.toml",
+        PAPER
+            .replace("coefficient = 0.181", "coefficient = 0.05")
+            .as_bytes(),
+    );
+    let args = [
+        "response",
+        path(&scene),
+        "--amplitude",
+        "6000",
+        "--frequencies",
+        "23.36:23.40:3",
+    ];
+    let out = dea(&args);
+    let v = json(&out);
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let failed: Vec<&serde_json::Value> = points
+        .iter()
+        .filter(|p| p.get("failure").is_some())
+        .collect();
+    assert!(!failed.is_empty(), "{v}");
+    for p in failed {
+        let kind = p["failure"]["kind"].as_str().unwrap();
+        assert!(
+            [
+                "lower-frame",
+                "upper-frame",
+                "no-orbit",
+                "loss-of-tension",
+                "electrical-breakdown"
+            ]
+            .contains(&kind)
+        );
+        assert!(p.get("amplitude").is_none());
+    }
+    let mut args = args.to_vec();
+    args.push("--csv");
+    let csv = String::from_utf8(dea(&args).stdout).unwrap();
+    assert!(csv.starts_with("frequency,amplitude,mean,stable,failure\n"));
+    assert!(csv.lines().skip(1).any(|l| l.ends_with("frame")), "{csv}");
 }

@@ -217,6 +217,7 @@ fn whole(c: ResponseCurve) -> R<FrequencyResponse> {
             .into_iter()
             .map(|(_, p)| p.map_err(FigureError::Point))
             .collect::<R<_>>()?,
+        failures: Vec::new(),
         resonance: c.resonance.ok_or(FigureError::Missing("a resonance"))?,
         stats: c.stats,
     })

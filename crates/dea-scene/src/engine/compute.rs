@@ -1,13 +1,12 @@
 //! Running the dynamic plans: transients, responses point by point, resonance studies, swept
 //! sines and identification, each through the library's own calls.
 
+use dea_analysis::AnalysisError;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::poincare::{PoincareOptions, poincare_section};
-use dea_analysis::response::{
-    Resonance, ResponseOptions, frequency_response, frequency_response_observed,
-};
+use dea_analysis::response::{ResponseOptions, ResponsePoint, frequency_response_observed};
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::spectrum::swept_sine;
 use dea_dynamics::{Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate};
@@ -20,56 +19,41 @@ use crate::scene::Scene;
 /// Samples of the periodic orbit's one drawn cycle.
 const CYCLE_SAMPLES: u32 = 200;
 
-/// The frequency response of `model` under `drive` at `frequencies`. When the whole curve has
-/// no answer (a frequency without a periodic orbit), each frequency is solved alone so that
-/// the points with an answer keep it and the others say why.
+/// The frequency response of `model` under `drive` at `frequencies`, point by point: the
+/// library reports each frequency without a steady state (and why) instead of aborting.
 fn curve(
     model: &Model,
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,
     tick: &(dyn Fn(usize) + Sync),
-) -> ResponseCurve {
-    let whole =
-        frequency_response_observed(model, drive, frequencies, options, &mut |_, _| tick(1));
-    match whole {
-        Ok(r) => ResponseCurve {
-            bias: drive.bias(),
-            amplitude: drive.amplitude(),
-            points: r.points.iter().map(|p| (p.frequency, Ok(*p))).collect(),
-            resonance: Some(r.resonance),
-            stats: r.stats,
-        },
-        Err(_) => {
-            let mut stats = RunStats::default();
-            let points: Vec<_> = frequencies
-                .iter()
-                .map(|&f| {
-                    let r = frequency_response(model, drive, &[f], options);
-                    if let Ok(r) = &r {
-                        stats = stats + r.stats;
-                    }
-                    (f, r.map(|r| r.points[0]).map_err(PointError::from))
-                })
-                .collect();
-            let resonance = points
-                .iter()
-                .filter_map(|(_, p)| p.as_ref().ok())
-                .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
-                .map(|p| Resonance {
-                    frequency: p.frequency,
-                    amplitude: p.amplitude,
-                    bracketed: false,
-                });
-            ResponseCurve {
-                bias: drive.bias(),
-                amplitude: drive.amplitude(),
-                points,
-                resonance,
-                stats,
-            }
+) -> Answer<ResponseCurve> {
+    let r = frequency_response_observed(model, drive, frequencies, options, &mut |_, _| tick(1));
+    let (points, failures, resonance, stats) = match r {
+        Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
+        Err(AnalysisError::NoSteadyState { failures }) => {
+            (Vec::new(), failures, None, RunStats::default())
         }
-    }
+        Err(e) => return Err(e.into()),
+    };
+    let mut all: Vec<(f64, Answer<ResponsePoint>)> = points
+        .into_iter()
+        .map(|p| (p.frequency, Ok(p)))
+        .chain(failures.into_iter().map(|p| {
+            (
+                p.frequency,
+                Err(PointError::NoSteadyState(Box::new(p.failure))),
+            )
+        }))
+        .collect();
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    Ok(ResponseCurve {
+        bias: drive.bias(),
+        amplitude: drive.amplitude(),
+        points: all,
+        resonance,
+        stats,
+    })
 }
 
 /// The grid of a frequency plan for `model` at `bias`.
@@ -93,7 +77,7 @@ fn curve_of(
     let b = bias(scene);
     let drive = SineDrive::new(b, amplitude(scene, "")?)?;
     let f = grid(plan, &model, b)?;
-    Ok(curve(&model, &drive, &f, options, tick))
+    curve(&model, &drive, &f, options, tick)
 }
 
 /// ζ at each measured amplitude `data` (`[f, amplitude]`, Hz and m) under `drive`, each found

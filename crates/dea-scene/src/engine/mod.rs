@@ -49,6 +49,10 @@ pub enum PointError {
     /// The analysis has no answer there.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// A drive frequency has no steady state inside the limits (the cycle crosses the film's
+    /// failure, the block reaches a frame, no orbit).
+    #[error("{}", .0.reason)]
+    NoSteadyState(Box<dea_analysis::response::SteadyFailure>),
 }
 
 impl PointError {
@@ -57,6 +61,7 @@ impl PointError {
     pub fn label(&self) -> &'static str {
         match self {
             Self::Design(_) => "invalid-design",
+            Self::NoSteadyState(f) => f.kind.name(),
             Self::Analysis(AnalysisError::PastFailure { .. }) => "past-failure",
             Self::Analysis(AnalysisError::NoEquilibrium { .. }) => "no-equilibrium",
             Self::Analysis(AnalysisError::NoPeriodicOrbit { .. }) => "no-periodic-orbit",
@@ -131,8 +136,8 @@ pub struct ResponseCurve {
     pub amplitude: f64,
     /// Each grid frequency (Hz) with its steady state, or why there is none.
     pub points: Vec<(f64, Answer<ResponsePoint>)>,
-    /// The refined resonance when every point has an answer; else the largest point found,
-    /// unrefined (`bracketed` false), if any.
+    /// The resonance of the points with a steady state (refined between grid points where
+    /// its neighbours have one), if any point has.
     pub resonance: Option<Resonance>,
     /// The cost.
     pub stats: RunStats,

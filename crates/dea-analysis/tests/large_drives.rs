@@ -1,0 +1,143 @@
+//! Large drives: a frequency response reports each frequency without a steady state (and why)
+//! instead of aborting, and every orbit carries its margins to the film's failure and the
+//! frames over the cycle.
+
+// Grid frequencies come back as they went in: exact comparison is right.
+#![allow(
+    clippy::unwrap_used,
+    clippy::panic,
+    clippy::expect_used,
+    clippy::float_cmp,
+    missing_docs
+)]
+
+use dea_analysis::AnalysisError;
+use dea_analysis::forcing::{SineDrive, SineForcing};
+use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+use dea_analysis::reasons::FailureKind;
+use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response};
+use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_dynamics::{Damping, Model};
+
+fn light() -> Model {
+    Model::paper()
+        .with_damping(Damping::Constant(0.05))
+        .unwrap()
+}
+
+#[test]
+fn a_frequency_where_the_block_reaches_a_frame_is_reported_and_the_curve_completes() {
+    // Issue 12's case: at 6 kV with zeta = 0.05 the block reaches a frame near 23.38 Hz.
+    let f = [15.0, 20.0, 23.38, 30.0, 40.0];
+    let r = frequency_response(
+        &light(),
+        &SineDrive::new(0.0, 6e3).unwrap(),
+        &f,
+        &ResponseOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(r.points.len() + r.failures.len(), f.len());
+    let failed = r
+        .failures
+        .iter()
+        .find(|p| p.frequency == 23.38)
+        .expect("23.38 Hz fails");
+    let kind = failed.failure.kind;
+    assert!(
+        matches!(kind, FailureKind::LowerFrame | FailureKind::UpperFrame),
+        "{kind:?}"
+    );
+    let d = failed.failure.position.unwrap();
+    // Where: at a frame plane.
+    assert!(d.abs() < 1e-9 || (d - 0.028).abs() < 1e-9, "D = {d}");
+    assert!(
+        r.points.iter().any(|p| p.frequency == 15.0)
+            && r.points.iter().any(|p| p.frequency == 40.0)
+    );
+}
+
+#[test]
+fn a_drive_past_the_static_failure_names_the_mode_at_every_frequency() {
+    // Phi_dc + Phi_ac = 13.5 kV, past the paper's static breakdown at 12.51 kV.
+    let r = frequency_response(
+        &Model::paper(),
+        &SineDrive::new(11.5e3, 2e3).unwrap(),
+        &[20.0, 30.0],
+        &ResponseOptions::default(),
+    );
+    let Err(AnalysisError::NoSteadyState { failures }) = r else {
+        panic!("{r:?}")
+    };
+    assert_eq!(failures.len(), 2);
+    for p in &failures {
+        assert_eq!(
+            p.failure.kind,
+            FailureKind::ElectricalBreakdown,
+            "{:?}",
+            p.failure
+        );
+        assert!((p.failure.voltage.unwrap() / 12.51e3 - 1.0).abs() < 1e-3);
+    }
+}
+
+#[test]
+fn margins_are_the_orbit_extremes_and_the_critical_voltages_on_it() {
+    let model = Model::paper();
+    let forcing = SineForcing::new(0.0, 2e3, 24.1).unwrap();
+    let o = periodic_orbit(&model, &forcing, None, &ShootingOptions::default()).unwrap();
+    let m = o.margins;
+    let l0 = 0.028;
+    // The frames: the orbit's extremes, to the sampling (1024 samples a period: a sampled
+    // extreme lies inside the interpolated one by at most about (pi/1024)^2 of the swing).
+    assert!(m.lower_frame.value >= o.min && m.lower_frame.value - o.min < 1e-7 * l0);
+    assert!(m.upper_frame.value >= l0 - o.max && m.upper_frame.value - (l0 - o.max) < 1e-7 * l0);
+    // The film: critical voltage minus |Phi| at the recorded place, and nowhere smaller.
+    let a = model.actuator();
+    let at = m.loss_of_tension;
+    let c = a.critical_voltages(at.position).unwrap();
+    assert!((at.value - (c.loss_of_tension - at.voltage.abs())).abs() < 1e-9 * c.loss_of_tension);
+    assert!(m.breakdown.value > 0.0 && m.loss_of_tension.value > 0.0 && !o.crosses_failure);
+    // Harmonic balance samples its own cycle: the same margins to its accuracy.
+    let hb = frequency_response(
+        &model,
+        &SineDrive::new(0.0, 2e3).unwrap(),
+        &[24.1],
+        &ResponseOptions::default(),
+    )
+    .unwrap();
+    let sh = frequency_response(
+        &model,
+        &SineDrive::new(0.0, 2e3).unwrap(),
+        &[24.1],
+        &ResponseOptions {
+            method: SteadyMethod::Shooting,
+            ..ResponseOptions::default()
+        },
+    )
+    .unwrap();
+    let (h, s) = (hb.points[0].margins, sh.points[0].margins);
+    for (x, y, scale) in [
+        (h.lower_frame.value, s.lower_frame.value, l0),
+        (h.upper_frame.value, s.upper_frame.value, l0),
+        (
+            h.loss_of_tension.value,
+            s.loss_of_tension.value,
+            c.loss_of_tension,
+        ),
+        (h.breakdown.value, s.breakdown.value, c.breakdown),
+    ] {
+        assert!((x - y).abs() < 1e-5 * scale, "{x} vs {y}");
+    }
+    assert_eq!(hb.points[0].multipliers.len(), 2);
+}
+
+#[test]
+fn the_harmonic_series_starts_where_the_orbit_starts() {
+    let forcing = SineForcing::new(500.0, 2e3, 40.0).unwrap();
+    let o = harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default()).unwrap();
+    assert!((o.position_at(0.0) - o.start[0]).abs() < 1e-15);
+    assert!((o.position_at(o.period) - o.start[0]).abs() < 1e-12);
+    assert!(
+        o.max >= o.mean && o.mean >= o.min && (0.5 * (o.max - o.min) - o.amplitude).abs() < 1e-15
+    );
+}
