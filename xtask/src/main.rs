@@ -165,6 +165,8 @@ fn print_summary(timings: &[(&str, usize, f64)], total: f64) {
 
 /// Changes to the committed figure data that a commit made on purpose, newest first.
 const CHANGES: &str = "\n## Changes to the figure data\n\n\
+- 2026-12-13: new, beyond the paper: the safe operating envelope (`envelope.csv`, \
+`figenvelope.svg`). No existing table changes.\n\
 - 2026-12-13: the figures are computed by running the studies of `scenes/paper.toml` through \
 the scene engine of `dea run`. Their grids are now written as the scene's ranges \
 `START:STOP:N`, whose points START + (STOP - START) i/(N - 1) differ from the hand-written \

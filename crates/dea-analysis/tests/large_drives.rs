@@ -141,3 +141,64 @@ fn the_harmonic_series_starts_where_the_orbit_starts() {
         o.max >= o.mean && o.mean >= o.min && (0.5 * (o.max - o.min) - o.amplitude).abs() < 1e-15
     );
 }
+
+#[test]
+fn the_envelope_limit_is_where_a_margin_crosses_zero() {
+    use dea_analysis::envelope::{EnvelopeOptions, Limit, envelope};
+    let model = light();
+    let options = EnvelopeOptions::default();
+    let freqs = [12.0, 23.0, 40.0];
+    let e: Vec<_> = envelope(&model, 0.0, &freqs, &options)
+        .unwrap()
+        .into_iter()
+        .map(Result::unwrap)
+        .collect();
+    let tol = options.tolerance * 12.51e3;
+    for p in &e {
+        assert!(
+            p.amplitude_limit > 0.0 && p.amplitude_limit <= 12.51e3,
+            "{p:?}"
+        );
+        assert!(p.stroke > 0.0);
+        let at = |phi: f64| {
+            let forcing = SineDrive::new(0.0, phi).unwrap().at(p.frequency).unwrap();
+            periodic_orbit(&model, &forcing, None, &ShootingOptions::default())
+        };
+        // Just below: inside every limit.
+        let below = at(p.amplitude_limit).unwrap();
+        let m = below.margins;
+        assert!(below.stable && m.lower_frame.value > 0.0 && m.upper_frame.value > 0.0);
+        assert!(m.loss_of_tension.value > 0.0 && m.breakdown.value > 0.0);
+        // Just above: outside the named one (or no orbit there at all).
+        if p.limit == Limit::StaticFailure {
+            continue;
+        }
+        match at(p.amplitude_limit + 2.0 * tol) {
+            Ok(o) => {
+                let m = o.margins;
+                let outside = match p.limit {
+                    Limit::LowerFrame => m.lower_frame.value <= 0.0,
+                    Limit::UpperFrame => m.upper_frame.value <= 0.0,
+                    Limit::LossOfTension => m.loss_of_tension.value < 0.0,
+                    Limit::ElectricalBreakdown => m.breakdown.value < 0.0,
+                    Limit::Unstable => !o.stable,
+                    Limit::Fold | Limit::StaticFailure => false,
+                };
+                assert!(
+                    outside,
+                    "{p:?}: the orbit above is inside ({m:?}, stable {})",
+                    o.stable
+                );
+            }
+            Err(e) => assert!(
+                matches!(p.limit, Limit::Fold | Limit::LowerFrame | Limit::UpperFrame),
+                "{p:?}: {e}"
+            ),
+        }
+    }
+    // Near the 2f resonance the film survives far less drive than far from it.
+    assert!(
+        e[1].amplitude_limit < e[0].amplitude_limit.min(e[2].amplitude_limit),
+        "{e:?}"
+    );
+}

@@ -98,6 +98,21 @@ pub enum Command {
         #[arg(long, default_value_t = 8)]
         harmonics: usize,
     },
+    /// The safe operating envelope: for each drive frequency, the largest Φac (V) whose
+    /// periodic orbit, continued in Φac from a small drive, exists, is stable and stays inside
+    /// the frames and below the film's loss of tension and breakdown over its whole cycle; the
+    /// limit that ends it and the peak-to-peak stroke there (m). Needs actuator.mass and
+    /// `[damping]`.
+    Envelope {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Drive frequencies, as START:STOP:N in Hz.
+        #[arg(long, allow_hyphen_values = true)]
+        frequencies: String,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+    },
     /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
     /// duration (s): time (s), displacement D − D0 (m), velocity (m/s). Needs actuator.mass
     /// and `[damping]`.

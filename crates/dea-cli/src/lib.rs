@@ -19,6 +19,7 @@ mod study;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
+use dea_analysis::envelope::{EnvelopeOptions, envelope};
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency;
@@ -208,6 +209,57 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             Ok(Output {
                 json,
                 csv: Some(csv),
+            })
+        }
+        Command::Envelope {
+            scene,
+            frequencies,
+            bias,
+        } => {
+            let model = read_scene(scene)?.model()?;
+            let f = parse_range("frequencies", frequencies)?;
+            let e = envelope(
+                &model,
+                finite_arg("bias", *bias)?,
+                &f,
+                &EnvelopeOptions::default(),
+            )?;
+            let mut points = Vec::new();
+            let mut rows = Vec::new();
+            for (freq, p) in f.iter().zip(&e) {
+                match p {
+                    Ok(p) => {
+                        points.push(serde_json::json!({
+                            "frequency": p.frequency, "amplitude_limit": p.amplitude_limit,
+                            "limit": p.limit.name(), "stroke": p.stroke,
+                            "margins": to_json(&p.margins)?,
+                        }));
+                        rows.push(vec![
+                            p.frequency.to_string(),
+                            p.amplitude_limit.to_string(),
+                            p.limit.name().to_string(),
+                            p.stroke.to_string(),
+                        ]);
+                    }
+                    Err(err) => {
+                        points.push(
+                            serde_json::json!({ "frequency": freq, "error": err.to_string() }),
+                        );
+                        rows.push(vec![
+                            freq.to_string(),
+                            String::new(),
+                            "no-orbit".into(),
+                            String::new(),
+                        ]);
+                    }
+                }
+            }
+            Ok(Output {
+                json: serde_json::json!({ "bias": bias, "points": points }),
+                csv: Some(csv_table(
+                    "frequency,amplitude_limit,limit,stroke",
+                    rows.into_iter(),
+                )),
             })
         }
         Command::Simulate {

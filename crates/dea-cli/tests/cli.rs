@@ -237,7 +237,8 @@ fn hostile_scenes() {
         ("empty", Vec::new(), "actuator"),
         (
             "truncated",
-            PAPER.as_bytes()[..PAPER.len() / 3].to_vec(),
+            // Cut in the middle of a key of [actuator].
+            PAPER.as_bytes()[..PAPER.find("thickness").unwrap() + 5].to_vec(),
             "scene file",
         ),
         (
@@ -568,4 +569,37 @@ fn response_points_without_a_steady_state_say_why() {
     let csv = String::from_utf8(dea(&args).stdout).unwrap();
     assert!(csv.starts_with("frequency,amplitude,mean,stable,failure\n"));
     assert!(csv.lines().skip(1).any(|l| l.ends_with("frame")), "{csv}");
+}
+
+/// `dea envelope`: one point per frequency with its limit; bad ranges are exit 2 naming the
+/// argument.
+#[test]
+fn envelope_names_the_limit_at_each_frequency() {
+    let p = scene_file("paper-envelope.toml", PAPER.as_bytes());
+    let v = json(&dea(&["envelope", path(&p), "--frequencies", "20:26:3"]));
+    let points = v["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    let known = [
+        "loss-of-tension",
+        "electrical-breakdown",
+        "lower-frame",
+        "upper-frame",
+        "unstable",
+        "fold",
+        "static-failure",
+    ];
+    for q in points {
+        assert!(known.contains(&q["limit"].as_str().unwrap()), "{q}");
+        let a = q["amplitude_limit"].as_f64().unwrap();
+        assert!(a > 0.0 && a <= 12.51e3 * 1.001, "{q}");
+        assert!(q["stroke"].as_f64().unwrap() > 0.0);
+    }
+    for (range, needle) in [
+        ("26:20:3", "frequencies"),
+        ("0:20:3", "frequencies"),
+        ("1:2", "--frequencies"),
+    ] {
+        let out = dea(&["envelope", path(&p), "--frequencies", range]);
+        assert_input_error(&out, needle);
+    }
 }

@@ -346,6 +346,41 @@ pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
                 s,
             )?;
         }
+        Outcome::Envelope {
+            bias,
+            static_failure,
+            points,
+        } => {
+            let limit = ok_points(points, |f, p| (f, p.amplitude_limit * KV));
+            let (lo, hi) = (
+                points.first().map_or(0.0, |p| p.0),
+                points.last().map_or(1.0, |p| p.0),
+            );
+            let room = (static_failure - bias.abs()) * KV;
+            add(
+                "",
+                format!(
+                    "{name}: safe operating envelope at {:.3} kV bias",
+                    bias * KV
+                ),
+                "drive frequency (Hz)",
+                "largest safe amplitude (kV)",
+                vec![
+                    Series::line("dynamic limit", limit),
+                    Series::line("static failure less the bias", vec![(lo, room), (hi, room)]),
+                ],
+            )?;
+            add(
+                "_stroke",
+                format!("{name}: stroke at the limit"),
+                "drive frequency (Hz)",
+                "peak-to-peak stroke (mm)",
+                vec![Series::line(
+                    "stroke",
+                    ok_points(points, |f, p| (f, p.stroke * MM)),
+                )],
+            )?;
+        }
         Outcome::NaturalFrequency { points } => {
             add(
                 "",

@@ -14,6 +14,7 @@
 //! | `swept-sine` | `bias`, `amplitude`, `start`, `rate`, `duration`, `sample_rate` | 7c–d |
 //! | `identify-damping` | `data` (a CSV `frequency,amplitude`, or a list of pairs), `bias`, `amplitude`, `degree` | 7a |
 //! | `natural-frequency` | `biases` | – |
+//! | `envelope` | `bias`, `frequencies` | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
 //! the small-signal natural frequency at the study's bias, `{ natural = 0.5, factors =
@@ -193,6 +194,12 @@ pub enum StudyKind {
     },
     /// The small-signal natural frequency against the bias.
     NaturalFrequency { biases: Values },
+    /// The safe operating envelope: the largest Φac inside every limit at each frequency.
+    Envelope {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bias: Option<f64>,
+        frequencies: Frequencies,
+    },
 }
 
 fn default_report() -> Vec<Quantity> {
@@ -218,6 +225,7 @@ impl StudyKind {
             Self::SweptSine { .. } => "swept-sine",
             Self::IdentifyDamping { .. } => "identify-damping",
             Self::NaturalFrequency { .. } => "natural-frequency",
+            Self::Envelope { .. } => "envelope",
         }
     }
 }

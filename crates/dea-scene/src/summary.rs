@@ -144,6 +144,33 @@ pub fn summary(result: &StudyResult) -> Value {
                 "points": failed(bad, n),
             })
         }
+        Outcome::Envelope {
+            bias,
+            static_failure,
+            points,
+        } => {
+            let (bad, n) = count_err(points.iter().map(|p| &p.1));
+            let lowest = points
+                .iter()
+                .filter_map(|(_, p)| p.as_ref().ok())
+                .min_by(|a, b| a.amplitude_limit.total_cmp(&b.amplitude_limit));
+            let mut limits = serde_json::Map::new();
+            for (_, p) in points {
+                let k = p.as_ref().map_or_else(|e| e.label(), |p| p.limit.name());
+                let c = limits.entry(k).or_insert(json!(0));
+                *c = json!(c.as_u64().unwrap_or(0) + 1);
+            }
+            json!({
+                "kind": "envelope",
+                "bias": bias,
+                "static_failure_voltage": static_failure,
+                "lowest": lowest.map(|p| json!({
+                    "frequency": p.frequency, "amplitude_limit": p.amplitude_limit,
+                    "limit": p.limit.name(), "stroke": p.stroke })),
+                "limits": limits,
+                "points": failed(bad, n),
+            })
+        }
         Outcome::NaturalFrequency { points } => {
             let (bad, n) = count_err(points.iter().map(|p| &p.1));
             json!({

@@ -13,6 +13,7 @@
 //! | swept-sine | NAME.csv, NAME_spectrum.csv | time (s), displacement (m), drive_frequency (Hz); frequency (Hz), magnitude (m) |
 //! | identify-damping | NAME.csv | frequency (Hz), amplitude (m), damping (N s/m), fitted_damping (N s/m), status |
 //! | natural-frequency | NAME.csv | bias (V), frequency (Hz), position (m), status |
+//! | envelope | NAME.csv | frequency (Hz), amplitude_limit (V), limit, stroke (m, peak to peak), status |
 
 use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
 use crate::study::Quantity;
@@ -291,6 +292,25 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
                         .unwrap_or_default(),
                     status(z),
                 ]);
+            }
+            vec![t]
+        }
+        Outcome::Envelope { points, .. } => {
+            let mut t = Table::new(
+                name,
+                &["frequency", "amplitude_limit", "limit", "stroke", "status"],
+            );
+            for (f, p) in points {
+                let mut row = vec![number(*f)];
+                row.extend(cells(p, 3, |p| {
+                    vec![
+                        number(p.amplitude_limit),
+                        p.limit.name().into(),
+                        number(p.stroke),
+                    ]
+                }));
+                row.push(status(p));
+                t.rows.push(row);
             }
             vec![t]
         }

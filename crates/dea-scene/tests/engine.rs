@@ -474,3 +474,26 @@ fn a_response_with_frequencies_without_an_orbit_keeps_the_others() {
     .unwrap();
     assert_eq!(c.points[0].1.as_ref().unwrap(), &alone.points[0]);
 }
+
+#[test]
+fn envelope_study_is_the_library_envelope() {
+    use dea_analysis::envelope::{EnvelopeOptions, envelope};
+    let Outcome::Envelope {
+        points,
+        static_failure,
+        ..
+    } = outcome("kind = \"envelope\"\nfrequencies = [15.0, 23.0]")
+    else {
+        panic!("kind")
+    };
+    let direct = envelope(&model(), 0.0, &[15.0, 23.0], &EnvelopeOptions::default()).unwrap();
+    for ((_, p), d) in points.iter().zip(&direct) {
+        assert_eq!(p.as_ref().unwrap(), d.as_ref().unwrap());
+    }
+    assert_eq!(
+        static_failure,
+        failure(&paper(), &FailureOptions::default())
+            .unwrap()
+            .voltage
+    );
+}

@@ -6,7 +6,7 @@ use dea_analysis::response::FrequencyResponse;
 use dea_scene::engine::Answer;
 
 use super::compute::{
-    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+    DisplacementMaps, Envelopes, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
 };
 use super::{FigureError, KV, MM, cell, tables};
 use dea_scene::plot::{Mark, Series, chart};
@@ -300,5 +300,30 @@ pub fn study(s: &Study) -> R<String> {
         "drive frequency f (Hz)",
         "amplitude (mm)",
         &series,
+    )
+}
+
+pub fn envelope(d: &Envelopes) -> R<String> {
+    let line = |e: &[dea_analysis::envelope::EnvelopePoint]| {
+        e.iter()
+            .map(|p| (p.frequency, p.amplitude_limit * KV))
+            .collect()
+    };
+    let (lo, hi) = (
+        d.constant.first().map_or(0.0, |p| p.frequency),
+        d.constant.last().map_or(1.0, |p| p.frequency),
+    );
+    draw(
+        "Safe operating envelope (beyond the paper)",
+        "drive frequency (Hz)",
+        "largest safe Φac (kV)",
+        &[
+            Series::line("ζ = 0.181 N s/m", line(&d.constant)),
+            Series::line("ζ(f), Eq. 12", line(&d.eq12)),
+            Series::line(
+                "static failure voltage",
+                vec![(lo, d.static_failure * KV), (hi, d.static_failure * KV)],
+            ),
+        ],
     )
 }

@@ -2,6 +2,7 @@
 //! scene (`scenes/paper.toml`) through the scene engine that `dea run` uses, and taking out the
 //! typed results each figure draws. No table, chart or prose here.
 
+use dea_analysis::envelope::EnvelopePoint;
 use dea_analysis::failure::Failure;
 use dea_analysis::forcing::SineForcing;
 use dea_analysis::maps::Grid;
@@ -311,4 +312,38 @@ pub fn fig8(scene: &Scene) -> R<Vec<Study8>> {
         one("8c", "B", "mm", 1e3)?,
         one("8d", "λa(p)", "", 1.0)?,
     ])
+}
+
+/// Beyond the paper: the safe operating envelope under the constant ζ of Fig. 6 and under
+/// Eq. 12, with the static failure voltage that bounds it.
+pub struct Envelopes {
+    pub static_failure: f64,
+    pub constant: Vec<EnvelopePoint>,
+    pub eq12: Vec<EnvelopePoint>,
+}
+
+fn envelope_of(scene: &Scene, name: &str) -> R<(f64, Vec<EnvelopePoint>)> {
+    let Outcome::Envelope {
+        static_failure,
+        points,
+        ..
+    } = run(scene, name)?
+    else {
+        return Err(wrong("an envelope study"));
+    };
+    let points = points
+        .into_iter()
+        .map(|(_, p)| p.map_err(FigureError::Point))
+        .collect::<R<_>>()?;
+    Ok((static_failure, points))
+}
+
+pub fn envelopes(scene: &Scene) -> R<Envelopes> {
+    let (static_failure, constant) = envelope_of(scene, "envelope")?;
+    let (_, eq12) = envelope_of(scene, "envelope-eq12")?;
+    Ok(Envelopes {
+        static_failure,
+        constant,
+        eq12,
+    })
 }

@@ -161,6 +161,7 @@ pub fn groups() -> Vec<Group> {
         ("Fig. 6", fig6),
         ("Fig. 7", fig7),
         ("Fig. 8", fig8),
+        ("Envelope", envelope),
     ]
 }
 
@@ -265,6 +266,16 @@ fn fig7(scene: &Scene) -> R<Vec<Figure>> {
             text::fig7d(&d),
         ),
     ])
+}
+
+fn envelope(scene: &Scene) -> R<Vec<Figure>> {
+    let d = compute::envelopes(scene)?;
+    Ok(vec![figure(
+        "envelope",
+        charts::envelope(&d)?,
+        vec![tables::envelope(&d)],
+        text::envelope(&d),
+    )])
 }
 
 fn fig8(scene: &Scene) -> R<Vec<Figure>> {

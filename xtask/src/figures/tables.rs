@@ -5,7 +5,7 @@ use dea_analysis::maps::Grid;
 use dea_scene::engine::Answer;
 
 use super::compute::{
-    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+    DisplacementMaps, Envelopes, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
 };
 use super::{Cell, FigureError, KV, MM, Table, cell, n};
 
@@ -237,4 +237,31 @@ pub fn study(s: &Study) -> [Table; 2] {
         ]);
     }
     [t, summary]
+}
+
+pub fn envelope(d: &Envelopes) -> Table {
+    let mut t = Table::new(
+        "envelope",
+        vec![
+            "frequency_Hz",
+            "limit_const_kV",
+            "limit_const",
+            "stroke_const_mm",
+            "limit_eq12_kV",
+            "limit_eq12",
+            "stroke_eq12_mm",
+        ],
+    );
+    for (a, b) in d.constant.iter().zip(&d.eq12) {
+        t.push(vec![
+            n(a.frequency),
+            n(a.amplitude_limit * KV),
+            Cell::Text(a.limit.name().into()),
+            n(a.stroke * MM),
+            n(b.amplitude_limit * KV),
+            Cell::Text(b.limit.name().into()),
+            n(b.stroke * MM),
+        ]);
+    }
+    t
 }

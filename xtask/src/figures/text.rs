@@ -6,7 +6,7 @@ use dea_analysis::maps::Grid;
 use dea_scene::engine::Answer;
 
 use super::compute::{
-    DisplacementMaps, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
+    DisplacementMaps, Envelopes, FailureMaps, Resonance, StaticCurve, Study8 as Study, Transient,
 };
 use super::{KV, MM};
 
@@ -352,6 +352,40 @@ pub fn study(s: &Study) -> Prose {
         format!(
             "Resonance (refined) and peak amplitude: {}.",
             lines.join("; ")
+        ),
+    )
+}
+
+pub fn envelope(d: &Envelopes) -> Prose {
+    let lowest = |e: &[dea_analysis::envelope::EnvelopePoint]| {
+        e.iter()
+            .min_by(|a, b| a.amplitude_limit.total_cmp(&b.amplitude_limit))
+            .map_or_else(String::new, |p| {
+                format!(
+                    "{:.2} kV at {} Hz ({}, stroke {:.2} mm)",
+                    p.amplitude_limit * KV,
+                    p.frequency,
+                    p.limit.name(),
+                    p.stroke * MM
+                )
+            })
+    };
+    let bounded = |e: &[dea_analysis::envelope::EnvelopePoint]| {
+        e.iter()
+            .filter(|p| p.limit == dea_analysis::envelope::Limit::StaticFailure)
+            .count()
+    };
+    prose(
+        "Beyond the paper: the safe operating envelope without bias",
+        "The paper's failure analysis is static (first failure at 12.51 kV in the model); it does not bound the dynamic drive.",
+        format!(
+            "The largest Φac whose orbit, continued from a small drive, stays stable, inside the frames and below the film's loss of tension and breakdown over its whole cycle: lowest {} with ζ = 0.181 N s/m, {} with Eq. 12. Near the 2f resonance the block reaches the upper frame well below the static failure voltage; at {} of {} frequencies (ζ = 0.181) and {} of {} (Eq. 12) the static failure voltage is reached first. See docs/dynamics.md.",
+            lowest(&d.constant),
+            lowest(&d.eq12),
+            bounded(&d.constant),
+            d.constant.len(),
+            bounded(&d.eq12),
+            d.eq12.len()
         ),
     )
 }

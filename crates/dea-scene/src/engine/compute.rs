@@ -2,6 +2,8 @@
 //! sines and identification, each through the library's own calls.
 
 use dea_analysis::AnalysisError;
+use dea_analysis::envelope::{EnvelopeOptions, envelope};
+use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
@@ -125,6 +127,7 @@ impl DynamicsPlan {
                 ..
             } => values.len() * frequency_count(frequencies),
             Self::Identify { data, .. } => data.len(),
+            Self::Envelope { frequencies, .. } => frequency_count(frequencies),
         }
     }
 
@@ -243,6 +246,22 @@ impl DynamicsPlan {
                     duration: options.duration,
                     sample_rate: options.sample_rate,
                     result: Box::new(result),
+                }
+            }
+            Self::Envelope { scene, frequencies } => {
+                let model = scene.model()?;
+                let b = bias(scene);
+                let f = grid(frequencies, &model, b)?;
+                let e = envelope(&model, b, &f, &EnvelopeOptions::default())?;
+                tick(f.len());
+                Outcome::Envelope {
+                    bias: b,
+                    static_failure: failure(model.actuator(), &FailureOptions::default())?.voltage,
+                    points: f
+                        .into_iter()
+                        .zip(e)
+                        .map(|(f, p)| (f, p.map_err(PointError::from)))
+                        .collect(),
                 }
             }
             Self::Identify {

@@ -49,6 +49,10 @@ pub(crate) enum DynamicsPlan {
         sweep: Sweep,
         options: SweepOptions,
     },
+    Envelope {
+        scene: Box<Scene>,
+        frequencies: FrequencyPlan,
+    },
     Identify {
         model: Box<Model>,
         drive: SineDrive,
@@ -420,6 +424,20 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
                 model: Box::new(model),
                 data: points,
                 degree: *degree,
+            }
+        }
+        StudyKind::Envelope {
+            bias: b,
+            frequencies: f,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", None), ("frequency", None)],
+            )?;
+            s.model()?;
+            DynamicsPlan::Envelope {
+                frequencies: frequencies(&s, f)?,
+                scene: Box::new(s),
             }
         }
         _ => unreachable_kind(kind)?,

@@ -213,6 +213,13 @@ pub enum Outcome {
     NaturalFrequency {
         points: Vec<(f64, Answer<NaturalFrequency>)>,
     },
+    /// The safe operating envelope at each frequency (Hz), under a bias Φdc (V), with the
+    /// static failure voltage it is bounded by.
+    Envelope {
+        bias: f64,
+        static_failure: f64,
+        points: Vec<(f64, Answer<dea_analysis::envelope::EnvelopePoint>)>,
+    },
 }
 
 /// A study checked and ready to run.

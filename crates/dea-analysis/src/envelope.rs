@@ -1,0 +1,261 @@
+//! The safe operating envelope: for each drive frequency, the largest Φac (at a given Φdc) for
+//! which the periodic orbit, continued in Φac from a small drive, exists, is stable, and over
+//! its whole cycle stays inside the frames and below the active film's loss-of-tension and
+//! breakdown voltages; with the limit that ends it and the stroke there.
+//!
+//! The continuation steps Φac up by shooting, each orbit starting from the last one found;
+//! a step that meets a limit is halved (so the branch is followed, not jumped), and the limit is
+//! then located by bisection between the last orbit inside every limit and the first outside,
+//! to `EnvelopeOptions::tolerance` of the static failure voltage. A Newton that no longer
+//! converges from an orbit a tolerance away is the branch turning back in Φac: a `fold`.
+
+use dea_dynamics::Model;
+use dea_numerics::check;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::AnalysisError;
+use crate::failure::{FailureOptions, failure};
+use crate::forcing::SineDrive;
+use crate::margins::OrbitMargins;
+use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
+
+/// What ends the envelope at a frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Limit {
+    /// The cycle reaches the active film's loss of tension.
+    LossOfTension,
+    /// The cycle reaches the active film's breakdown.
+    ElectricalBreakdown,
+    /// The block reaches the lower frame.
+    LowerFrame,
+    /// The block reaches the upper frame.
+    UpperFrame,
+    /// The orbit loses stability (a multiplier leaves the unit circle).
+    Unstable,
+    /// The branch turns back in Φac (shooting no longer converges next to the last orbit).
+    Fold,
+    /// Φdc + Φac reaches the static failure voltage without any other limit first.
+    StaticFailure,
+}
+
+impl Limit {
+    /// The name used in output files.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::LossOfTension => "loss-of-tension",
+            Self::ElectricalBreakdown => "electrical-breakdown",
+            Self::LowerFrame => "lower-frame",
+            Self::UpperFrame => "upper-frame",
+            Self::Unstable => "unstable",
+            Self::Fold => "fold",
+            Self::StaticFailure => "static-failure",
+        }
+    }
+}
+
+/// The envelope at one frequency.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct EnvelopePoint {
+    /// The drive frequency, in Hz.
+    pub frequency: f64,
+    /// The largest Φac inside every limit, in V (to the tolerance).
+    pub amplitude_limit: f64,
+    /// What ends it.
+    pub limit: Limit,
+    /// The peak-to-peak stroke of D on the orbit at `amplitude_limit`, in m.
+    pub stroke: f64,
+    /// The margins of that orbit.
+    pub margins: OrbitMargins,
+}
+
+/// Options of an envelope.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EnvelopeOptions {
+    /// The shooting of each orbit.
+    pub shooting: ShootingOptions,
+    /// The first Φac and the first step, as fractions of the static failure voltage less Φdc.
+    pub first_step: f64,
+    /// The limit is located to this fraction of the static failure voltage.
+    pub tolerance: f64,
+}
+
+impl Default for EnvelopeOptions {
+    /// Steps of 5 % of the static failure voltage, the limit to 1e-4 of it.
+    fn default() -> Self {
+        Self {
+            shooting: ShootingOptions::default(),
+            first_step: 0.05,
+            tolerance: 1e-4,
+        }
+    }
+}
+
+impl EnvelopeOptions {
+    /// Checks the options.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        self.shooting.validate()?;
+        check::fraction("first_step", self.first_step)?;
+        check::fraction("tolerance", self.tolerance)?;
+        Ok(())
+    }
+}
+
+/// Whether an orbit is inside every limit, or which it meets first.
+fn judge(o: &PeriodicOrbit) -> Option<Limit> {
+    let m = &o.margins;
+    if m.lower_frame.value <= 0.0 {
+        Some(Limit::LowerFrame)
+    } else if m.upper_frame.value <= 0.0 {
+        Some(Limit::UpperFrame)
+    } else if let Some((breakdown, _)) = m.crossed_film_limit() {
+        Some(if breakdown {
+            Limit::ElectricalBreakdown
+        } else {
+            Limit::LossOfTension
+        })
+    } else if !o.stable {
+        Some(Limit::Unstable)
+    } else {
+        None
+    }
+}
+
+/// The limit an error stands for, at a Φac a step past the last good orbit.
+fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
+    use crate::reasons::{FailureKind, SteadyFailure};
+    let f = SteadyFailure::from_error(e)?;
+    Some(match f.kind {
+        FailureKind::LowerFrame => Limit::LowerFrame,
+        FailureKind::UpperFrame => Limit::UpperFrame,
+        FailureKind::LossOfTension | FailureKind::ElectricalBreakdown
+            if matches!(e, AnalysisError::PastFailure { .. }) =>
+        {
+            Limit::StaticFailure
+        }
+        FailureKind::LossOfTension => Limit::LossOfTension,
+        FailureKind::ElectricalBreakdown => Limit::ElectricalBreakdown,
+        FailureKind::NoOrbit => Limit::Fold,
+    })
+}
+
+/// The safe envelope of `model` at each of `frequencies` (Hz, increasing, each > 0) under a
+/// bias Φdc (`bias`, V), in parallel over the frequencies. A frequency where not even a small
+/// drive has an orbit gives its error in its place; the others complete.
+///
+/// # Example
+/// ```
+/// use dea_analysis::envelope::{envelope, EnvelopeOptions};
+/// use dea_dynamics::Model;
+/// let e = envelope(&Model::paper(), 0.0, &[24.0], &EnvelopeOptions::default())?;
+/// // Near the 2f resonance the dynamic limit is below the static 12.51 kV.
+/// let p = e[0].as_ref().unwrap();
+/// assert!(p.amplitude_limit > 0.0 && p.amplitude_limit < 12.51e3);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
+pub fn envelope(
+    model: &Model,
+    bias: f64,
+    frequencies: &[f64],
+    options: &EnvelopeOptions,
+) -> Result<Vec<Result<EnvelopePoint, AnalysisError>>, AnalysisError> {
+    options.validate()?;
+    check::finite("bias", bias)?;
+    check::increasing_positive("frequencies", frequencies)?;
+    let f = failure(model.actuator(), &FailureOptions::default())?;
+    let room = f.voltage - bias.abs();
+    if room <= 0.0 || room.is_nan() {
+        return Err(AnalysisError::PastFailure {
+            voltage: bias,
+            mode: f.mode,
+            critical_voltage: f.voltage,
+        });
+    }
+    Ok(frequencies
+        .par_iter()
+        .map(|&freq| envelope_at(model, bias, freq, room, f.voltage, options))
+        .collect())
+}
+
+/// The envelope at one frequency; `room` is the static failure voltage less |Φdc|.
+fn envelope_at(
+    model: &Model,
+    bias: f64,
+    frequency: f64,
+    room: f64,
+    static_voltage: f64,
+    options: &EnvelopeOptions,
+) -> Result<EnvelopePoint, AnalysisError> {
+    let tol = options.tolerance * static_voltage;
+    let orbit_at = |phi: f64, guess: Option<[f64; 2]>| -> Result<PeriodicOrbit, AnalysisError> {
+        let forcing = SineDrive::new(bias, phi)?.at(frequency)?;
+        periodic_orbit(model, &forcing, guess, &options.shooting)
+    };
+    // One trial: inside every limit (the orbit), or the limit met.
+    let trial = |phi: f64,
+                 guess: Option<[f64; 2]>|
+     -> Result<Result<PeriodicOrbit, Limit>, AnalysisError> {
+        match orbit_at(phi, guess) {
+            Ok(o) => Ok(match judge(&o) {
+                None => Ok(o),
+                Some(limit) => Err(limit),
+            }),
+            Err(e) => limit_of_error(&e).map(Err).ok_or(e),
+        }
+    };
+    let mut step = options.first_step * room;
+    let mut good_phi = step.min(room);
+    let mut good = match trial(good_phi, None)? {
+        Ok(o) => o,
+        // Even the first, small drive meets a limit: bisect down from it.
+        Err(_) => {
+            good_phi = 0.0;
+            orbit_at(tol.min(room) * 1e-3, None)?
+        }
+    };
+    let (mut bad_phi, mut limit) = loop {
+        let phi = (good_phi + step).min(room);
+        if phi <= good_phi {
+            break (room, Limit::StaticFailure);
+        }
+        match trial(phi, Some(good.start))? {
+            Ok(o) => {
+                good_phi = phi;
+                good = o;
+                if phi >= room {
+                    break (room, Limit::StaticFailure);
+                }
+                step = (1.5 * step).min(options.first_step * room);
+            }
+            // Halve the step until the limit is bracketed within a tolerance or the branch is
+            // followed past whatever stopped the longer step.
+            Err(l) if step <= tol => break (phi, l),
+            Err(_) => step *= 0.5,
+        }
+    };
+    if limit != Limit::StaticFailure {
+        while bad_phi - good_phi > tol {
+            let mid = 0.5 * (good_phi + bad_phi);
+            match trial(mid, Some(good.start))? {
+                Ok(o) => {
+                    good_phi = mid;
+                    good = o;
+                }
+                Err(l) => {
+                    bad_phi = mid;
+                    limit = l;
+                }
+            }
+        }
+    }
+    Ok(EnvelopePoint {
+        frequency,
+        amplitude_limit: good_phi,
+        limit,
+        stroke: good.max - good.min,
+        margins: good.margins,
+    })
+}
