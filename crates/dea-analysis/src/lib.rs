@@ -43,6 +43,7 @@
 //! ## Features
 //! None.
 
+pub mod bifurcation;
 pub mod envelope;
 mod error;
 pub mod extremes;

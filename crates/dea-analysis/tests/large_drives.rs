@@ -202,3 +202,45 @@ fn the_envelope_limit_is_where_a_margin_crosses_zero() {
         "{e:?}"
     );
 }
+
+#[test]
+fn the_lyapunov_exponent_of_a_periodic_orbit_is_the_log_of_its_multiplier_over_the_period() {
+    use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
+    let model = Model::paper();
+    for (amplitude, frequency) in [(2e3, 24.1), (4e3, 30.0)] {
+        let o = periodic_orbit(
+            &model,
+            &SineForcing::new(0.0, amplitude, frequency).unwrap(),
+            None,
+            &ShootingOptions::default(),
+        )
+        .unwrap();
+        let mu = o
+            .multipliers
+            .iter()
+            .map(|m| m.re.hypot(m.im))
+            .fold(0.0, f64::max);
+        let expected = mu.ln() / o.period;
+        let options = BifurcationOptions {
+            points: 400,
+            ..BifurcationOptions::default()
+        };
+        let d = bifurcation_diagram(&model, 0.0, frequency, &[amplitude], &options).unwrap();
+        let s = d[0].as_ref().unwrap();
+        assert_eq!(s.period, Some(1), "{amplitude} V, {frequency} Hz");
+        // The tangent vector's growth averages to ln|mu| per period up to a bounded
+        // transient of the rotation, O(1/N).
+        assert!(
+            (s.lyapunov / expected - 1.0).abs() < 0.02,
+            "{} vs {expected} 1/s",
+            s.lyapunov
+        );
+        // The section sits on the shooting fixed point.
+        assert!(
+            (s.section[0][0] - o.start[0]).abs() < 1e-8,
+            "{:?} vs {:?}",
+            s.section[0],
+            o.start
+        );
+    }
+}

@@ -113,6 +113,29 @@ pub enum Command {
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         bias: f64,
     },
+    /// A stroboscopic bifurcation diagram: for each Φac (V) in turn, the response settled from
+    /// the previous one's state, its Poincaré points once a forcing period (D − D0 in m, Ḋ in
+    /// m/s), their period (1, 2, … or none) and the largest Lyapunov exponent (1/s). Needs
+    /// actuator.mass and `[damping]`.
+    Bifurcation {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// f, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        frequency: f64,
+        /// Φac values, as START:STOP:N in V.
+        #[arg(long, allow_hyphen_values = true)]
+        amplitudes: String,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// Poincaré points recorded at each amplitude.
+        #[arg(long, default_value_t = 100)]
+        points: usize,
+        /// Forcing periods integrated before recording, at each amplitude.
+        #[arg(long, default_value_t = 200)]
+        settle_periods: usize,
+    },
     /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
     /// duration (s): time (s), displacement D − D0 (m), velocity (m/s). Needs actuator.mass
     /// and `[damping]`.

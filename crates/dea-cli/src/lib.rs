@@ -19,6 +19,7 @@ mod study;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
+use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::envelope::{EnvelopeOptions, envelope};
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::SineDrive;
@@ -209,6 +210,58 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             Ok(Output {
                 json,
                 csv: Some(csv),
+            })
+        }
+        Command::Bifurcation {
+            scene,
+            frequency,
+            amplitudes,
+            bias,
+            points,
+            settle_periods,
+        } => {
+            let model = read_scene(scene)?.model()?;
+            let a = parse_range("amplitudes", amplitudes)?;
+            let options = BifurcationOptions {
+                points: *points,
+                settle_periods: *settle_periods,
+                ..BifurcationOptions::default()
+            };
+            let d0 = model.actuator().reference_position();
+            let d =
+                bifurcation_diagram(&model, finite_arg("bias", *bias)?, *frequency, &a, &options)?;
+            let mut json = Vec::new();
+            let mut rows = Vec::new();
+            for (amp, s) in a.iter().zip(&d) {
+                match s {
+                    Ok(s) => {
+                        let section: Vec<[f64; 2]> =
+                            s.section.iter().map(|[x, v]| [x - d0, *v]).collect();
+                        for [x, v] in &section {
+                            rows.push(vec![
+                                amp.to_string(),
+                                x.to_string(),
+                                v.to_string(),
+                                s.lyapunov.to_string(),
+                                s.period.map_or_else(String::new, |p| p.to_string()),
+                            ]);
+                        }
+                        json.push(serde_json::json!({
+                            "amplitude": amp, "period": s.period, "lyapunov": s.lyapunov,
+                            "section": section,
+                        }));
+                    }
+                    Err(e) => {
+                        json.push(serde_json::json!({ "amplitude": amp, "error": e.to_string() }))
+                    }
+                }
+            }
+            Ok(Output {
+                json: serde_json::json!({ "frequency": frequency, "bias": bias, "points": json }),
+                csv: Some(csv_table(
+                    "amplitude,displacement,velocity,lyapunov,period",
+                    rows.into_iter(),
+                )),
             })
         }
         Command::Envelope {

@@ -603,3 +603,50 @@ fn envelope_names_the_limit_at_each_frequency() {
         assert_input_error(&out, needle);
     }
 }
+
+/// `dea bifurcation`: the paper's 2 kV orbit is period 1 with a negative exponent; bad input
+/// is exit 2 naming the argument.
+#[test]
+fn bifurcation_reports_period_and_exponent() {
+    let p = scene_file("paper-bifurcation.toml", PAPER.as_bytes());
+    let v = json(&dea(&[
+        "bifurcation",
+        path(&p),
+        "--frequency",
+        "24.1",
+        "--amplitudes",
+        "1000:2000:2",
+        "--points",
+        "10",
+    ]));
+    for q in v["points"].as_array().unwrap() {
+        assert_eq!(q["period"], 1, "{q}");
+        assert!(q["lyapunov"].as_f64().unwrap() < 0.0);
+        assert_eq!(q["section"].as_array().unwrap().len(), 10);
+    }
+    for (args, needle) in [
+        (
+            vec!["--frequency", "0", "--amplitudes", "1:2:2"],
+            "frequency",
+        ),
+        (
+            vec!["--frequency", "24", "--amplitudes", "1:2"],
+            "--amplitudes",
+        ),
+        (
+            vec![
+                "--frequency",
+                "24",
+                "--amplitudes",
+                "1:2:2",
+                "--points",
+                "0",
+            ],
+            "points",
+        ),
+    ] {
+        let mut a = vec!["bifurcation", path(&p)];
+        a.extend(args);
+        assert_input_error(&dea(&a), needle);
+    }
+}

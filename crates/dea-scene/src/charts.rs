@@ -346,6 +346,35 @@ pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
                 s,
             )?;
         }
+        Outcome::Bifurcation {
+            reference_position: d0,
+            frequency,
+            slices,
+            ..
+        } => {
+            let mut dots = Vec::new();
+            let mut lle = Vec::new();
+            for (a, s) in slices {
+                if let Ok(s) = s {
+                    dots.extend(s.section.iter().map(|[d, _]| (a * KV, (d - d0) * MM)));
+                    lle.push((a * KV, s.lyapunov));
+                }
+            }
+            add(
+                "",
+                format!("{name}: bifurcation diagram at {frequency} Hz"),
+                "drive amplitude (kV)",
+                "Poincaré points, D - D0 (mm)",
+                vec![Series::marks("once a forcing period", dots, Mark::Dot)],
+            )?;
+            add(
+                "_lyapunov",
+                format!("{name}: largest Lyapunov exponent"),
+                "drive amplitude (kV)",
+                "exponent (1/s)",
+                vec![Series::line("largest Lyapunov exponent", lle)],
+            )?;
+        }
         Outcome::Envelope {
             bias,
             static_failure,

@@ -15,6 +15,7 @@
 //! | `identify-damping` | `data` (a CSV `frequency,amplitude`, or a list of pairs), `bias`, `amplitude`, `degree` | 7a |
 //! | `natural-frequency` | `biases` | – |
 //! | `envelope` | `bias`, `frequencies` | – |
+//! | `bifurcation` | `bias`, `frequency`, `amplitudes`, `points`, `settle_periods` | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
 //! the small-signal natural frequency at the study's bias, `{ natural = 0.5, factors =
@@ -194,6 +195,19 @@ pub enum StudyKind {
     },
     /// The small-signal natural frequency against the bias.
     NaturalFrequency { biases: Values },
+    /// A stroboscopic bifurcation diagram over Φac at one frequency, with the largest
+    /// Lyapunov exponent.
+    Bifurcation {
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bias: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        frequency: Option<f64>,
+        amplitudes: Values,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        points: Option<usize>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        settle_periods: Option<usize>,
+    },
     /// The safe operating envelope: the largest Φac inside every limit at each frequency.
     Envelope {
         #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -226,6 +240,7 @@ impl StudyKind {
             Self::IdentifyDamping { .. } => "identify-damping",
             Self::NaturalFrequency { .. } => "natural-frequency",
             Self::Envelope { .. } => "envelope",
+            Self::Bifurcation { .. } => "bifurcation",
         }
     }
 }

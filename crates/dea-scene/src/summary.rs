@@ -144,6 +144,31 @@ pub fn summary(result: &StudyResult) -> Value {
                 "points": failed(bad, n),
             })
         }
+        Outcome::Bifurcation {
+            frequency,
+            bias,
+            slices,
+            ..
+        } => {
+            let (bad, n) = count_err(slices.iter().map(|s| &s.1));
+            let ok: Vec<_> = slices.iter().filter_map(|(_, s)| s.as_ref().ok()).collect();
+            let mut periods = serde_json::Map::new();
+            for s in &ok {
+                let k = s
+                    .period
+                    .map_or_else(|| "none".to_string(), |p| p.to_string());
+                let c = periods.entry(k).or_insert(json!(0));
+                *c = json!(c.as_u64().unwrap_or(0) + 1);
+            }
+            json!({
+                "kind": "bifurcation",
+                "frequency": frequency,
+                "bias": bias,
+                "largest_lyapunov": ok.iter().map(|s| s.lyapunov).fold(None, |m: Option<f64>, x| Some(m.map_or(x, |m| m.max(x)))),
+                "periods": periods,
+                "amplitudes": failed(bad, n),
+            })
+        }
         Outcome::Envelope {
             bias,
             static_failure,

@@ -13,6 +13,7 @@
 //! | swept-sine | NAME.csv, NAME_spectrum.csv | time (s), displacement (m), drive_frequency (Hz); frequency (Hz), magnitude (m) |
 //! | identify-damping | NAME.csv | frequency (Hz), amplitude (m), damping (N s/m), fitted_damping (N s/m), status |
 //! | natural-frequency | NAME.csv | bias (V), frequency (Hz), position (m), status |
+//! | bifurcation | NAME.csv | amplitude (V), displacement (m, D − D0, one row per Poincaré point), velocity (m/s), lyapunov (1/s), period (1, 2, … or empty), status |
 //! | envelope | NAME.csv | frequency (Hz), amplitude_limit (V), limit, stroke (m, peak to peak), status |
 
 use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
@@ -292,6 +293,48 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
                         .unwrap_or_default(),
                     status(z),
                 ]);
+            }
+            vec![t]
+        }
+        Outcome::Bifurcation {
+            reference_position: d0,
+            slices,
+            ..
+        } => {
+            let mut t = Table::new(
+                name,
+                &[
+                    "amplitude",
+                    "displacement",
+                    "velocity",
+                    "lyapunov",
+                    "period",
+                    "status",
+                ],
+            );
+            for (a, s) in slices {
+                match s {
+                    Ok(s) => {
+                        for [d, v] in &s.section {
+                            t.rows.push(vec![
+                                number(*a),
+                                number(d - d0),
+                                number(*v),
+                                number(s.lyapunov),
+                                s.period.map_or_else(String::new, |p| p.to_string()),
+                                "ok".into(),
+                            ]);
+                        }
+                    }
+                    Err(e) => t.rows.push(vec![
+                        number(*a),
+                        String::new(),
+                        String::new(),
+                        String::new(),
+                        String::new(),
+                        e.label().into(),
+                    ]),
+                }
             }
             vec![t]
         }

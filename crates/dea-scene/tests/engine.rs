@@ -497,3 +497,21 @@ fn envelope_study_is_the_library_envelope() {
             .voltage
     );
 }
+
+#[test]
+fn bifurcation_study_is_the_library_diagram() {
+    use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
+    let Outcome::Bifurcation { slices, .. } = outcome(
+        "kind = \"bifurcation\"\nfrequency = 24.1\namplitudes = [1000.0, 3000.0]\npoints = 8",
+    ) else {
+        panic!("kind")
+    };
+    let options = BifurcationOptions {
+        points: 8,
+        ..BifurcationOptions::default()
+    };
+    let direct = bifurcation_diagram(&model(), 0.0, 24.1, &[1000.0, 3000.0], &options).unwrap();
+    for ((_, s), d) in slices.iter().zip(&direct) {
+        assert_eq!(s.as_ref().unwrap(), d.as_ref().unwrap());
+    }
+}

@@ -2,6 +2,7 @@
 //! sines and identification, each through the library's own calls.
 
 use dea_analysis::AnalysisError;
+use dea_analysis::bifurcation::bifurcation_diagram;
 use dea_analysis::envelope::{EnvelopeOptions, envelope};
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
@@ -128,6 +129,7 @@ impl DynamicsPlan {
             } => values.len() * frequency_count(frequencies),
             Self::Identify { data, .. } => data.len(),
             Self::Envelope { frequencies, .. } => frequency_count(frequencies),
+            Self::Bifurcation { amplitudes, .. } => amplitudes.len(),
         }
     }
 
@@ -246,6 +248,26 @@ impl DynamicsPlan {
                     duration: options.duration,
                     sample_rate: options.sample_rate,
                     result: Box::new(result),
+                }
+            }
+            Self::Bifurcation {
+                model,
+                bias,
+                frequency,
+                amplitudes,
+                options,
+            } => {
+                let d = bifurcation_diagram(model, *bias, *frequency, amplitudes, options)?;
+                tick(amplitudes.len());
+                Outcome::Bifurcation {
+                    reference_position: model.actuator().reference_position(),
+                    frequency: *frequency,
+                    bias: *bias,
+                    slices: amplitudes
+                        .iter()
+                        .zip(d)
+                        .map(|(a, s)| (*a, s.map_err(PointError::from)))
+                        .collect(),
                 }
             }
             Self::Envelope { scene, frequencies } => {

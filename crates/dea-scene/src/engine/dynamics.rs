@@ -53,6 +53,13 @@ pub(crate) enum DynamicsPlan {
         scene: Box<Scene>,
         frequencies: FrequencyPlan,
     },
+    Bifurcation {
+        model: Box<Model>,
+        bias: f64,
+        frequency: f64,
+        amplitudes: Vec<f64>,
+        options: dea_analysis::bifurcation::BifurcationOptions,
+    },
     Identify {
         model: Box<Model>,
         drive: SineDrive,
@@ -438,6 +445,49 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
             DynamicsPlan::Envelope {
                 frequencies: frequencies(&s, f)?,
                 scene: Box::new(s),
+            }
+        }
+        StudyKind::Bifurcation {
+            bias: b,
+            frequency: f,
+            amplitudes,
+            points,
+            settle_periods,
+        } => {
+            let s = with_drive(
+                scene,
+                [("bias", *b), ("amplitude", None), ("frequency", *f)],
+            )?;
+            let model = s.model()?;
+            let frequency = s.drive.and_then(|d| d.frequency).ok_or_else(|| {
+                SceneError::missing(
+                    "frequency",
+                    "a bifurcation diagram needs its frequency (or [drive] frequency)",
+                )
+            })?;
+            let amplitudes = amplitudes.resolve("amplitudes")?;
+            if amplitudes.len() > MAX_CELLS {
+                return Err(SceneError::invalid(
+                    "amplitudes",
+                    format!("({} values)", amplitudes.len()),
+                    format!("at most {MAX_CELLS} values"),
+                ));
+            }
+            let defaults = dea_analysis::bifurcation::BifurcationOptions::default();
+            let options = dea_analysis::bifurcation::BifurcationOptions {
+                points: points.unwrap_or(defaults.points),
+                settle_periods: settle_periods.unwrap_or(defaults.settle_periods),
+                ..defaults
+            };
+            options.validate().map_err(invalid)?;
+            #[allow(clippy::cast_precision_loss)]
+            samples((options.points * amplitudes.len()) as f64, "points")?;
+            DynamicsPlan::Bifurcation {
+                bias: bias(&s),
+                model: Box::new(model),
+                frequency,
+                amplitudes,
+                options,
             }
         }
         _ => unreachable_kind(kind)?,

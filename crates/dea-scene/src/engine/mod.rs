@@ -213,6 +213,13 @@ pub enum Outcome {
     NaturalFrequency {
         points: Vec<(f64, Answer<NaturalFrequency>)>,
     },
+    /// A bifurcation diagram: each Φac (V) with its Poincaré points and Lyapunov exponent.
+    Bifurcation {
+        reference_position: f64,
+        frequency: f64,
+        bias: f64,
+        slices: Vec<(f64, Answer<dea_analysis::bifurcation::BifurcationSlice>)>,
+    },
     /// The safe operating envelope at each frequency (Hz), under a bias Φdc (V), with the
     /// static failure voltage it is bounded by.
     Envelope {
