@@ -8,21 +8,16 @@ use dea_analysis::response::{ResponseOptions, SteadyMethod};
 use dea_analysis::spectrum::{Sweep, SweepOptions};
 use dea_dynamics::{Damping, Model, SimulationOptions};
 
+pub(crate) use super::frequencies::FrequencyPlan;
+use super::frequencies::frequencies;
 use super::{MAX_CELLS, axis};
 use crate::SceneError;
 use crate::data::read_amplitudes;
 use crate::scene::Scene;
-use crate::study::{Data, Frequencies, SteadyChoice, StudyKind};
-use crate::values::Values;
+use crate::study::{Data, SteadyChoice, StudyKind};
 
 /// The most samples a transient or a swept sine may record.
 pub const MAX_SAMPLES: usize = 2_000_000;
-
-#[derive(Debug, Clone)]
-pub(crate) enum FrequencyPlan {
-    Hz(Vec<f64>),
-    Relative { natural: f64, factors: Vec<f64> },
-}
 
 #[derive(Debug, Clone)]
 pub(crate) enum DynamicsPlan {
@@ -143,34 +138,6 @@ fn steady_scene(
     s.model()?;
     amplitude(&s, why)?;
     Ok(s)
-}
-
-fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPlan, SceneError> {
-    let checked = |v: &Values, key: &'static str| -> Result<Vec<f64>, SceneError> {
-        let v = v.resolve(key)?;
-        if v.len() > MAX_CELLS {
-            return Err(SceneError::invalid(
-                key,
-                format!("({} values)", v.len()),
-                format!("at most {MAX_CELLS} values"),
-            ));
-        }
-        dea_numerics::check::increasing_positive(key, &v)
-            .map_err(|e| SceneError::invalid(key, e.value, e.requirement))?;
-        Ok(v)
-    };
-    Ok(match f {
-        Frequencies::Hz(v) => FrequencyPlan::Hz(checked(v, "frequencies")?),
-        Frequencies::Relative { natural, factors } => {
-            dea_numerics::check::positive("frequencies.natural", *natural)
-                .map_err(|e| SceneError::invalid(e.name, e.value, e.requirement))?;
-            scene.oscillator("frequencies relative to the natural frequency need the mass")?;
-            FrequencyPlan::Relative {
-                natural: *natural,
-                factors: checked(factors, "frequencies.factors")?,
-            }
-        }
-    })
 }
 
 fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {

@@ -12,6 +12,7 @@
 
 mod compute;
 mod dynamics;
+mod frequencies;
 mod statics;
 
 use dea_analysis::AnalysisError;

@@ -1,0 +1,123 @@
+//! The series a chart is drawn from: axes of key paths in display units, lines over a map,
+//! failure-mode marks, a response's stable and unstable points.
+
+use dea_analysis::failure::{Failure, FailureMode};
+use dea_analysis::maps::Grid;
+
+use super::{KV, MM};
+use crate::engine::{Answer, Map, ResponseCurve};
+use crate::plot::{Mark, Series};
+
+/// How a key path is shown on an axis: its label and the factor from SI.
+#[must_use]
+pub fn axis_of(key: &str) -> (String, f64) {
+    let field = key.rsplit('.').next().unwrap_or(key).replace('_', " ");
+    match key {
+        "actuator.block_radius"
+        | "actuator.frame_radius"
+        | "actuator.support_length"
+        | "actuator.thickness" => (format!("{field} (mm)"), MM),
+        "actuator.mass" => (format!("{field} (g)"), 1e3),
+        "material.shear_modulus" => (format!("{field} (kPa)"), 1e-3),
+        "material.breakdown_strength" => (format!("{field} (MV/m)"), 1e-6),
+        "drive.bias" | "drive.amplitude" => (format!("{field} (kV)"), KV),
+        "drive.frequency" => (format!("{field} (Hz)"), 1.0),
+        "damping.coefficient" => (format!("{field} (N s/m)"), 1.0),
+        _ => (key.to_string(), 1.0),
+    }
+}
+
+/// The first failure mode of each cell of a map, as marks over its (row, column) axes scaled by
+/// `x_unit` and `y_unit`: squares for loss of tension, triangles for breakdown, dots for pull-in
+/// or none (a series drawn only where there are such cells). Cells without an answer are left
+/// out.
+#[must_use]
+pub fn failure_modes(grid: &Grid<Answer<Failure>>, x_unit: f64, y_unit: f64) -> Vec<Series> {
+    let pick = |keep: &dyn Fn(FailureMode) -> bool| -> Vec<(f64, f64)> {
+        grid.iter()
+            .filter_map(|((i, j), f)| {
+                let f = f.as_ref().ok()?;
+                keep(f.mode).then(|| (grid.rows()[i] * x_unit, grid.columns()[j] * y_unit))
+            })
+            .collect()
+    };
+    let mut s = vec![
+        Series::marks(
+            "loss of tension",
+            pick(&|m| m == FailureMode::LossOfTension),
+            Mark::Square,
+        ),
+        Series::marks(
+            "electrical breakdown",
+            pick(&|m| m == FailureMode::ElectricalBreakdown),
+            Mark::Triangle,
+        ),
+    ];
+    let other = pick(&|m| matches!(m, FailureMode::PullIn | FailureMode::None));
+    if !other.is_empty() {
+        s.push(Series::marks("pull-in or none", other, Mark::Dot));
+    }
+    s
+}
+
+pub(crate) fn ok_points<T>(
+    points: &[(f64, Answer<T>)],
+    f: impl Fn(f64, &T) -> (f64, f64),
+) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .filter_map(|(x, a)| a.as_ref().ok().map(|a| f(*x, a)))
+        .collect()
+}
+
+/// One line per column of a map, over its rows.
+pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<Series> {
+    let (_, xu) = axis_of(&map.x_key);
+    let (y, yu) = axis_of(&map.y_key);
+    (0..map.grid.columns().len())
+        .map(|j| {
+            let pts = map
+                .grid
+                .rows()
+                .iter()
+                .zip(map.grid.column(j))
+                .filter_map(|(&x, c)| Some((x * xu, value(c.as_ref().ok()?)?)))
+                .collect();
+            Series::line(
+                format!(
+                    "{y} = {}",
+                    crate::tables::number(map.grid.columns()[j] * yu)
+                ),
+                pts,
+            )
+        })
+        .collect()
+}
+
+pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
+    let unstable: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .filter_map(|(f, p)| {
+            p.as_ref()
+                .ok()
+                .filter(|p| !p.stable)
+                .map(|p| (*f, p.amplitude * MM))
+        })
+        .collect();
+    let mut s = vec![Series::line(
+        format!("{label}steady amplitude"),
+        ok_points(&c.points, |f, p| (f, p.amplitude * MM)),
+    )];
+    if !unstable.is_empty() {
+        s.push(Series::marks("unstable", unstable, Mark::Dot));
+    }
+    if let Some(r) = c.resonance {
+        s.push(Series::marks(
+            "resonance",
+            vec![(r.frequency, r.amplitude * MM)],
+            Mark::Triangle,
+        ));
+    }
+    s
+}
