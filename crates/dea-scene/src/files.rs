@@ -150,12 +150,16 @@ fn beside(target: &Path) -> (PathBuf, String) {
 fn replace(target: &Path, contents: &[u8], old: Option<&fs::Metadata>) -> io::Result<()> {
     let (dir, name) = beside(target);
     // O_EXCL, O_NOFOLLOW and a random name: tempfile's guarantees.
-    let mut tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempfile_in(&dir)?;
+    let mut tmp = registered(
+        || {
+            tempfile::Builder::new()
+                .prefix(&format!(".{name}."))
+                .suffix(".tmp")
+                .tempfile_in(&dir)
+        },
+        |t| t.path().to_path_buf(),
+    )?;
     let tmp_path = tmp.path().to_path_buf();
-    register(&tmp_path);
     let result = (|| {
         tmp.write_all(contents)?;
         if let Some(old) = old {
@@ -219,12 +223,16 @@ pub fn write_directory(dir: &Path, files: &[(String, Vec<u8>)]) -> io::Result<()
     }
     let (target, exists) = run_target(dir)?;
     let (parent, name) = beside(&target);
-    let tmp = tempfile::Builder::new()
-        .prefix(&format!(".{name}."))
-        .suffix(".tmp")
-        .tempdir_in(&parent)?;
+    let tmp = registered(
+        || {
+            tempfile::Builder::new()
+                .prefix(&format!(".{name}."))
+                .suffix(".tmp")
+                .tempdir_in(&parent)
+        },
+        |t| t.path().to_path_buf(),
+    )?;
     let tmp_path = tmp.path().to_path_buf();
-    register(&tmp_path);
     let result = (|| {
         for (file, bytes) in files {
             let mut f = OpenOptions::new()
@@ -314,10 +322,19 @@ fn exchange_by_renames(a: &Path, b: &Path) -> io::Result<()> {
     fs::rename(&old, a)
 }
 
-fn register(path: &Path) {
-    if let Ok(mut t) = TEMPORARIES.lock() {
-        t.push(path.to_path_buf());
-    }
+/// Makes a temporary and registers it for the signal handler in one step under the registry's
+/// lock: the handler, which holds that lock from the moment it starts until the process exits,
+/// either runs first (and nothing is made) or sees the temporary and removes it.
+fn registered<T>(
+    make: impl FnOnce() -> io::Result<T>,
+    path_of: impl Fn(&T) -> PathBuf,
+) -> io::Result<T> {
+    let mut t = TEMPORARIES
+        .lock()
+        .map_err(|_| io::Error::other("the registry of temporary files is poisoned"))?;
+    let made = make()?;
+    t.push(path_of(&made));
+    Ok(made)
 }
 
 fn unregister(path: &Path) {
@@ -327,13 +344,24 @@ fn unregister(path: &Path) {
 }
 
 /// Installs a handler for SIGINT and SIGTERM that removes the temporary files being written
-/// and exits with status 130. Call it once, early, in a program that writes outputs.
+/// and exits with status 130. Call it once, early, in a program that writes outputs. The
+/// handler keeps the registry locked until the process has exited, so no other thread makes a
+/// new temporary or swaps a run directory into place after it has started.
 pub fn remove_temporaries_on_signal() -> Result<(), ctrlc::Error> {
     ctrlc::set_handler(|| {
-        if let Ok(t) = TEMPORARIES.lock() {
+        let guard = TEMPORARIES.lock();
+        if let Ok(t) = &guard {
             for p in t.iter() {
                 if p.is_dir() {
-                    let _ = fs::remove_dir_all(p);
+                    // Another thread may still be writing a file into the directory until it
+                    // next needs the registry (which this handler holds): try again until the
+                    // directory is gone (at most about ten seconds).
+                    for _ in 0..10_000 {
+                        if fs::remove_dir_all(p).is_ok() || !p.exists() {
+                            break;
+                        }
+                        std::thread::sleep(std::time::Duration::from_millis(1));
+                    }
                 } else {
                     let _ = fs::remove_file(p);
                 }
