@@ -126,9 +126,55 @@ fn dynamics(c: &mut Criterion) {
     );
 }
 
+/// Large drives on the paper's design with zeta = 0.05 (issue 12's targets).
+fn large_drives(c: &mut Criterion) {
+    use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
+    use dea_analysis::envelope::{EnvelopeOptions, envelope};
+    let light = Model::paper()
+        .with_damping(Damping::Constant(0.05))
+        .unwrap();
+    // The 5 kV response point by point (no arclength continuation yet): the target of
+    // 100 ms is for the continued curve with its fold and stability detection.
+    let drive = SineDrive::new(0.0, 5e3).unwrap();
+    let f: Vec<f64> = (0..200)
+        .map(|i| 15.0 + 20.0 * f64::from(i) / 199.0)
+        .collect();
+    c.bench_function(
+        "large drives: 5 kV response, 200 frequencies, zeta 0.05",
+        |b| b.iter(|| frequency_response(&light, &drive, &f, &ResponseOptions::default()).unwrap()),
+    );
+    // Target ≤ 1 s.
+    let f50: Vec<f64> = (0..50).map(|i| 15.0 + 20.0 * f64::from(i) / 49.0).collect();
+    c.bench_function("large drives: envelope of 50 frequencies, zeta 0.05", |b| {
+        b.iter(|| envelope(&light, 0.0, &f50, &EnvelopeOptions::default()).unwrap())
+    });
+    // Target ≤ 5 s.
+    let amplitudes: Vec<f64> = (0..200).map(|i| 50.0 * f64::from(i + 1)).collect();
+    c.bench_function(
+        "large drives: bifurcation diagram, 200 amplitudes x 100 points, 24.1 Hz, zeta 0.05",
+        |b| {
+            b.iter(|| {
+                bifurcation_diagram(
+                    &light,
+                    0.0,
+                    24.1,
+                    &amplitudes,
+                    &BifurcationOptions::default(),
+                )
+                .unwrap()
+            })
+        },
+    );
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
     targets = statics, dynamics
 }
-criterion_main!(benches);
+criterion_group! {
+    name = slow;
+    config = Criterion::default().sample_size(10).measurement_time(Duration::from_secs(5)).warm_up_time(Duration::from_secs(1));
+    targets = large_drives
+}
+criterion_main!(benches, slow);

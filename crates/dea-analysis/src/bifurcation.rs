@@ -16,14 +16,19 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::forcing::SineDrive;
 
+/// Periods integrated at a time while settling: a multiple of the short periods (1, 2, 4, 5,
+/// 10, 20) that a settled section repeats after.
+const SETTLE_CHUNK: usize = 20;
+
 /// Options of a bifurcation diagram.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct BifurcationOptions {
-    /// Forcing periods integrated before recording, at each amplitude (≥ 1); at least
-    /// `settle_damping_times` damping times are integrated whatever this says.
+    /// Forcing periods integrated before recording, at least, at each amplitude (≥ 1); then
+    /// the settling goes on in chunks of 20 periods until one moves the stroboscopic point by
+    /// less than a thousandth of `period_tolerance`.
     pub settle_periods: usize,
-    /// Damping times 2M/ζ integrated before recording, at least: a transient decays by
+    /// The most damping times 2M/ζ integrated before recording: a transient decays by
     /// e^(−this) (≥ 0).
     pub settle_damping_times: f64,
     /// Poincaré points recorded at each amplitude, one a period (≥ 1).
@@ -36,18 +41,14 @@ pub struct BifurcationOptions {
 }
 
 impl Default for BifurcationOptions {
-    /// 200 settling periods and at least 15 damping times (a transient decays by 3e-7), 100
-    /// points, rtol 1e-10, points the same to 1e-6 L0.
+    /// At least 40 settling periods and at most 15 damping times (a transient decays by
+    /// 3e-7), 100 points, the default solver (Tsit45, rtol 1e-8), points the same to 1e-6 L0.
     fn default() -> Self {
         Self {
-            settle_periods: 200,
+            settle_periods: 40,
             settle_damping_times: 15.0,
             points: 100,
-            solver: SolverOptions {
-                rtol: 1e-10,
-                atol: 1e-14,
-                ..SolverOptions::default()
-            },
+            solver: SolverOptions::default(),
             period_tolerance: 1e-6,
         }
     }
@@ -142,24 +143,47 @@ fn slice_at(
     } else {
         0.0
     };
-    // A whole number of periods, so that recording starts at the drive's phase 0.
-    #[allow(clippy::cast_precision_loss)]
-    let settle_time = (period * options.settle_periods as f64)
-        .max((options.settle_damping_times * damping_time / period).ceil() * period);
-    let run = simulate(
-        model,
-        &drive,
-        &Sampling::Times(vec![0.0, settle_time]),
-        &SimulationOptions {
-            solver: options.solver,
-            initial: Some(start),
-            ..SimulationOptions::default()
-        },
-    )?;
-    if let Some(ev) = run.event {
-        return Err(AnalysisError::TransientStopped(ev));
+    // Settle in chunks of whole periods (so that recording starts at the drive's phase 0):
+    // at least `settle_periods`, then until a chunk moves the stroboscopic point by less than
+    // a thousandth of the period tolerance, or for at most `settle_damping_times` damping
+    // times (a transient that has decayed by e^-15 has settled whatever it looks like).
+    #[allow(
+        clippy::cast_precision_loss,
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss
+    )]
+    let cap = (options.settle_damping_times * damping_time / period)
+        .ceil()
+        .max(0.0) as usize;
+    let cap = cap.max(options.settle_periods);
+    let l0 = model.actuator().geometry().support_length();
+    let still = 1e-3 * options.period_tolerance * l0;
+    let mut x = start;
+    let mut done = 0;
+    while done < cap {
+        let n = SETTLE_CHUNK.min(cap - done);
+        #[allow(clippy::cast_precision_loss)]
+        let run = simulate(
+            model,
+            &drive,
+            &Sampling::Times(vec![0.0, period * n as f64]),
+            &SimulationOptions {
+                solver: options.solver,
+                initial: Some(x),
+                ..SimulationOptions::default()
+            },
+        )?;
+        if let Some(ev) = run.event {
+            return Err(AnalysisError::TransientStopped(ev));
+        }
+        let next = [run.position[1], run.velocity[1]];
+        let moved = (next[0] - x[0]).abs().max((next[1] - x[1]).abs() * period);
+        x = next;
+        done += n;
+        if done >= options.settle_periods && n == SETTLE_CHUNK && moved <= still {
+            break;
+        }
     }
-    let mut x = [run.position[1], run.velocity[1]];
     let mut section = Vec::with_capacity(options.points);
     // A tangent vector of unit length in scaled units (m, and m/s over the angular frequency
     // of the period), in which a near-harmonic rotation is nearly circular, so that the
@@ -184,7 +208,6 @@ fn slice_at(
     }
     #[allow(clippy::cast_precision_loss)]
     let lyapunov = log_growth / (period * options.points as f64);
-    let l0 = model.actuator().geometry().support_length();
     let same = |a: &[f64; 2], b: &[f64; 2]| {
         (a[0] - b[0]).abs() <= options.period_tolerance * l0
             && (a[1] - b[1]).abs() * period <= options.period_tolerance * l0

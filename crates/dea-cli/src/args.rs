@@ -132,8 +132,9 @@ pub enum Command {
         /// Poincaré points recorded at each amplitude.
         #[arg(long, default_value_t = 100)]
         points: usize,
-        /// Forcing periods integrated before recording, at each amplitude.
-        #[arg(long, default_value_t = 200)]
+        /// Forcing periods integrated before recording, at least, at each amplitude (then until
+        /// the stroboscopic point is still, or 15 damping times).
+        #[arg(long, default_value_t = 40)]
         settle_periods: usize,
     },
     /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
