@@ -4,9 +4,9 @@
 //! breakdown voltages; with the limit that ends it and the stroke there.
 //!
 //! The continuation steps Φac up by shooting, each orbit starting from the last one found;
-//! a step that meets a limit is halved (so the branch is followed, not jumped), and the limit is
-//! then located by bisection between the last orbit inside every limit and the first outside,
-//! to `EnvelopeOptions::tolerance` of the static failure voltage. A Newton that no longer
+//! a step that meets a limit is halved (so the branch is followed, not jumped) and retried from
+//! the last orbit inside every limit, until a step no longer than `EnvelopeOptions::tolerance`
+//! of the static failure voltage still meets it: that locates the limit to the tolerance. A Newton that no longer
 //! converges from an orbit a tolerance away is the branch turning back in Φac: a `fold`.
 
 use dea_dynamics::Model;
@@ -210,47 +210,32 @@ fn envelope_at(
     let mut good_phi = step.min(room);
     let mut good = match trial(good_phi, None)? {
         Ok(o) => o,
-        // Even the first, small drive meets a limit: bisect down from it.
+        // Even the first step meets a limit: start again from a drive near zero.
         Err(_) => {
             good_phi = 0.0;
             orbit_at(tol.min(room) * 1e-3, None)?
         }
     };
-    let (mut bad_phi, mut limit) = loop {
+    let limit = loop {
         let phi = (good_phi + step).min(room);
         if phi <= good_phi {
-            break (room, Limit::StaticFailure);
+            break Limit::StaticFailure;
         }
         match trial(phi, Some(good.start))? {
             Ok(o) => {
                 good_phi = phi;
                 good = o;
                 if phi >= room {
-                    break (room, Limit::StaticFailure);
+                    break Limit::StaticFailure;
                 }
                 step = (1.5 * step).min(options.first_step * room);
             }
             // Halve the step until the limit is bracketed within a tolerance or the branch is
             // followed past whatever stopped the longer step.
-            Err(l) if step <= tol => break (phi, l),
+            Err(l) if step <= tol => break l,
             Err(_) => step *= 0.5,
         }
     };
-    if limit != Limit::StaticFailure {
-        while bad_phi - good_phi > tol {
-            let mid = 0.5 * (good_phi + bad_phi);
-            match trial(mid, Some(good.start))? {
-                Ok(o) => {
-                    good_phi = mid;
-                    good = o;
-                }
-                Err(l) => {
-                    bad_phi = mid;
-                    limit = l;
-                }
-            }
-        }
-    }
     Ok(EnvelopePoint {
         frequency,
         amplitude_limit: good_phi,

@@ -93,10 +93,7 @@ pub fn identify(
     degree: usize,
     tick: &(dyn Fn(usize) + Sync),
 ) -> (Vec<Answer<f64>>, Answer<dea_dynamics::PolynomialFit>) {
-    let options = IdentifyOptions {
-        shooting: ShootingOptions::default(),
-        ..IdentifyOptions::default()
-    };
+    let options = IdentifyOptions::default();
     let damping: Vec<Answer<f64>> = data
         .par_iter()
         .map(|&[f, amp]| {
