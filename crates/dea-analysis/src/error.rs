@@ -86,6 +86,25 @@ pub enum AnalysisError {
         /// What the force balance reported.
         cause: Box<AnalysisError>,
     },
+    /// The corrector of a continuation did not converge (or its bordered system is
+    /// singular) near the parameter p, in the problem's scaled units.
+    #[error(
+        "the continuation's corrector did not converge near p = {parameter}: {iterations} iterations, residual {residual}"
+    )]
+    NoBranchPoint {
+        /// The (scaled) parameter of the attempt.
+        parameter: f64,
+        /// Newton iterations taken.
+        iterations: usize,
+        /// The largest |G| at the end (infinite: the system is singular or diverged).
+        residual: f64,
+    },
+    /// The eigenvalue iteration on Hill's matrix did not converge.
+    #[error("the eigenvalues of Hill's matrix ({size} × {size}) did not converge")]
+    HillEigenvalues {
+        /// The matrix's size, 2(2H + 1).
+        size: usize,
+    },
     /// No grid frequency of a frequency response has a steady state inside the limits.
     #[error("no steady state at any of the {} frequencies (the first: {})", failures.len(),
         failures.first().map_or("", |p| p.failure.reason.as_str()))]

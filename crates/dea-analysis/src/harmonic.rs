@@ -25,7 +25,7 @@
 
 use std::f64::consts::TAU;
 
-use dea_dynamics::Model;
+use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
 use dea_numerics::{ParameterError, check};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
@@ -202,7 +202,7 @@ impl HarmonicWorkspace {
 /// ```
 /// use dea_analysis::forcing::SineForcing;
 /// use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
-/// use dea_dynamics::Model;
+/// use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
 /// let forcing = SineForcing::new(0.0, 2e3, 24.1)?;
 /// let o = harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default())?;
 /// assert!(o.error_estimate < 1e-6 * o.amplitude);
@@ -224,7 +224,7 @@ pub fn harmonic_balance(
 /// ```
 /// use dea_analysis::forcing::SineDrive;
 /// use dea_analysis::harmonic::{harmonic_balance_in, HarmonicOptions, HarmonicWorkspace};
-/// use dea_dynamics::Model;
+/// use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
 /// let options = HarmonicOptions::default();
 /// let mut ws = HarmonicWorkspace::new(options.harmonics)?;
 /// let drive = SineDrive::new(0.0, 2e3)?;
@@ -284,8 +284,6 @@ pub fn harmonic_balance_in(
         .abs()
         .max(f64::MIN_POSITIVE);
     let tol = options.tolerance * k0 * l0;
-    #[allow(clippy::cast_precision_loss)]
-    let nf = n as f64;
     let mut evals = 0_u64;
     let mut res = vec![0.0; dim];
     let mut iterations = 0;
@@ -294,38 +292,18 @@ pub fn harmonic_balance_in(
         iterations,
         residual,
     };
-    let HarmonicWorkspace {
-        coarse,
-        fine,
-        fft,
-        buf,
-        residual: r,
-        stiffness: kj,
-    } = ws;
+    let terms = Terms {
+        drive: &drive,
+        period,
+        mass: m,
+        damping: zeta,
+    };
     loop {
-        // Residual in time, then its Fourier coefficients by FFT.
-        for j in 0..n {
-            let [d, v, acc] = coarse.state(&c, omega, j);
-            #[allow(clippy::cast_precision_loss)]
-            let tau = period * j as f64 / nf;
-            let phi = drive.voltage(tau);
-            let s = a.split(d).map_err(|e| AnalysisError::OrbitLeavesTravel {
+        evals +=
+            balance(ws, a, &terms, &c, &mut res).map_err(|e| AnalysisError::OrbitLeavesTravel {
                 frequency,
                 cause: Box::new(e.into()),
             })?;
-            evals += 1;
-            r[j] = m * acc + zeta * v + s.restoring_force(phi);
-            kj[j] = s.stiffness(phi);
-        }
-        for (b, &x) in buf.iter_mut().zip(r.iter()) {
-            *b = Complex::new(x, 0.0);
-        }
-        fft.process(buf);
-        res[0] = buf[0].re / nf;
-        for k in 1..=h {
-            res[2 * k - 1] = 2.0 * buf[k].re / nf;
-            res[2 * k] = -2.0 * buf[k].im / nf;
-        }
         let worst = res.iter().fold(0.0_f64, |w, x| w.max(x.abs()));
         if worst <= tol {
             break;
@@ -334,40 +312,7 @@ pub fn harmonic_balance_in(
         if iterations > options.max_iterations || !worst.is_finite() {
             return Err(not_converged(iterations, worst / (k0 * l0)));
         }
-        // The Jacobian: the force's part projected onto the basis, plus the linear part.
-        let basis = |j: usize, col: usize| -> f64 {
-            if col == 0 {
-                1.0
-            } else {
-                let k = col.div_ceil(2);
-                if col % 2 == 1 {
-                    coarse.cos[j * h + k - 1]
-                } else {
-                    coarse.sin[j * h + k - 1]
-                }
-            }
-        };
-        let mut jac = Mat::<f64>::zeros(dim, dim);
-        for row in 0..dim {
-            let w = if row == 0 { 1.0 / nf } else { 2.0 / nf };
-            for col in 0..dim {
-                let sum: f64 = kj
-                    .iter()
-                    .enumerate()
-                    .map(|(j, k)| basis(j, row) * k * basis(j, col))
-                    .sum();
-                jac[(row, col)] = w * sum;
-            }
-        }
-        for k in 1..=h {
-            #[allow(clippy::cast_precision_loss)]
-            let kw = k as f64 * omega;
-            let (ia, ib) = (2 * k - 1, 2 * k);
-            jac[(ia, ia)] -= m * kw * kw;
-            jac[(ia, ib)] += zeta * kw;
-            jac[(ib, ib)] -= m * kw * kw;
-            jac[(ib, ia)] -= zeta * kw;
-        }
+        let jac = jacobian(ws, &terms);
         let rhs = Mat::<f64>::from_fn(dim, 1, |i, _| -res[i]);
         let delta = jac.partial_piv_lu().solve(&rhs);
         let step = (0..dim).fold(0.0_f64, |s, i| s.max(delta[(i, 0)].abs()));
@@ -391,7 +336,7 @@ pub fn harmonic_balance_in(
     let mut rmax = 0.0_f64;
     let mut ds = Vec::with_capacity(8 * n);
     for j in 0..8 * n {
-        let [d, v, acc] = fine.state(&c, omega, j);
+        let [d, v, acc] = ws.fine.state(&c, omega, j);
         #[allow(clippy::cast_precision_loss)]
         let tau = period * j as f64 / nfine;
         if let Ok(s) = a.split(d) {
@@ -434,7 +379,7 @@ pub fn harmonic_balance_in(
         .unwrap_or(k0)
         .abs()
         .max(f64::MIN_POSITIVE);
-    let [d0, v0, _] = coarse.state(&c, omega, 0);
+    let [d0, v0, _] = ws.coarse.state(&c, omega, 0);
     Ok(HarmonicOrbit {
         frequency,
         period,
@@ -449,6 +394,109 @@ pub fn harmonic_balance_in(
         force_evaluations: evals,
         coefficients: c,
     })
+}
+
+/// The terms of the balance M D̈ + ζ Ḋ + R(D, Φ(τ)) at one forcing.
+pub(crate) struct Terms<'d> {
+    /// Φ(t).
+    pub(crate) drive: &'d Drive,
+    /// The orbit's period T, in s; ω = 2π/T.
+    pub(crate) period: f64,
+    /// M, in kg.
+    pub(crate) mass: f64,
+    /// ζ, in N s/m.
+    pub(crate) damping: f64,
+}
+
+/// The first 2H + 1 Fourier coefficients of the balance's residual for the series `c`, into
+/// `res` (N), by FFT of its values on the workspace's grid; leaves ∂R/∂D at each sample in the
+/// workspace for [`jacobian`]. Returns the number of force evaluations.
+pub(crate) fn balance(
+    ws: &mut HarmonicWorkspace,
+    a: &Actuator,
+    terms: &Terms<'_>,
+    c: &[f64],
+    res: &mut [f64],
+) -> Result<u64, DynamicsError> {
+    let HarmonicWorkspace {
+        coarse,
+        fft,
+        buf,
+        residual: r,
+        stiffness: kj,
+        ..
+    } = ws;
+    let (n, h) = (coarse.n, coarse.h);
+    let omega = TAU / terms.period;
+    #[allow(clippy::cast_precision_loss)]
+    let nf = n as f64;
+    for j in 0..n {
+        let [d, v, acc] = coarse.state(c, omega, j);
+        #[allow(clippy::cast_precision_loss)]
+        let tau = terms.period * j as f64 / nf;
+        let phi = terms.drive.voltage(tau);
+        let s = a.split(d)?;
+        r[j] = terms.mass * acc + terms.damping * v + s.restoring_force(phi);
+        kj[j] = s.stiffness(phi);
+    }
+    for (b, &x) in buf.iter_mut().zip(r.iter()) {
+        *b = Complex::new(x, 0.0);
+    }
+    fft.process(buf);
+    res[0] = buf[0].re / nf;
+    for k in 1..=h {
+        res[2 * k - 1] = 2.0 * buf[k].re / nf;
+        res[2 * k] = -2.0 * buf[k].im / nf;
+    }
+    #[allow(clippy::cast_possible_truncation)]
+    Ok(n as u64)
+}
+
+/// The Jacobian of [`balance`]'s coefficients in the series' coefficients, in N/m: the
+/// projection of ∂R/∂D (left in the workspace by the last [`balance`]) onto the basis plus
+/// the linear part, diagonal per harmonic. It represents p ↦ M p̈ + ζ ṗ + ∂R/∂D(τ) p.
+pub(crate) fn jacobian(ws: &HarmonicWorkspace, terms: &Terms<'_>) -> Mat<f64> {
+    let (coarse, kj) = (&ws.coarse, &ws.stiffness);
+    let (n, h) = (coarse.n, coarse.h);
+    let dim = 2 * h + 1;
+    let omega = TAU / terms.period;
+    #[allow(clippy::cast_precision_loss)]
+    let nf = n as f64;
+    let basis = |j: usize, col: usize| -> f64 {
+        if col == 0 {
+            1.0
+        } else {
+            let k = col.div_ceil(2);
+            if col % 2 == 1 {
+                coarse.cos[j * h + k - 1]
+            } else {
+                coarse.sin[j * h + k - 1]
+            }
+        }
+    };
+    let mut jac = Mat::<f64>::zeros(dim, dim);
+    for row in 0..dim {
+        let w = if row == 0 { 1.0 / nf } else { 2.0 / nf };
+        for col in 0..dim {
+            let sum: f64 = kj
+                .iter()
+                .enumerate()
+                .map(|(j, k)| basis(j, row) * k * basis(j, col))
+                .sum();
+            jac[(row, col)] = w * sum;
+        }
+    }
+    let (m, zeta) = (terms.mass, terms.damping);
+    for k in 1..=h {
+        #[allow(clippy::cast_precision_loss)]
+        let kw = k as f64 * omega;
+        let (ia, ib) = (2 * k - 1, 2 * k);
+        jac[(ia, ia)] -= m * kw * kw;
+        jac[(ia, ib)] += zeta * kw;
+        jac[(ib, ib)] -= m * kw * kw;
+        jac[(ib, ia)] -= zeta * kw;
+    }
+    jac
 }
 
 /// (D, Ḋ, D̈) of the series at any τ.

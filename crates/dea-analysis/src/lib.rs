@@ -44,6 +44,7 @@
 //! None.
 
 pub mod bifurcation;
+pub mod continuation;
 pub mod envelope;
 mod error;
 pub mod extremes;
@@ -51,6 +52,7 @@ pub mod failure;
 pub mod floquet;
 pub mod forcing;
 pub mod harmonic;
+pub mod hill;
 pub mod identify;
 pub mod linear;
 pub mod maps;
