@@ -64,6 +64,7 @@ pub mod settle;
 pub mod shooting;
 pub mod spectrum;
 pub mod statics;
+pub mod traced;
 
 pub use error::AnalysisError;
 

@@ -27,6 +27,12 @@ impl SteadyFailure {
         }
     }
 
+    /// No orbit, for `reason`.
+    #[must_use]
+    pub fn no_orbit(reason: String) -> Self {
+        Self::of(FailureKind::NoOrbit, reason)
+    }
+
     /// The failure of an orbit of `amplitude` (m) whose cycle reaches a frame or crosses a film
     /// limit, or `None` if it stays inside every limit.
     #[must_use]

@@ -233,12 +233,7 @@ impl<'o> Solver<'o> {
         let mut stats = map.stats;
         stats.force_evaluations += o.force_evaluations;
         let mu = multipliers(map.jacobian);
-        #[allow(clippy::cast_precision_loss)]
-        let time: Vec<f64> = (0..=MARGIN_SAMPLES)
-            .map(|i| o.period * i as f64 / MARGIN_SAMPLES as f64)
-            .collect();
-        let position: Vec<f64> = time.iter().map(|&t| o.position_at(t)).collect();
-        let margins = orbit_margins(model.actuator(), &forcing.to_drive(), &time, &position)?;
+        let margins = harmonic_margins(model, forcing, &o)?;
         Ok(Steady {
             point: ResponsePoint {
                 frequency: forcing.frequency(),
@@ -255,6 +250,21 @@ impl<'o> Solver<'o> {
             stats,
         })
     }
+}
+
+/// The margins to every limit of a harmonic-balance orbit, from its series on
+/// [`MARGIN_SAMPLES`] samples of the period.
+pub(crate) fn harmonic_margins(
+    model: &Model,
+    forcing: &SineForcing,
+    o: &HarmonicOrbit,
+) -> Result<OrbitMargins, AnalysisError> {
+    #[allow(clippy::cast_precision_loss)]
+    let time: Vec<f64> = (0..=MARGIN_SAMPLES)
+        .map(|i| o.period * i as f64 / MARGIN_SAMPLES as f64)
+        .collect();
+    let position: Vec<f64> = time.iter().map(|&t| o.position_at(t)).collect();
+    orbit_margins(model.actuator(), &forcing.to_drive(), &time, &position)
 }
 
 /// The amplitude of the steady state against drive frequency for Φdc + Φac sin(2πft) (`drive`)

@@ -48,6 +48,8 @@ pub struct Settled {
     pub amplitude: f64,
     /// Periods integrated.
     pub periods: usize,
+    /// The state (D, Ḋ) at the end of the last period, in m and m/s: a start for shooting.
+    pub state: [f64; 2],
     /// The total cost.
     pub stats: RunStats,
 }
@@ -113,11 +115,13 @@ pub fn settled_amplitude(
         #[allow(clippy::cast_precision_loss)]
         let (hi, lo) = sampled_extremes(&r.position, &r.velocity, period / n as f64);
         let amplitude = 0.5 * (hi - lo);
-        x = Some([r.position[n], r.velocity[n]]);
+        let end = [r.position[n], r.velocity[n]];
+        x = Some(end);
         if (amplitude / last - 1.0).abs() < options.change {
             return Ok(Settled {
                 amplitude,
                 periods,
+                state: end,
                 stats,
             });
         }

@@ -340,16 +340,17 @@ fn run_from(
     )?)
 }
 
-struct Sampled {
-    max: f64,
-    min: f64,
-    mean: f64,
-    margins: OrbitMargins,
-    stats: RunStats,
+/// One period of an orbit, sampled: its extremes, mean and margins.
+pub(crate) struct Sampled {
+    pub(crate) max: f64,
+    pub(crate) min: f64,
+    pub(crate) mean: f64,
+    pub(crate) margins: OrbitMargins,
+    pub(crate) stats: RunStats,
 }
 
 /// Samples one period of the orbit from x and finds its extremes and mean.
-fn sample_orbit(
+pub(crate) fn sample_orbit(
     model: &Model,
     drive: &Drive,
     x: [f64; 2],

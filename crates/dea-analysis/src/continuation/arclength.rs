@@ -207,6 +207,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
         let mut special = Vec::new();
         let mut gp = first.gp;
         let mut h = o.initial_step;
+        let mut stop = None;
         let end = loop {
             if points.len() >= o.max_points {
                 break BranchEnd::MaxPoints;
@@ -235,10 +236,12 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
                 Err(e) => {
                     h *= 0.5;
                     if h < o.min_step {
-                        break BranchEnd::Stopped {
+                        let end = BranchEnd::Stopped {
                             parameter: last.parameter,
                             message: e.to_string(),
                         };
+                        stop = Some(e);
+                        break end;
                     }
                     continue;
                 }
@@ -264,10 +267,12 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
                 match self.correct_fixed(u, bound, &last.tangent) {
                     Ok(c) => next = c,
                     Err(e) => {
-                        break BranchEnd::Stopped {
+                        let end = BranchEnd::Stopped {
                             parameter: last.parameter,
                             message: e.to_string(),
                         };
+                        stop = Some(e);
+                        break end;
                     }
                 }
             }
@@ -295,6 +300,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
             points,
             special,
             end,
+            stop,
             evaluations: self.evaluations,
         }
     }
@@ -405,6 +411,28 @@ pub fn switch_to_doubled<P: PeriodMap>(
     let first = tracer.point_at(&origin, &gp, options.initial_step)?;
     debug_assert_eq!(first.point.state.len(), n);
     Ok(tracer.trace(first, range))
+}
+
+/// The point of the branch through `from` at arclength `s` along `from`'s tangent (corrected
+/// on the hyperplane normal to it), with its tangent and multipliers: how a quantity along a
+/// branch (an amplitude) is searched between two of its points.
+pub fn point_along<P: BranchProblem>(
+    problem: &mut P,
+    from: &BranchPoint,
+    s: f64,
+    options: &ContinuationOptions,
+) -> Result<BranchPoint, AnalysisError> {
+    options.validate()?;
+    let mut tracer = Tracer {
+        problem,
+        options: *options,
+        evaluations: 0,
+    };
+    let e = tracer.evaluate(&from.state, from.parameter)?;
+    let gp = tracer.parameter_derivative(&from.state, from.parameter, &e.residual)?;
+    let mut c = tracer.point_at(from, &gp, s)?;
+    c.point.arclength = from.arclength + s;
+    Ok(c.point)
 }
 
 fn check_range(range: (f64, f64), p: f64) -> Result<(), AnalysisError> {

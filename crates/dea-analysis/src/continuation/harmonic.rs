@@ -9,7 +9,11 @@ use super::shooting::{DriveFamily, DriveParameter};
 use super::{BranchProblem, Evaluation};
 use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
-use crate::harmonic::{HarmonicWorkspace, Terms, balance, jacobian};
+use crate::forcing::SineForcing;
+use crate::harmonic::{
+    HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Terms, balance, harmonic_balance_in,
+    jacobian,
+};
 use crate::hill::hill_multipliers;
 
 /// The harmonic-balance residual of the actuator as a [`BranchProblem`].
@@ -72,6 +76,17 @@ impl<'m> HarmonicBranch<'m> {
     #[must_use]
     pub fn unknowns(&self, c: &[f64]) -> Vec<f64> {
         c.iter().map(|x| x / self.l0).collect()
+    }
+
+    /// The harmonic-balance orbit of coefficients `c` (m) under `forcing`, polished in this
+    /// branch's workspace, with its extremes and error estimate.
+    pub fn orbit(
+        &mut self,
+        forcing: &SineForcing,
+        c: &[f64],
+        options: &HarmonicOptions,
+    ) -> Result<HarmonicOrbit, AnalysisError> {
+        harmonic_balance_in(&mut self.ws, self.model, forcing, Some(c), options)
     }
 
     /// G and the physical Jacobian at (u, p), with the damping and period there.

@@ -43,7 +43,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
 
-pub use arclength::{continue_branch, switch_to_doubled};
+pub use arclength::{continue_branch, point_along, switch_to_doubled};
 
 /// A system whose periodic orbits are continued: the residual G(u, p) of an orbit with
 /// unknowns u at parameter p, both scaled by the problem to order one.
@@ -241,6 +241,10 @@ pub struct Branch {
     pub special: Vec<SpecialPoint>,
     /// Why the branch stopped.
     pub end: BranchEnd,
+    /// The error of the last failed attempt when the branch stopped early
+    /// ([`BranchEnd::Stopped`]), as a typed value.
+    #[serde(skip)]
+    pub stop: Option<AnalysisError>,
     /// Evaluations of the problem.
     pub evaluations: usize,
 }
