@@ -147,9 +147,10 @@ pub struct TracedResponse {
     pub resonance: Option<Resonance>,
 }
 
-/// The frequency response of `model` under `drive` from `frequencies.0` to `frequencies.1`
-/// (Hz, 0 < start < stop), traced by continuation through its folds, with the resonance at
-/// the branch's true peak.
+/// The frequency response of `model` under `drive` traced from `frequencies.0` towards
+/// `frequencies.1` (Hz, > 0, either order) by continuation through its folds, with the
+/// resonance at the branch's true peak. The direction matters only where the branch ends
+/// early (the block reaches a frame): the part beyond is traced from the other end.
 ///
 /// # Example
 /// ```
@@ -170,22 +171,16 @@ pub fn traced_response(
     options: &TraceOptions,
 ) -> Result<TracedResponse, AnalysisError> {
     check::positive("frequencies.start", frequencies.0)?;
-    if frequencies.1 <= frequencies.0 || !frequencies.1.is_finite() {
-        return Err(ParameterError {
-            name: "frequencies.stop",
-            value: frequencies.1,
-            requirement: "finite and above the start",
-        }
-        .into());
-    }
+    check::positive("frequencies.stop", frequencies.1)?;
+    let range = ordered(frequencies)?;
     let family = DriveFamily {
         drive: *drive,
         frequency: frequencies.0,
         parameter: DriveParameter::Frequency,
-        scale: frequencies.0,
+        scale: range.0,
     };
     let mut tracer = BranchTracer::new(model, family, options)?;
-    let branch = tracer.run(frequencies.0, frequencies)?;
+    let branch = tracer.run(frequencies.0, range)?;
     let resonance = tracer.resonance(&branch)?;
     Ok(TracedResponse {
         branch: branch.traced,
@@ -193,9 +188,25 @@ pub fn traced_response(
     })
 }
 
+/// (lo, hi) of two distinct finite ends, either order.
+fn ordered((a, b): (f64, f64)) -> Result<(f64, f64), AnalysisError> {
+    check::finite("range.start", a)?;
+    check::finite("range.stop", b)?;
+    #[allow(clippy::float_cmp)] // a range of one point, exactly
+    if a == b {
+        return Err(ParameterError {
+            name: "range.stop",
+            value: b,
+            requirement: "different from the start",
+        }
+        .into());
+    }
+    Ok((a.min(b), a.max(b)))
+}
+
 /// The branch of orbits of `model` under `drive` at `frequency` (Hz) continued in
-/// `parameter` (Φac or Φdc, V; for the frequency see [`traced_response`]) from `start` to the
-/// other end of `range` (V, start at one end).
+/// `parameter` (Φac or Φdc, V; for the frequency see [`traced_response`]) from `range.0`
+/// towards `range.1` (V, either order), the other drive values taken from `drive`.
 ///
 /// # Example
 /// ```
@@ -204,7 +215,7 @@ pub fn traced_response(
 /// use dea_analysis::traced::{traced_branch, TraceOptions};
 /// use dea_dynamics::Model;
 /// // Φac from 0 to 3 kV at 20 Hz: the amplitude grows with the drive.
-/// let b = traced_branch(&Model::paper(), &SineDrive::new(0.0, 0.0)?, 20.0, DriveParameter::Amplitude, 0.0, (0.0, 3e3), &TraceOptions::default())?;
+/// let b = traced_branch(&Model::paper(), &SineDrive::new(0.0, 0.0)?, 20.0, DriveParameter::Amplitude, (0.0, 3e3), &TraceOptions::default())?;
 /// let amplitudes: Vec<f64> = b.points.iter().map(|(p, _)| p.orbit.amplitude).collect();
 /// assert!(amplitudes.windows(2).all(|w| w[1] >= w[0]));
 /// assert_eq!(b.points.last().unwrap().0.parameter, 3e3);
@@ -215,22 +226,14 @@ pub fn traced_branch(
     drive: &SineDrive,
     frequency: f64,
     parameter: DriveParameter,
-    start: f64,
     range: (f64, f64),
     options: &TraceOptions,
 ) -> Result<TracedBranch, AnalysisError> {
     check::positive("frequency", frequency)?;
-    check::finite("range.start", range.0)?;
-    if range.1 <= range.0 || !range.1.is_finite() {
-        return Err(ParameterError {
-            name: "range.stop",
-            value: range.1,
-            requirement: "finite and above the start",
-        }
-        .into());
-    }
+    let start = range.0;
+    let range = ordered(range)?;
     let scale = match parameter {
-        DriveParameter::Frequency => frequency,
+        DriveParameter::Frequency => range.0.max(frequency),
         // The static failure voltage: Φac and Φdc of order one near failure.
         DriveParameter::Amplitude | DriveParameter::Bias => {
             let f = failure(model.actuator(), &FailureOptions::default())?;
@@ -239,7 +242,11 @@ pub fn traced_branch(
     };
     let family = DriveFamily {
         drive: *drive,
-        frequency,
+        frequency: if parameter == DriveParameter::Frequency {
+            start
+        } else {
+            frequency
+        },
         parameter,
         scale,
     };
@@ -303,6 +310,7 @@ impl<'m> BranchTracer<'m> {
     /// The branch from `start` (physical) to the far end of `range` (physical).
     fn run(&mut self, start: f64, range: (f64, f64)) -> Result<Traced, AnalysisError> {
         let forcing = self.family.forcing(self.family.scaled(start))?;
+        // Towards the far end of the range.
         let increasing = (start - range.0).abs() <= (start - range.1).abs();
         let state = self.first_guess(&forcing)?;
         let start = Start {

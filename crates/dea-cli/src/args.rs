@@ -98,6 +98,41 @@ pub enum Command {
         #[arg(long, default_value_t = 8)]
         harmonics: usize,
     },
+    /// A branch of periodic orbits traced by continuation, through folds: in the drive
+    /// frequency (Hz, the default), Φac or Φdc (V), from --from towards --to. Each point: the
+    /// parameter, amplitude, mean, extremes (m), stability, whether the branch goes forward
+    /// there, multipliers, margins and the limit its cycle crosses; the folds, period
+    /// doublings and Neimark–Sacker points located on it; for a frequency branch the resonance
+    /// (its peak); and how it ended. Needs actuator.mass and `[damping]`.
+    Branch {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// What varies along the branch.
+        #[arg(long, value_enum, default_value_t = ParameterArg::Frequency)]
+        parameter: ParameterArg,
+        /// Where the branch starts (Hz or V).
+        #[arg(long, allow_negative_numbers = true)]
+        from: f64,
+        /// Where it heads (Hz or V).
+        #[arg(long, allow_negative_numbers = true)]
+        to: f64,
+        /// Φac, in V, where it does not vary.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        amplitude: f64,
+        /// Φdc, in V, where it does not vary.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// f, in Hz, where it does not vary (needed for --parameter amplitude or bias).
+        #[arg(long, allow_negative_numbers = true)]
+        frequency: Option<f64>,
+        /// The orbits' method: harmonic-balance (Hill's multipliers) or shooting (the
+        /// monodromy matrix; always, in Φdc).
+        #[arg(long, value_enum, default_value_t = MethodArg::HarmonicBalance)]
+        method: MethodArg,
+        /// Harmonics for harmonic balance.
+        #[arg(long, default_value_t = 8)]
+        harmonics: usize,
+    },
     /// The safe operating envelope: for each drive frequency, the largest Φac (V) whose
     /// periodic orbit, continued in Φac from a small drive, exists, is stable and stays inside
     /// the frames and below the film's loss of tension and breakdown over its whole cycle; the
@@ -168,6 +203,17 @@ pub enum MethodArg {
     HarmonicBalance,
     /// Shooting.
     Shooting,
+}
+
+/// The continued parameter of `dea branch`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ParameterArg {
+    /// The drive frequency f.
+    Frequency,
+    /// Φac.
+    Amplitude,
+    /// Φdc.
+    Bias,
 }
 
 /// A range START:STOP:N: N ≥ 1 points from START to STOP, both included (the scene's range

@@ -12,6 +12,7 @@
 //! None.
 
 mod args;
+mod branch;
 mod error;
 mod output;
 mod study;
@@ -29,7 +30,7 @@ use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate};
 
-pub use args::{Cli, Command, MethodArg, parse_range};
+pub use args::{Cli, Command, MethodArg, ParameterArg, parse_range};
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Output, write_atomically};
@@ -264,6 +265,27 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 )),
             })
         }
+        Command::Branch {
+            scene,
+            parameter,
+            from,
+            to,
+            amplitude,
+            bias,
+            frequency,
+            method,
+            harmonics,
+        } => branch::branch(&branch::BranchArgs {
+            scene,
+            parameter: *parameter,
+            from: *from,
+            to: *to,
+            amplitude: *amplitude,
+            bias: *bias,
+            frequency: *frequency,
+            method: *method,
+            harmonics: *harmonics,
+        }),
         Command::Envelope {
             scene,
             frequencies,

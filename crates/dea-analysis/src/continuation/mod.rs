@@ -201,6 +201,18 @@ pub enum SpecialKind {
     NeimarkSacker,
 }
 
+impl SpecialKind {
+    /// The kind's name in JSON and CSV: `fold`, `period-doubling`, `neimark-sacker`.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Fold => "fold",
+            Self::PeriodDoubling => "period-doubling",
+            Self::NeimarkSacker => "neimark-sacker",
+        }
+    }
+}
+
 /// A located special point.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpecialPoint {
