@@ -133,9 +133,24 @@ fn large_drives(c: &mut Criterion) {
     let light = Model::paper()
         .with_damping(Damping::Constant(0.05))
         .unwrap();
-    // The 5 kV response point by point (no arclength continuation yet): the target of
-    // 100 ms is for the continued curve with its fold and stability detection.
+    // Target ≤ 100 ms: the 5 kV response traced by continuation from 15 to 35 Hz, with its
+    // stability (Hill) and fold detection, the resonance refined on the branch.
     let drive = SineDrive::new(0.0, 5e3).unwrap();
+    c.bench_function(
+        "large drives: 5 kV response traced by continuation, 15-35 Hz, zeta 0.05",
+        |b| {
+            b.iter(|| {
+                dea_analysis::traced::traced_response(
+                    &light,
+                    &drive,
+                    (15.0, 35.0),
+                    &dea_analysis::traced::TraceOptions::default(),
+                )
+                .unwrap()
+            })
+        },
+    );
+    // The same response point by point on a grid of 200 frequencies.
     let f: Vec<f64> = (0..200)
         .map(|i| 15.0 + 20.0 * f64::from(i) / 199.0)
         .collect();
