@@ -1,4 +1,5 @@
-//! `dea branch`: a branch of periodic orbits traced by continuation, as JSON or CSV.
+//! `dea branch`: a branch of periodic orbits traced by continuation, as JSON or CSV (the
+//! `branch` study's table, [`dea_scene::tables::branch_table`]).
 
 use std::path::Path;
 
@@ -6,10 +7,11 @@ use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::SteadyMethod;
 use dea_analysis::shooting::ShootingOptions;
-use dea_analysis::traced::{TraceOptions, TracedBranch, traced_branch, traced_response};
+use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
+use dea_scene::tables::branch_table;
 
 use crate::args::{MethodArg, ParameterArg, finite_arg};
-use crate::output::{csv_table, to_json};
+use crate::output::to_json;
 use crate::{CliError, Output, read_scene};
 
 /// The arguments of `dea branch`.
@@ -24,11 +26,6 @@ pub(crate) struct BranchArgs<'a> {
     pub(crate) method: MethodArg,
     pub(crate) harmonics: usize,
 }
-
-/// The CSV columns of `dea branch`: one row per branch point, then one per special point
-/// (with `special` set to its kind and the orbit's columns it has).
-pub(crate) const BRANCH_HEADER: &str =
-    "parameter,frequency,amplitude,mean,max,min,stable,forward,failure,special";
 
 pub(crate) fn branch(a: &BranchArgs<'_>) -> Result<Output, CliError> {
     let (from, to) = (finite_arg("from", a.from)?, finite_arg("to", a.to)?);
@@ -107,41 +104,6 @@ pub(crate) fn branch(a: &BranchArgs<'_>) -> Result<Output, CliError> {
     });
     Ok(Output {
         json,
-        csv: Some(csv(&branch)),
+        csv: Some(branch_table("branch", &branch).csv()),
     })
-}
-
-fn csv(branch: &TracedBranch) -> String {
-    let points = branch.points.iter().map(|(p, failure)| {
-        let o = &p.orbit;
-        vec![
-            p.parameter.to_string(),
-            o.frequency.to_string(),
-            o.amplitude.to_string(),
-            o.mean.to_string(),
-            o.max.to_string(),
-            o.min.to_string(),
-            o.stable.to_string(),
-            p.forward.to_string(),
-            failure
-                .as_ref()
-                .map_or(String::new(), |f| f.kind.name().to_string()),
-            String::new(),
-        ]
-    });
-    let special = branch.special.iter().map(|s| {
-        vec![
-            s.parameter.to_string(),
-            String::new(),
-            s.amplitude.to_string(),
-            s.mean.to_string(),
-            String::new(),
-            String::new(),
-            String::new(),
-            String::new(),
-            String::new(),
-            s.kind.name().to_string(),
-        ]
-    });
-    csv_table(BRANCH_HEADER, points.chain(special))
 }

@@ -16,6 +16,7 @@
 //! | `natural-frequency` | `biases` | – |
 //! | `envelope` | `bias`, `frequencies` | – |
 //! | `bifurcation` | `bias`, `frequency`, `amplitudes`, `points`, `settle_periods` | – |
+//! | `branch` | `parameter` (`frequency`, the default, `amplitude` or `bias`), `from`, `to`, `bias`, `amplitude`, `frequency`, `method`, `harmonics` | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
 //! the small-signal natural frequency at the study's bias, `{ natural = 0.5, factors =
@@ -24,6 +25,7 @@
 
 use std::collections::BTreeMap;
 
+use dea_analysis::continuation::shooting::DriveParameter;
 use serde::{Deserialize, Serialize};
 
 use crate::SceneError;
@@ -214,6 +216,28 @@ pub enum StudyKind {
         bias: Option<f64>,
         frequencies: Frequencies,
     },
+    /// A branch of periodic orbits traced by continuation through folds, from `from` towards
+    /// `to` (Hz, or V for Φac and Φdc).
+    Branch {
+        #[serde(default = "default_branch_parameter")]
+        parameter: DriveParameter,
+        from: f64,
+        to: f64,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        bias: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        amplitude: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        frequency: Option<f64>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        method: Option<SteadyChoice>,
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        harmonics: Option<usize>,
+    },
+}
+
+fn default_branch_parameter() -> DriveParameter {
+    DriveParameter::Frequency
 }
 
 fn default_report() -> Vec<Quantity> {
@@ -241,6 +265,7 @@ impl StudyKind {
             Self::NaturalFrequency { .. } => "natural-frequency",
             Self::Envelope { .. } => "envelope",
             Self::Bifurcation { .. } => "bifurcation",
+            Self::Branch { .. } => "branch",
         }
     }
 }

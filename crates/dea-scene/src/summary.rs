@@ -196,6 +196,34 @@ pub fn summary(result: &StudyResult) -> Value {
                 "points": failed(bad, n),
             })
         }
+        Outcome::Branch {
+            bias,
+            amplitude,
+            frequency,
+            branch,
+            resonance,
+        } => {
+            let unstable = branch
+                .points
+                .iter()
+                .filter(|(p, _)| !p.orbit.stable)
+                .count();
+            let crossing = branch.points.iter().filter(|(_, f)| f.is_some()).count();
+            json!({
+                "kind": "branch",
+                "parameter": branch.parameter,
+                "bias": bias,
+                "amplitude": amplitude,
+                "frequency": frequency,
+                "points": branch.points.len(),
+                "unstable_points": unstable,
+                "points_crossing_a_limit": crossing,
+                "special": branch.special.iter().map(|s| json!({
+                    "kind": s.kind.name(), "parameter": s.parameter, "amplitude": s.amplitude })).collect::<Vec<_>>(),
+                "resonance": resonance,
+                "end": branch.end,
+            })
+        }
         Outcome::NaturalFrequency { points } => {
             let (bad, n) = count_err(points.iter().map(|p| &p.1));
             json!({

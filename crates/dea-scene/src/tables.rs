@@ -15,6 +15,7 @@
 //! | natural-frequency | NAME.csv | bias (V), frequency (Hz), position (m), status |
 //! | bifurcation | NAME.csv | amplitude (V), displacement (m, D − D0, one row per Poincaré point), velocity (m/s), lyapunov (1/s), period (1, 2, … or empty), status |
 //! | envelope | NAME.csv | frequency (Hz), amplitude_limit (V), limit, stroke (m, peak to peak), status |
+//! | branch | NAME.csv | parameter (Hz or V), frequency (Hz), amplitude (m), mean, max, min (m, D itself), stable, forward, failure (the limit the cycle crosses, or empty), special (`fold`, `period-doubling`, `neimark-sacker` on the rows of special points, after the branch's points) |
 
 use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
 use crate::study::Quantity;
@@ -357,6 +358,7 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
             }
             vec![t]
         }
+        Outcome::Branch { branch, .. } => vec![branch_table(name, branch)],
         Outcome::NaturalFrequency { points } => {
             let mut t = Table::new(name, &["bias", "frequency", "position", "status"]);
             for (b, n) in points {
@@ -370,6 +372,53 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
             vec![t]
         }
     }
+}
+
+/// The columns of a traced branch's table (and of `dea branch --csv`).
+pub const BRANCH_COLUMNS: [&str; 10] = [
+    "parameter",
+    "frequency",
+    "amplitude",
+    "mean",
+    "max",
+    "min",
+    "stable",
+    "forward",
+    "failure",
+    "special",
+];
+
+/// A traced branch as a table: a row per point in branch order, then a row per special point
+/// (its parameter, amplitude and mean, and its kind in `special`).
+#[must_use]
+pub fn branch_table(name: &str, branch: &dea_analysis::traced::TracedBranch) -> Table {
+    let mut t = Table::new(name, &BRANCH_COLUMNS);
+    for (p, failure) in &branch.points {
+        let o = &p.orbit;
+        t.rows.push(vec![
+            number(p.parameter),
+            number(o.frequency),
+            number(o.amplitude),
+            number(o.mean),
+            number(o.max),
+            number(o.min),
+            o.stable.to_string(),
+            p.forward.to_string(),
+            failure
+                .as_ref()
+                .map_or(String::new(), |f| f.kind.name().to_string()),
+            String::new(),
+        ]);
+    }
+    for s in &branch.special {
+        let mut row = vec![String::new(); BRANCH_COLUMNS.len()];
+        row[0] = number(s.parameter);
+        row[2] = number(s.amplitude);
+        row[3] = number(s.mean);
+        row[9] = s.kind.name().to_string();
+        t.rows.push(row);
+    }
+    t
 }
 
 fn response_rows(t: &mut Table, value: Option<f64>, c: &ResponseCurve) {

@@ -393,6 +393,56 @@ pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
                 )],
             )?;
         }
+        Outcome::Branch { branch, .. } => {
+            use dea_analysis::continuation::shooting::DriveParameter;
+            let (unit, x_label) = match branch.parameter {
+                DriveParameter::Frequency => (1.0, "drive frequency (Hz)"),
+                DriveParameter::Amplitude => (KV, "drive amplitude (kV)"),
+                DriveParameter::Bias => (KV, "bias (kV)"),
+            };
+            let at = |p: f64, a: f64| (p * unit, a * MM);
+            let line = branch
+                .points
+                .iter()
+                .map(|(p, _)| at(p.parameter, p.orbit.amplitude))
+                .collect();
+            let unstable: Vec<_> = branch
+                .points
+                .iter()
+                .filter(|(p, _)| !p.orbit.stable)
+                .map(|(p, _)| at(p.parameter, p.orbit.amplitude))
+                .collect();
+            let crossing: Vec<_> = branch
+                .points
+                .iter()
+                .filter(|(_, f)| f.is_some())
+                .map(|(p, _)| at(p.parameter, p.orbit.amplitude))
+                .collect();
+            let special: Vec<_> = branch
+                .special
+                .iter()
+                .map(|s| at(s.parameter, s.amplitude))
+                .collect();
+            add(
+                "",
+                format!("{name}: branch traced by continuation"),
+                x_label,
+                "amplitude (mm)",
+                // Marks only where there are any, so that the legend names what is drawn.
+                std::iter::once(Series::line("periodic orbits", line))
+                    .chain(
+                        [
+                            ("unstable", unstable, Mark::Dot),
+                            ("cycle crosses a limit", crossing, Mark::Square),
+                            ("folds, period doublings", special, Mark::Triangle),
+                        ]
+                        .into_iter()
+                        .filter(|m| !m.1.is_empty())
+                        .map(|(label, points, mark)| Series::marks(label, points, mark)),
+                    )
+                    .collect(),
+            )?;
+        }
         Outcome::NaturalFrequency { points } => {
             add(
                 "",

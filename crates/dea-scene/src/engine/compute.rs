@@ -127,6 +127,7 @@ impl DynamicsPlan {
             Self::Identify { data, .. } => data.len(),
             Self::Envelope { frequencies, .. } => frequency_count(frequencies),
             Self::Bifurcation { amplitudes, .. } => amplitudes.len(),
+            Self::Branch(_) => 1,
         }
     }
 
@@ -266,6 +267,11 @@ impl DynamicsPlan {
                         .map(|(a, s)| (*a, s.map_err(PointError::from)))
                         .collect(),
                 }
+            }
+            Self::Branch(plan) => {
+                let o = plan.run()?;
+                tick(1);
+                o
             }
             Self::Envelope { scene, frequencies } => {
                 let model = scene.model()?;

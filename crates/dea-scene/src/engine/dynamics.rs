@@ -8,6 +8,7 @@ use dea_analysis::response::{ResponseOptions, SteadyMethod};
 use dea_analysis::spectrum::{Sweep, SweepOptions};
 use dea_dynamics::{Damping, Model, SimulationOptions};
 
+use super::branch::{self, BranchPlan};
 pub(crate) use super::frequencies::FrequencyPlan;
 use super::frequencies::frequencies;
 use super::{MAX_CELLS, axis};
@@ -61,6 +62,7 @@ pub(crate) enum DynamicsPlan {
         data: Vec<[f64; 2]>,
         degree: usize,
     },
+    Branch(Box<BranchPlan>),
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -78,7 +80,10 @@ pub(crate) enum Timing {
 
 /// The scene with the study's own drive fields written into `[drive]`, so that a sweep of
 /// `drive.bias` starts from them.
-fn with_drive(scene: &Scene, fields: [(&str, Option<f64>); 3]) -> Result<Scene, SceneError> {
+pub(crate) fn with_drive(
+    scene: &Scene,
+    fields: [(&str, Option<f64>); 3],
+) -> Result<Scene, SceneError> {
     let mut s = scene.clone();
     for (key, v) in fields {
         if let Some(v) = v {
@@ -457,6 +462,10 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
                 options,
             }
         }
+        StudyKind::Branch { .. } => match branch::plan(scene, kind)? {
+            Some(p) => DynamicsPlan::Branch(Box::new(p)),
+            None => unreachable_kind(kind)?,
+        },
         _ => unreachable_kind(kind)?,
     })
 }

@@ -10,6 +10,7 @@
 //! Work that is parallel (the cells of a map, the values of a study) runs on rayon's pool;
 //! each point is computed alone, so one thread or two give the same numbers.
 
+mod branch;
 mod compute;
 mod dynamics;
 mod frequencies;
@@ -227,6 +228,15 @@ pub enum Outcome {
         bias: f64,
         static_failure: f64,
         points: Vec<(f64, Answer<dea_analysis::envelope::EnvelopePoint>)>,
+    },
+    /// A branch traced by continuation, under Φdc (V) and Φac (V) where they do not vary, at
+    /// f (Hz) where it does not vary, with the resonance of a branch in f.
+    Branch {
+        bias: f64,
+        amplitude: f64,
+        frequency: f64,
+        branch: dea_analysis::traced::TracedBranch,
+        resonance: Option<dea_analysis::response::Resonance>,
     },
 }
 
