@@ -5,6 +5,13 @@
 //! computed from the variational equations along the same N periods (the monodromy of each
 //! period applied to a tangent vector, renormalised every period).
 //!
+//! **Settling.** At least `settle_periods`, then in chunks of 20 periods until the
+//! stroboscopic point is still, or at most `settle_damping_times` damping times 2M/ζ. After
+//! three damping times (the transient's overshoot, where it may reach a frame, is over), when
+//! Newton's method on the period map reaches a stable orbit from the current state in a few
+//! iterations, the settling jumps onto it and the next chunk checks that it is still: the
+//! slow remainder of the decay onto that orbit is skipped, not integrated.
+//!
 //! A period-1 orbit shows one point and a negative exponent equal to ln|μ|/T with μ its
 //! largest Floquet multiplier; period doubling shows two points; chaos, a cloud of points
 //! and a positive exponent.
@@ -15,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::forcing::SineDrive;
+use crate::shooting::{ShootingOptions, nearby_stable_orbit};
 
 /// Periods integrated at a time while settling: a multiple of the short periods (1, 2, 4, 5,
 /// 10, 20) that a settled section repeats after.
@@ -158,9 +166,35 @@ fn slice_at(
     let cap = cap.max(options.settle_periods);
     let l0 = model.actuator().geometry().support_length();
     let still = 1e-3 * options.period_tolerance * l0;
+    // After three damping times of settling (at least `settle_periods`), the transient's
+    // overshoot is over and what is left is the slow decay onto an attractor. When Newton's
+    // method on the period map (a few iterations, no restart) reaches a stable orbit from the
+    // current state, that orbit is where the decay is headed: the settling jumps there and the
+    // next chunk checks that it is still, instead of waiting out the last factors of e^-15.
+    // No convergence, or an unstable orbit, and the settling goes on as before.
+    let shooting = ShootingOptions {
+        solver: options.solver,
+        max_iterations: 8,
+        ..ShootingOptions::default()
+    };
+    #[allow(
+        clippy::cast_precision_loss,
+        clippy::cast_possible_truncation,
+        clippy::cast_sign_loss
+    )]
+    let jump_at = ((3.0 * damping_time / period).ceil().max(0.0) as usize)
+        .max(options.settle_periods)
+        .min(cap);
+    let mut jumped = false;
     let mut x = start;
     let mut done = 0;
     while done < cap {
+        if !jumped && done >= jump_at {
+            jumped = true;
+            if let Some(orbit) = nearby_stable_orbit(model, &forcing, x, &shooting) {
+                x = orbit;
+            }
+        }
         let n = SETTLE_CHUNK.min(cap - done);
         #[allow(clippy::cast_precision_loss)]
         let run = simulate(

@@ -4,7 +4,7 @@
 //! Floquet's ansatz y = e^{λτ} q(τ), q T-periodic, in the orbit's Fourier basis, gives the
 //! quadratic eigenproblem (J + λ(2M𝒟 + ζ) + λ²M) q = 0, where J is the harmonic-balance
 //! Jacobian (the operator q ↦ M q̈ + ζ q̇ + k q in the basis) and 𝒟 the basis's derivative.
-//! Its companion form [[0, I], [−J/M, −(2𝒟 + ζ/M)]] is a real matrix of size 2(2H + 1) whose
+//! Its companion form `[[0, I], [−J/M, −(2𝒟 + ζ/M)]]` is a real matrix of size 2(2H + 1) whose
 //! eigenvalues are the Floquet exponents repeated by λ + i n ω; the two exponents of the
 //! oscillator are those of smallest |Im λ| that are not copies of each other (copies have the
 //! same real part and imaginary parts a multiple of ω apart), and the multipliers are

@@ -202,6 +202,23 @@ pub fn periodic_orbit(
     })
 }
 
+/// One round of Newton's method on the period map from `guess`, without the settling restart
+/// of [`periodic_orbit`]: the start of the orbit it converges to, when it converges and the
+/// orbit is stable, else `None`. A cheap way to find the attractor near a state.
+pub(crate) fn nearby_stable_orbit(
+    model: &Model,
+    forcing: &SineForcing,
+    guess: [f64; 2],
+    options: &ShootingOptions,
+) -> Option<[f64; 2]> {
+    let mut stats = RunStats::default();
+    let drive = forcing.to_drive();
+    match newton(model, &drive, forcing.period(), guess, options, &mut stats) {
+        Ok(Newton::Converged((x, _, _, monodromy))) if is_stable(&multipliers(monodromy)) => Some(x),
+        _ => None,
+    }
+}
+
 /// A converged orbit: start, iterations, residual, monodromy matrix.
 type Found = ([f64; 2], usize, f64, [[f64; 2]; 2]);
 

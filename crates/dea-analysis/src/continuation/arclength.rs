@@ -478,7 +478,7 @@ fn distance(a: &BranchPoint, b: &BranchPoint) -> f64 {
     (du + (a.parameter - b.parameter).powi(2)).sqrt()
 }
 
-/// The unit tangent: [[G_u, G_p], [borderᵀ]] t = (0, …, 0, 1), normalised, oriented along the
+/// The unit tangent: `[[G_u, G_p], [borderᵀ]] t = (0, …, 0, 1)`, normalised, oriented along the
 /// border.
 fn tangent(
     ju: &Mat<f64>,

@@ -7,8 +7,8 @@
 //!
 //! 1. **predict** along the unit tangent t: z = z_k + h t (z = (u, p));
 //! 2. **correct** by Newton's method on G(z) = 0 together with t · (z − z_pred) = 0, whose
-//!    bordered Jacobian [[G_u, G_p], [tᵀ]] stays regular at a fold;
-//! 3. the new **tangent** solves [[G_u, G_p], [t_kᵀ]] t = (0, 1), normalised, so it keeps
+//!    bordered Jacobian `[[G_u, G_p], [tᵀ]]` stays regular at a fold;
+//! 3. the new **tangent** solves `[[G_u, G_p], [t_kᵀ]] t = (0, 1)`, normalised, so it keeps
 //!    the branch's orientation through a fold;
 //! 4. **step control**: the step grows by 1.5 after a corrector that needed two iterations or
 //!    fewer, shrinks by 0.7 after five or more, and is halved and retried when the corrector
