@@ -214,7 +214,9 @@ pub(crate) fn nearby_stable_orbit(
     let mut stats = RunStats::default();
     let drive = forcing.to_drive();
     match newton(model, &drive, forcing.period(), guess, options, &mut stats) {
-        Ok(Newton::Converged((x, _, _, monodromy))) if is_stable(&multipliers(monodromy)) => Some(x),
+        Ok(Newton::Converged((x, _, _, monodromy))) if is_stable(&multipliers(monodromy)) => {
+            Some(x)
+        }
         _ => None,
     }
 }

@@ -7,8 +7,8 @@ use faer::linalg::solvers::Solve;
 
 use super::detect::locate_between;
 use super::{
-    Branch, BranchEnd, BranchPoint, BranchProblem, ContinuationOptions, Evaluation, PeriodMap,
-    SpecialPoint, Start,
+    Branch, BranchEnd, BranchPoint, BranchProblem, ContinuationOptions, Evaluation, SpecialPoint,
+    Start,
 };
 use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
@@ -18,9 +18,9 @@ const PARAMETER_DIFFERENCE: f64 = 1e-7;
 
 /// The continuation's state: the problem, the options and the count of evaluations.
 pub(super) struct Tracer<'p, P: BranchProblem> {
-    problem: &'p mut P,
+    pub(super) problem: &'p mut P,
     pub(super) options: ContinuationOptions,
-    evaluations: usize,
+    pub(super) evaluations: usize,
 }
 
 /// A corrected point with what the next step needs: G_p there.
@@ -31,7 +31,7 @@ pub(super) struct Corrected {
 }
 
 impl<'p, P: BranchProblem> Tracer<'p, P> {
-    fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
+    pub(super) fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
         self.evaluations += 1;
         let e = self.problem.evaluate(u, p)?;
         if e.residual.iter().any(|x| !x.is_finite()) {
@@ -45,7 +45,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
     }
 
     /// G_p by a forward difference from G(u, p) = `g`.
-    fn parameter_derivative(
+    pub(super) fn parameter_derivative(
         &mut self,
         u: &[f64],
         p: f64,
@@ -201,7 +201,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
 
     /// Follows the branch from its first corrected point to an end, and locates its special
     /// points.
-    fn trace(mut self, first: Corrected, range: (f64, f64)) -> Branch {
+    pub(super) fn trace(mut self, first: Corrected, range: (f64, f64)) -> Branch {
         let o = self.options;
         let mut points = vec![first.point];
         let mut special = Vec::new();
@@ -319,7 +319,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
 /// struct Circle;
 /// impl BranchProblem for Circle {
 ///     fn dimension(&self) -> usize { 1 }
-///     fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
+///     pub(super) fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
 ///         Ok(Evaluation { residual: vec![u[0] * u[0] + p * p - 1.0], jacobian: faer::mat![[2.0 * u[0]]] })
 ///     }
 ///     fn multipliers(&mut self, u: &[f64], _: f64) -> Result<Vec<Multiplier>, AnalysisError> {
@@ -360,59 +360,6 @@ pub fn continue_branch<P: BranchProblem>(
     Ok(tracer.trace(first, range))
 }
 
-/// The branch of orbits of twice the period that bifurcates at the period doubling `at` of a
-/// branch of `problem`, within the parameter `range`. It sets off from `at` along the
-/// eigenvector of the multiplier −1 (found by inverse iteration on ∂G/∂u + 2I).
-///
-/// # Errors
-/// `at` must be a period-doubling point; the first point of the new branch must converge.
-pub fn switch_to_doubled<P: PeriodMap>(
-    problem: &mut P,
-    at: &SpecialPoint,
-    range: (f64, f64),
-    options: &ContinuationOptions,
-) -> Result<Branch, AnalysisError> {
-    options.validate()?;
-    if at.kind != super::SpecialKind::PeriodDoubling {
-        return Err(ParameterError {
-            name: "at",
-            value: at.point.parameter,
-            requirement: "a period-doubling point",
-        }
-        .into());
-    }
-    let (u, p) = (&at.point.state, at.point.parameter);
-    check_range(range, p)?;
-    let n = u.len();
-    let e = problem.evaluate(u, p)?;
-    let v = null_vector(&e.jacobian, 2.0, p)?;
-    let mut doubled = problem.doubled();
-    let mut tracer = Tracer {
-        problem: &mut doubled,
-        options: *options,
-        evaluations: 1,
-    };
-    let mut t = v.clone();
-    t.push(0.0);
-    let origin = BranchPoint {
-        parameter: p,
-        state: u.clone(),
-        tangent: t,
-        multipliers: Vec::new(),
-        stable: false,
-        arclength: 0.0,
-    };
-    // G_p of the doubled map at the predictor, for the first corrector: at the bifurcation
-    // point itself it may vanish along with ∂G/∂u's null direction (a trivial orbit), which
-    // would make the bordered system singular.
-    let z = predictor(&origin, options.initial_step);
-    let e2 = tracer.evaluate(&z[..n], p)?;
-    let gp = tracer.parameter_derivative(&z[..n], p, &e2.residual)?;
-    let first = tracer.point_at(&origin, &gp, options.initial_step)?;
-    debug_assert_eq!(first.point.state.len(), n);
-    Ok(tracer.trace(first, range))
-}
-
 /// The point of the branch through `from` at arclength `s` along `from`'s tangent (corrected
 /// on the hyperplane normal to it), with its tangent and multipliers: how a quantity along a
 /// branch (an amplitude) is searched between two of its points.
@@ -435,7 +382,7 @@ pub fn point_along<P: BranchProblem>(
     Ok(c.point)
 }
 
-fn check_range(range: (f64, f64), p: f64) -> Result<(), AnalysisError> {
+pub(super) fn check_range(range: (f64, f64), p: f64) -> Result<(), AnalysisError> {
     dea_numerics::check::finite("range.0", range.0)?;
     dea_numerics::check::finite("range.1", range.1)?;
     if range.1 <= range.0 {
@@ -458,7 +405,7 @@ fn check_range(range: (f64, f64), p: f64) -> Result<(), AnalysisError> {
 }
 
 /// z + s t for a branch point z with tangent t.
-fn predictor(from: &BranchPoint, s: f64) -> Vec<f64> {
+pub(super) fn predictor(from: &BranchPoint, s: f64) -> Vec<f64> {
     let n = from.state.len();
     let mut z: Vec<f64> = (0..n)
         .map(|i| from.state[i] + s * from.tangent[i])
@@ -513,30 +460,6 @@ fn tangent(
         *x *= sign / norm;
     }
     Ok(t)
-}
-
-/// A unit vector in the near-null space of J + shift·I, by three steps of inverse iteration.
-fn null_vector(j: &Mat<f64>, shift: f64, border_parameter: f64) -> Result<Vec<f64>, AnalysisError> {
-    let n = j.nrows();
-    let a = Mat::<f64>::from_fn(n, n, |r, c| j[(r, c)] + if r == c { shift } else { 0.0 });
-    let lu = a.partial_piv_lu();
-    #[allow(clippy::cast_precision_loss)]
-    let mut w = Mat::<f64>::from_fn(n, 1, |i, _| 1.0 + 0.1 * i as f64);
-    for _ in 0..3 {
-        w = lu.solve(&w);
-        let norm = (0..n).map(|i| w[(i, 0)] * w[(i, 0)]).sum::<f64>().sqrt();
-        if !(norm.is_finite() && norm > 0.0) {
-            return Err(AnalysisError::NoBranchPoint {
-                parameter: border_parameter,
-                iterations: 0,
-                residual: f64::INFINITY,
-            });
-        }
-        for i in 0..n {
-            w[(i, 0)] /= norm;
-        }
-    }
-    Ok((0..n).map(|i| w[(i, 0)]).collect())
 }
 
 fn max_abs(x: &[f64]) -> f64 {

@@ -35,6 +35,7 @@ mod arclength;
 pub mod detect;
 pub mod harmonic;
 pub mod shooting;
+mod switch;
 
 use dea_numerics::check;
 use faer::Mat;
@@ -43,7 +44,8 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
 
-pub use arclength::{continue_branch, point_along, switch_to_doubled};
+pub use arclength::{continue_branch, point_along};
+pub use switch::switch_to_doubled;
 
 /// A system whose periodic orbits are continued: the residual G(u, p) of an orbit with
 /// unknowns u at parameter p, both scaled by the problem to order one.
