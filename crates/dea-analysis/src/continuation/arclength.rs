@@ -319,7 +319,7 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
 /// struct Circle;
 /// impl BranchProblem for Circle {
 ///     fn dimension(&self) -> usize { 1 }
-///     pub(super) fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
+///     fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
 ///         Ok(Evaluation { residual: vec![u[0] * u[0] + p * p - 1.0], jacobian: faer::mat![[2.0 * u[0]]] })
 ///     }
 ///     fn multipliers(&mut self, u: &[f64], _: f64) -> Result<Vec<Multiplier>, AnalysisError> {
