@@ -1,8 +1,6 @@
 //! `dea branch`: a branch of periodic orbits traced by continuation, as JSON or CSV (the
 //! `branch` study's table, [`dea_scene::tables::branch_table`]).
 
-use std::path::Path;
-
 use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::SteadyMethod;
@@ -12,22 +10,30 @@ use dea_scene::tables::branch_table;
 
 use crate::args::{MethodArg, ParameterArg, finite_arg};
 use crate::output::to_json;
-use crate::{CliError, Output, read_scene};
+use crate::{CliError, Output, Scene};
 
 /// The arguments of `dea branch`.
-pub(crate) struct BranchArgs<'a> {
-    pub(crate) scene: &'a Path,
-    pub(crate) parameter: ParameterArg,
-    pub(crate) from: f64,
-    pub(crate) to: f64,
-    pub(crate) amplitude: f64,
-    pub(crate) bias: f64,
-    pub(crate) frequency: Option<f64>,
-    pub(crate) method: MethodArg,
-    pub(crate) harmonics: usize,
+pub struct BranchArgs {
+    /// What varies.
+    pub parameter: ParameterArg,
+    /// Where the branch starts (Hz or V).
+    pub from: f64,
+    /// Where it heads (Hz or V).
+    pub to: f64,
+    /// Φac where it does not vary, in V.
+    pub amplitude: f64,
+    /// Φdc where it does not vary, in V.
+    pub bias: f64,
+    /// f where it does not vary, in Hz (needed for a branch in Φac or Φdc).
+    pub frequency: Option<f64>,
+    /// The orbits' method.
+    pub method: MethodArg,
+    /// Harmonics for harmonic balance.
+    pub harmonics: usize,
 }
 
-pub(crate) fn branch(a: &BranchArgs<'_>) -> Result<Output, CliError> {
+/// `dea branch`: the branch of `s` traced by continuation.
+pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
     let (from, to) = (finite_arg("from", a.from)?, finite_arg("to", a.to)?);
     #[allow(clippy::float_cmp)] // a branch of one point, exactly
     if from == to {
@@ -41,7 +47,6 @@ pub(crate) fn branch(a: &BranchArgs<'_>) -> Result<Output, CliError> {
             a.harmonics
         )));
     }
-    let s = read_scene(a.scene)?;
     let model = s.model()?;
     let options = TraceOptions {
         method: match a.method {

@@ -1,0 +1,325 @@
+//! The point questions on a scene in memory, each giving what its subcommand prints (the JSON
+//! document and the CSV table): the subcommands parse their arguments and call these, and the
+//! Python package calls them too, so that both print the same fields and the same numbers.
+
+use std::io::IsTerminal;
+
+use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
+use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
+use dea_analysis::failure::{FailureOptions, failure as failure_of};
+use dea_analysis::forcing::SineDrive;
+use dea_analysis::linear::natural_frequency as natural_frequency_of;
+use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response_observed};
+use dea_analysis::shooting::ShootingOptions;
+use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
+use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
+
+use crate::args::MethodArg;
+use crate::output::{EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
+use crate::{CliError, Output, Scene};
+
+/// `dea equilibrium`: the static equilibrium at `voltage` (V).
+pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, CliError> {
+    let a = scene.actuator()?;
+    let e: EquilibriumOut = equilibrium_of(&a, voltage, &EquilibriumOptions::default())?.into();
+    let csv = csv_table(EQUILIBRIUM_HEADER, std::iter::once(equilibrium_row(&e)));
+    Ok(Output {
+        json: to_json(&e)?,
+        csv: Some(csv),
+    })
+}
+
+/// `dea static`: the static curve at `voltages` (V).
+pub fn static_curve(scene: &Scene, voltages: &[f64]) -> Result<Output, CliError> {
+    let a = scene.actuator()?;
+    let points = voltages
+        .iter()
+        .map(|&phi| {
+            equilibrium_of(&a, phi, &EquilibriumOptions::default()).map(EquilibriumOut::from)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let csv = csv_table(EQUILIBRIUM_HEADER, points.iter().map(equilibrium_row));
+    Ok(Output {
+        json: serde_json::json!({ "points": to_json(&points)? }),
+        csv: Some(csv),
+    })
+}
+
+/// `dea failure`: the first failure on the static path.
+pub fn failure(scene: &Scene) -> Result<Output, CliError> {
+    let a = scene.actuator()?;
+    let f = failure_of(&a, &FailureOptions::default())?;
+    let json = serde_json::json!({
+        "mode": f.mode.name(),
+        "voltage": f.voltage,
+        "displacement": f.displacement,
+        "position": f.position,
+    });
+    let csv = csv_table(
+        "mode,voltage,displacement,position",
+        std::iter::once(vec![
+            f.mode.name().into(),
+            f.voltage.to_string(),
+            f.displacement.to_string(),
+            f.position.to_string(),
+        ]),
+    );
+    Ok(Output {
+        json,
+        csv: Some(csv),
+    })
+}
+
+/// `dea natural-frequency`: the small-signal natural frequency at a DC bias (V).
+pub fn natural_frequency(scene: &Scene, bias: f64) -> Result<Output, CliError> {
+    let oscillator = scene.oscillator("the natural frequency needs the block mass")?;
+    let n = natural_frequency_of(&oscillator, bias)?;
+    let csv = csv_table(
+        "frequency,position,bias",
+        std::iter::once(vec![
+            n.frequency.to_string(),
+            n.position.to_string(),
+            n.bias.to_string(),
+        ]),
+    );
+    Ok(Output {
+        json: to_json(&n)?,
+        csv: Some(csv),
+    })
+}
+
+/// `dea response`: the steady amplitude at each of `frequencies` (Hz) under Φdc + Φac sin(2πft)
+/// (`bias`, `amplitude`, V), with a progress line on a terminal.
+pub fn response(
+    scene: &Scene,
+    amplitude: f64,
+    frequencies: &[f64],
+    bias: f64,
+    method: MethodArg,
+    harmonics: usize,
+) -> Result<Output, CliError> {
+    let s = scene;
+    let model = s.model()?;
+    let f = frequencies;
+    if harmonics == 0 || harmonics > 256 {
+        return Err(CliError::Input(format!(
+            "invalid --harmonics {harmonics}: must be between 1 and 256"
+        )));
+    }
+    let options = ResponseOptions {
+        method: match method {
+            MethodArg::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
+            MethodArg::Shooting => SteadyMethod::Shooting,
+        },
+        shooting: ShootingOptions {
+            solver: s.solver()?,
+            ..ShootingOptions::default()
+        },
+        ..ResponseOptions::default()
+    };
+    let tty = std::io::stderr().is_terminal();
+    let mut progress = |done: usize, total: usize| {
+        if tty {
+            eprint!("\rdea response: {done}/{total} frequencies");
+            if done == total {
+                eprintln!();
+            }
+        }
+    };
+    let drive = SineDrive::new(bias, amplitude)?;
+    // A curve whose every point fails is still a curve: each point says why.
+    let (points, failures, resonance, stats) =
+        match frequency_response_observed(&model, &drive, f, &options, &mut progress) {
+            Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
+            Err(dea_analysis::AnalysisError::NoSteadyState { failures }) => (
+                Vec::new(),
+                failures,
+                None,
+                dea_dynamics::RunStats::default(),
+            ),
+            Err(e) => return Err(e.into()),
+        };
+    // Every grid frequency in order: its steady state, or why it has none.
+    let mut rows: Vec<(f64, serde_json::Value, Vec<String>)> = Vec::new();
+    for p in &points {
+        let cells = vec![
+            p.frequency.to_string(),
+            p.amplitude.to_string(),
+            p.mean.to_string(),
+            p.stable.to_string(),
+            String::new(),
+        ];
+        rows.push((p.frequency, to_json(p)?, cells));
+    }
+    for p in &failures {
+        let json = serde_json::json!({ "frequency": p.frequency, "failure": to_json(&p.failure)? });
+        let cells = vec![
+            p.frequency.to_string(),
+            String::new(),
+            String::new(),
+            String::new(),
+            p.failure.kind.name().to_string(),
+        ];
+        rows.push((p.frequency, json, cells));
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let csv = csv_table(
+        "frequency,amplitude,mean,stable,failure",
+        rows.iter().map(|r| r.2.clone()),
+    );
+    let json = serde_json::json!({
+        "points": rows.into_iter().map(|r| r.1).collect::<Vec<_>>(),
+        "resonance": resonance.map(|r| serde_json::json!({
+            "frequency": r.frequency, "amplitude": r.amplitude, "bracketed": r.bracketed })),
+        "stats": to_json(&stats)?,
+    });
+    Ok(Output {
+        json,
+        csv: Some(csv),
+    })
+}
+
+/// `dea envelope`: the safe operating envelope at `frequencies` (Hz) under a bias (V).
+pub fn envelope(scene: &Scene, frequencies: &[f64], bias: f64) -> Result<Output, CliError> {
+    let model = scene.model()?;
+    let f = frequencies;
+    let e = envelope_of(&model, bias, f, &EnvelopeOptions::default())?;
+    let mut points = Vec::new();
+    let mut rows = Vec::new();
+    for (freq, p) in f.iter().zip(&e) {
+        match p {
+            Ok(p) => {
+                points.push(serde_json::json!({
+                    "frequency": p.frequency, "amplitude_limit": p.amplitude_limit,
+                    "limit": p.limit.name(), "stroke": p.stroke,
+                    "margins": to_json(&p.margins)?,
+                }));
+                rows.push(vec![
+                    p.frequency.to_string(),
+                    p.amplitude_limit.to_string(),
+                    p.limit.name().to_string(),
+                    p.stroke.to_string(),
+                ]);
+            }
+            Err(err) => {
+                points.push(serde_json::json!({ "frequency": freq, "error": err.to_string() }));
+                rows.push(vec![
+                    freq.to_string(),
+                    String::new(),
+                    "no-orbit".into(),
+                    String::new(),
+                ]);
+            }
+        }
+    }
+    Ok(Output {
+        json: serde_json::json!({ "bias": bias, "points": points }),
+        csv: Some(csv_table(
+            "frequency,amplitude_limit,limit,stroke",
+            rows.into_iter(),
+        )),
+    })
+}
+
+/// `dea bifurcation`: the stroboscopic bifurcation diagram over `amplitudes` (V) at `frequency`.
+pub fn bifurcation(
+    scene: &Scene,
+    frequency: f64,
+    amplitudes: &[f64],
+    bias: f64,
+    points: usize,
+    settle_periods: usize,
+) -> Result<Output, CliError> {
+    let model = scene.model()?;
+    let a = amplitudes;
+    let options = BifurcationOptions {
+        points,
+        settle_periods,
+        ..BifurcationOptions::default()
+    };
+    let d0 = model.actuator().reference_position();
+    let d = bifurcation_diagram(&model, bias, frequency, a, &options)?;
+    let mut json = Vec::new();
+    let mut rows = Vec::new();
+    for (amp, s) in a.iter().zip(&d) {
+        match s {
+            Ok(s) => {
+                let section: Vec<[f64; 2]> = s.section.iter().map(|[x, v]| [x - d0, *v]).collect();
+                for [x, v] in &section {
+                    rows.push(vec![
+                        amp.to_string(),
+                        x.to_string(),
+                        v.to_string(),
+                        s.lyapunov.to_string(),
+                        s.period.map_or_else(String::new, |p| p.to_string()),
+                    ]);
+                }
+                json.push(serde_json::json!({
+                    "amplitude": amp, "period": s.period, "lyapunov": s.lyapunov,
+                    "section": section,
+                }));
+            }
+            Err(e) => json.push(serde_json::json!({ "amplitude": amp, "error": e.to_string() })),
+        }
+    }
+    Ok(Output {
+        json: serde_json::json!({ "frequency": frequency, "bias": bias, "points": json }),
+        csv: Some(csv_table(
+            "amplitude,displacement,velocity,lyapunov,period",
+            rows.into_iter(),
+        )),
+    })
+}
+
+/// `dea simulate`: a transient from rest at D0, sampled at `sample_rate` (Hz) for `duration` (s).
+pub fn simulate(
+    scene: &Scene,
+    amplitude: f64,
+    frequency: f64,
+    bias: f64,
+    duration: f64,
+    sample_rate: f64,
+) -> Result<Output, CliError> {
+    let s = scene;
+    let model = s.model()?;
+    let drive = Drive::sine(bias, amplitude, frequency);
+    let options = SimulationOptions {
+        solver: s.solver()?,
+        ..SimulationOptions::default()
+    };
+    let run = simulate_of(
+        &model,
+        &drive,
+        &Sampling::Rate {
+            rate: sample_rate,
+            duration,
+        },
+        &options,
+    )?;
+    if let Some(ev) = run.event {
+        return Err(CliError::Compute(format!(
+            "the run stopped at t = {} s: {:?} at D = {} m, Phi = {} V",
+            ev.time, ev.kind, ev.position, ev.voltage
+        )));
+    }
+    let d0 = model.actuator().reference_position();
+    let disp: Vec<f64> = run.position.iter().map(|d| d - d0).collect();
+    let csv = csv_table(
+        "time,displacement,velocity",
+        run.time
+            .iter()
+            .zip(&disp)
+            .zip(&run.velocity)
+            .map(|((t, d), v)| vec![t.to_string(), d.to_string(), v.to_string()]),
+    );
+    let json = serde_json::json!({
+        "time": run.time,
+        "displacement": disp,
+        "velocity": run.velocity,
+        "stats": to_json(&run.stats)?,
+    });
+    Ok(Output {
+        json,
+        csv: Some(csv),
+    })
+}
