@@ -15,6 +15,9 @@ pub enum CliError {
     /// No answer: exit status 1.
     #[error("{0}")]
     Compute(String),
+    /// The scene (or a key of it) is invalid, or lacks what the question needs: exit status 2.
+    #[error(transparent)]
+    Scene(SceneError),
 }
 
 impl CliError {
@@ -22,7 +25,7 @@ impl CliError {
     #[must_use]
     pub fn status(&self) -> u8 {
         match self {
-            CliError::Input(_) => 2,
+            CliError::Input(_) | CliError::Scene(_) => 2,
             CliError::Compute(_) => 1,
         }
     }
@@ -30,7 +33,7 @@ impl CliError {
 
 impl From<SceneError> for CliError {
     fn from(e: SceneError) -> Self {
-        CliError::Input(e.to_string())
+        CliError::Scene(e)
     }
 }
 

@@ -1,0 +1,67 @@
+"""Type stubs of the extension module (dea_toolkit._core)."""
+
+from os import PathLike
+from typing import Any, Dict, List, Optional, Sequence, Union
+
+Result = Dict[str, Any]
+
+class SceneError(ValueError):
+    """A scene, or a key of it, is invalid, or lacks what a question needs."""
+
+class AnalysisError(ValueError):
+    """A question has no answer, or an argument is invalid."""
+
+class Scene:
+    """A scene: actuator, film, damping and drive. Frozen; ``with_values`` gives a new one."""
+
+    @staticmethod
+    def load(path: Union[str, "PathLike[str]"]) -> "Scene":
+        """Reads a scene file (TOML)."""
+    @staticmethod
+    def from_toml(text: str) -> "Scene":
+        """A scene from its TOML text."""
+    def with_values(self, values: Dict[str, Union[float, Sequence[float]]]) -> "Scene":
+        """A new scene with key paths set (``{"actuator.frame_radius": 0.04}``), validated."""
+    def get(self, key: str) -> Optional[float]:
+        """The value of a numeric key path, or None where it is unset."""
+    def equilibrium(self, voltage: float) -> Result:
+        """The static equilibrium at ``voltage`` (V)."""
+    def static_curve(self, voltages: Sequence[float]) -> Result:
+        """The static curve at ``voltages`` (V); each field also as an array."""
+    def failure(self) -> Result:
+        """The first failure on the static path: mode, voltage (V), displacement (m)."""
+    def natural_frequency(self, bias: float = 0.0) -> Result:
+        """The small-signal natural frequency (Hz) at a DC bias (V)."""
+    def response(
+        self,
+        amplitude: float,
+        frequencies: Sequence[float],
+        bias: float = 0.0,
+        method: str = "harmonic-balance",
+        harmonics: int = 8,
+    ) -> Result:
+        """Steady amplitudes (m) at ``frequencies`` (Hz) under Phi_dc + Phi_ac sin(2 pi f t) (V)."""
+    def simulate(
+        self,
+        amplitude: float,
+        frequency: float,
+        duration: float,
+        sample_rate: float,
+        bias: float = 0.0,
+    ) -> Result:
+        """A transient from rest: time (s), displacement (m), velocity (m/s)."""
+    def envelope(self, frequencies: Sequence[float], bias: float = 0.0) -> Result:
+        """The safe operating envelope at ``frequencies`` (Hz): amplitude_limit (V), limit, stroke (m)."""
+    def branch(
+        self,
+        start: float,
+        stop: float,
+        parameter: str = "frequency",
+        amplitude: float = 0.0,
+        bias: float = 0.0,
+        frequency: Optional[float] = None,
+        method: str = "harmonic-balance",
+        harmonics: int = 8,
+    ) -> Result:
+        """A branch of periodic orbits traced by continuation (Hz, or V for amplitude and bias)."""
+    def __reduce__(self) -> Any: ...

@@ -1,0 +1,374 @@
+//! The `dea_toolkit._core` extension module: a scene and the `dea` subcommands' questions on
+//! it, for Python. Every method asks `dea_cli::questions` (what the `dea` command prints) with
+//! the GIL released, and converts the JSON document into Python objects, with each numeric
+//! column of a table of points also as a numpy array. Errors are `SceneError` and
+//! `AnalysisError` (both `ValueError`s) carrying the library's message, which names the key or
+//! parameter; nothing panics across the boundary.
+
+use std::path::PathBuf;
+
+use dea_cli::branch::{BranchArgs, branch};
+use dea_cli::{CliError, MethodArg, Output, ParameterArg, questions};
+use dea_scene::study::Setting;
+use numpy::IntoPyArray;
+use pyo3::create_exception;
+use pyo3::exceptions::PyValueError;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList, PyTuple};
+use serde_json::Value;
+
+create_exception!(
+    _core,
+    SceneError,
+    PyValueError,
+    "A scene, or a key of it, is invalid, or lacks what a question needs; the message names the key."
+);
+create_exception!(
+    _core,
+    AnalysisError,
+    PyValueError,
+    "A question has no answer (a voltage past failure, no periodic orbit) or an argument is invalid; the message names it."
+);
+
+fn scene_error(e: &dea_scene::SceneError) -> PyErr {
+    SceneError::new_err(e.to_string())
+}
+
+fn cli_error(e: &CliError) -> PyErr {
+    match e {
+        CliError::Scene(s) => scene_error(s),
+        other => AnalysisError::new_err(other.to_string()),
+    }
+}
+
+/// A scene: the actuator, its film, damping and drive, as a scene file describes them.
+#[pyclass(module = "dea_toolkit", name = "Scene", frozen)]
+struct PyScene {
+    scene: dea_scene::Scene,
+    /// The TOML text it was read from.
+    text: String,
+    /// The keys set since, in order.
+    values: Vec<(String, Setting)>,
+}
+
+impl PyScene {
+    fn from_parts(
+        text: String,
+        directory: Option<PathBuf>,
+        values: Vec<(String, Setting)>,
+    ) -> PyResult<Self> {
+        let mut scene = dea_scene::Scene::from_toml(&text).map_err(|e| scene_error(&e))?;
+        scene.directory = directory;
+        for (k, v) in &values {
+            scene.apply(k, v).map_err(|e| scene_error(&e))?;
+        }
+        scene.validate().map_err(|e| scene_error(&e))?;
+        Ok(Self {
+            scene,
+            text,
+            values,
+        })
+    }
+
+    /// Runs `question` on the scene with the GIL released and converts its JSON.
+    fn ask<'py>(
+        &self,
+        py: Python<'py>,
+        question: impl FnOnce(&dea_scene::Scene) -> Result<Output, CliError> + Send,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let scene = &self.scene;
+        let out = py.detach(|| question(scene)).map_err(|e| cli_error(&e))?;
+        to_python(py, &out.json, true)
+    }
+}
+
+#[pymethods]
+impl PyScene {
+    /// Reads a scene file (TOML); relative data paths start from its directory.
+    #[staticmethod]
+    fn load(path: PathBuf) -> PyResult<Self> {
+        let bytes = std::fs::read(&path)
+            .map_err(|e| SceneError::new_err(format!("cannot read {}: {e}", path.display())))?;
+        let text = String::from_utf8(bytes)
+            .map_err(|_| SceneError::new_err(format!("{} is not UTF-8 text", path.display())))?;
+        let directory = path.parent().map(std::path::Path::to_path_buf);
+        Self::from_parts(text, directory, Vec::new())
+    }
+
+    /// A scene from its TOML text.
+    #[staticmethod]
+    fn from_toml(text: String) -> PyResult<Self> {
+        Self::from_parts(text, None, Vec::new())
+    }
+
+    /// A new scene with the key paths of `values` set (numbers; a list of numbers for
+    /// `damping.polynomial`), validated as the scene file is.
+    fn with_values(&self, values: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let mut all = self.values.clone();
+        for (k, v) in values.iter() {
+            let key: String = k
+                .extract()
+                .map_err(|_| SceneError::new_err(format!("a key must be a string, not {k}")))?;
+            let setting = if let Ok(x) = v.extract::<f64>() {
+                Setting::Number(x)
+            } else if let Ok(list) = v.extract::<Vec<f64>>() {
+                Setting::List(list)
+            } else {
+                return Err(SceneError::new_err(format!(
+                    "invalid value of {key}: {v} (must be a number, or a list of numbers)"
+                )));
+            };
+            all.push((key, setting));
+        }
+        Self::from_parts(self.text.clone(), self.scene.directory.clone(), all)
+    }
+
+    /// The numeric value of a key path (`actuator.frame_radius`), or None where it is unset.
+    fn get(&self, key: &str) -> PyResult<Option<f64>> {
+        self.scene.get(key).map_err(|e| scene_error(&e))
+    }
+
+    /// The static equilibrium at `voltage` (V): position and displacement (m), stretches,
+    /// stiffness (N/m), stability.
+    fn equilibrium<'py>(&self, py: Python<'py>, voltage: f64) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| questions::equilibrium(s, voltage))
+    }
+
+    /// The static curve at `voltages` (V): `points`, and each field as an array.
+    fn static_curve<'py>(
+        &self,
+        py: Python<'py>,
+        voltages: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| questions::static_curve(s, &voltages))
+    }
+
+    /// The first failure on the static path: mode, voltage (V), displacement and position (m).
+    fn failure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, questions::failure)
+    }
+
+    /// The small-signal natural frequency (Hz) at a DC bias (V).
+    #[pyo3(signature = (bias = 0.0))]
+    fn natural_frequency<'py>(&self, py: Python<'py>, bias: f64) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| questions::natural_frequency(s, bias))
+    }
+
+    /// The steady amplitude (m) at each of `frequencies` (Hz) under bias + amplitude·sin(2πft)
+    /// (V): `points` (each with `amplitude`, `mean`, `stable`, or `failure`), `resonance`, and
+    /// each field as an array (NaN where a point has no steady state).
+    #[pyo3(signature = (amplitude, frequencies, bias = 0.0, method = "harmonic-balance", harmonics = 8))]
+    fn response<'py>(
+        &self,
+        py: Python<'py>,
+        amplitude: f64,
+        frequencies: Vec<f64>,
+        bias: f64,
+        method: &str,
+        harmonics: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let method = method_arg(method)?;
+        self.ask(py, |s| {
+            questions::response(s, amplitude, &frequencies, bias, method, harmonics)
+        })
+    }
+
+    /// A transient from rest at D0 under bias + amplitude·sin(2πft) (V, Hz), sampled at
+    /// `sample_rate` (Hz) for `duration` (s): `time` (s), `displacement` (m), `velocity` (m/s).
+    #[pyo3(signature = (amplitude, frequency, duration, sample_rate, bias = 0.0))]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        amplitude: f64,
+        frequency: f64,
+        duration: f64,
+        sample_rate: f64,
+        bias: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| {
+            questions::simulate(s, amplitude, frequency, bias, duration, sample_rate)
+        })
+    }
+
+    /// The safe operating envelope at `frequencies` (Hz) under a bias (V): each point's
+    /// `amplitude_limit` (V), `limit` and `stroke` (m).
+    #[pyo3(signature = (frequencies, bias = 0.0))]
+    fn envelope<'py>(
+        &self,
+        py: Python<'py>,
+        frequencies: Vec<f64>,
+        bias: f64,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| questions::envelope(s, &frequencies, bias))
+    }
+
+    /// A branch of periodic orbits traced by continuation through folds, in `parameter`
+    /// ("frequency", Hz; "amplitude" or "bias", V) from `start` towards `stop`.
+    #[pyo3(signature = (start, stop, parameter = "frequency", amplitude = 0.0, bias = 0.0, frequency = None, method = "harmonic-balance", harmonics = 8))]
+    #[allow(clippy::too_many_arguments)]
+    fn branch<'py>(
+        &self,
+        py: Python<'py>,
+        start: f64,
+        stop: f64,
+        parameter: &str,
+        amplitude: f64,
+        bias: f64,
+        frequency: Option<f64>,
+        method: &str,
+        harmonics: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let args = BranchArgs {
+            parameter: match parameter {
+                "frequency" => ParameterArg::Frequency,
+                "amplitude" => ParameterArg::Amplitude,
+                "bias" => ParameterArg::Bias,
+                other => {
+                    return Err(AnalysisError::new_err(format!(
+                        "invalid parameter {other:?}: must be \"frequency\", \"amplitude\" or \"bias\""
+                    )));
+                }
+            },
+            from: start,
+            to: stop,
+            amplitude,
+            bias,
+            frequency,
+            method: method_arg(method)?,
+            harmonics,
+        };
+        self.ask(py, |s| branch(s, &args))
+    }
+
+    /// The scene as its TOML text and the keys set since (what pickling keeps).
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let me = slf.get();
+        let values = PyList::empty(py);
+        for (k, v) in &me.values {
+            let v = match v {
+                Setting::Number(x) => x.into_pyobject(py)?.into_any(),
+                Setting::List(l) => PyList::new(py, l)?.into_any(),
+            };
+            values.append((k, v))?;
+        }
+        let directory = me
+            .scene
+            .directory
+            .as_ref()
+            .map(|d| d.to_string_lossy().into_owned());
+        let restore = py.get_type::<Self>().getattr("_restore")?;
+        (restore, (me.text.clone(), directory, values)).into_pyobject(py)
+    }
+
+    /// Rebuilds a pickled scene.
+    #[staticmethod]
+    fn _restore(
+        text: String,
+        directory: Option<String>,
+        values: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Self> {
+        let mut settings = Vec::with_capacity(values.len());
+        for (k, v) in values {
+            let s = match v.extract::<f64>() {
+                Ok(x) => Setting::Number(x),
+                Err(_) => Setting::List(v.extract()?),
+            };
+            settings.push((k, s));
+        }
+        Self::from_parts(text, directory.map(PathBuf::from), settings)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("Scene({} keys set)", self.values.len())
+    }
+}
+
+fn method_arg(method: &str) -> PyResult<MethodArg> {
+    match method {
+        "harmonic-balance" => Ok(MethodArg::HarmonicBalance),
+        "shooting" => Ok(MethodArg::Shooting),
+        other => Err(AnalysisError::new_err(format!(
+            "invalid method {other:?}: must be \"harmonic-balance\" or \"shooting\""
+        ))),
+    }
+}
+
+/// A JSON value as Python objects. At the top (`top`), a `points` list of objects also gives
+/// each numeric field as a numpy array (NaN where a point lacks it), and every list of
+/// numbers is an array.
+fn to_python<'py>(py: Python<'py>, v: &Value, top: bool) -> PyResult<Bound<'py, PyAny>> {
+    Ok(match v {
+        Value::Null => py.None().into_bound(py),
+        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
+        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
+            (Some(i), _) if n.is_i64() || n.is_u64() => i.into_pyobject(py)?.into_any(),
+            (_, Some(x)) => x.into_pyobject(py)?.into_any(),
+            _ => py.None().into_bound(py),
+        },
+        Value::String(s) => s.into_pyobject(py)?.into_any(),
+        Value::Array(a) => {
+            if top && !a.is_empty() && a.iter().all(Value::is_number) {
+                a.iter()
+                    .map(|x| x.as_f64().unwrap_or(f64::NAN))
+                    .collect::<Vec<f64>>()
+                    .into_pyarray(py)
+                    .into_any()
+            } else {
+                let list = PyList::empty(py);
+                for x in a {
+                    list.append(to_python(py, x, false)?)?;
+                }
+                list.into_any()
+            }
+        }
+        Value::Object(o) => {
+            let d = PyDict::new(py);
+            for (k, x) in o {
+                d.set_item(k, to_python(py, x, top && k != "points")?)?;
+            }
+            if top && let Some(Value::Array(points)) = o.get("points") {
+                for (k, column) in columns(points) {
+                    if !o.contains_key(&k) {
+                        d.set_item(k, column.into_pyarray(py))?;
+                    }
+                }
+            }
+            d.into_any()
+        }
+    })
+}
+
+/// The numeric fields of a list of objects, each as a column (NaN where an object lacks it).
+fn columns(points: &[Value]) -> Vec<(String, Vec<f64>)> {
+    let mut names: Vec<String> = Vec::new();
+    for p in points {
+        if let Value::Object(o) = p {
+            for (k, v) in o {
+                if v.is_number() && !names.contains(k) {
+                    names.push(k.clone());
+                }
+            }
+        }
+    }
+    names
+        .into_iter()
+        .map(|k| {
+            let column = points
+                .iter()
+                .map(|p| p.get(&k).and_then(Value::as_f64).unwrap_or(f64::NAN))
+                .collect();
+            (k, column)
+        })
+        .collect()
+}
+
+/// The extension module.
+#[pymodule]
+#[pyo3(name = "_core")]
+fn core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyScene>()?;
+    m.add("SceneError", m.py().get_type::<SceneError>())?;
+    m.add("AnalysisError", m.py().get_type::<AnalysisError>())?;
+    Ok(())
+}

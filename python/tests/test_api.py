@@ -1,0 +1,63 @@
+"""Every method on the paper's scene returns what `dea ... ` prints, float for float, with the
+curves also as numpy arrays."""
+
+import numpy as np
+
+from conftest import PAPER
+
+
+def same(py, js):
+    """Python's answer holds the JSON document's fields with equal values (arrays as lists)."""
+    if isinstance(js, dict):
+        assert isinstance(py, dict)
+        for k, v in js.items():
+            assert k in py, k
+            same(py[k], v)
+    elif isinstance(js, list):
+        py = list(py) if isinstance(py, np.ndarray) else py
+        assert len(py) == len(js)
+        for a, b in zip(py, js):
+            same(a, b)
+    elif isinstance(js, float) or isinstance(py, float):
+        assert float(py) == float(js), (py, js)
+    else:
+        assert py == js, (py, js)
+
+
+def test_equilibrium_static_failure_and_natural_frequency(paper, cli):
+    p = str(PAPER)
+    same(paper.equilibrium(3000.0), cli("equilibrium", p, "--voltage", "3000"))
+    v = [0.0, 2500.0, 5000.0, 7500.0, 10000.0]
+    c = paper.static_curve(v)
+    same(c, cli("static", p, "--voltages", "0:10000:5"))
+    assert isinstance(c["displacement"], np.ndarray)
+    assert c["displacement"].tolist() == [q["displacement"] for q in c["points"]]
+    same(paper.failure(), cli("failure", p))
+    same(paper.natural_frequency(1000.0), cli("natural-frequency", p, "--bias", "1000"))
+
+
+def test_response_simulate_envelope_and_branch(paper, cli):
+    p = str(PAPER)
+    f = [20.0, 22.0, 24.0, 26.0, 28.0]
+    r = paper.response(2000.0, f)
+    js = cli("response", p, "--amplitude", "2000", "--frequencies", "20:28:5")
+    js.pop("stats")
+    same(r, js)
+    assert r["amplitude"].tolist() == [q["amplitude"] for q in r["points"]]
+    s = paper.simulate(2000.0, 24.1, 0.2, 1000.0)
+    js = cli("simulate", p, "--amplitude", "2000", "--frequency", "24.1", "--duration", "0.2", "--sample-rate", "1000")
+    js.pop("stats")
+    same(s, js)
+    assert isinstance(s["displacement"], np.ndarray) and len(s["time"]) == 201
+    same(paper.envelope([20.0, 23.0]), cli("envelope", p, "--frequencies", "20:23:2"))
+    same(paper.branch(22.0, 26.0, amplitude=2000.0), cli("branch", p, "--from", "22", "--to", "26", "--amplitude", "2000"))
+
+
+def test_with_values_changes_the_design(paper, cli, tmp_path):
+    wide = paper.with_values({"actuator.frame_radius": 0.04, "damping.polynomial": [68.1729, -5.7839, 0.1229]})
+    assert wide.get("actuator.frame_radius") == 0.04
+    assert paper.get("actuator.frame_radius") == 0.035
+    text = PAPER.read_text().replace("frame_radius = 0.035", "frame_radius = 0.04")
+    f = tmp_path / "wide.toml"
+    f.write_text(text)
+    same(wide.failure(), cli("failure", str(f)))
