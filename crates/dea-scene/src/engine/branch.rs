@@ -3,16 +3,15 @@
 
 use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
-use dea_analysis::response::SteadyMethod;
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_dynamics::Model;
 
-use super::dynamics::{bias, with_drive};
+use super::dynamics::{bias, steady_method, with_drive};
 use super::{Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;
-use crate::study::{SteadyChoice, StudyKind};
+use crate::study::StudyKind;
 
 /// A branch study, checked.
 #[derive(Debug, Clone)]
@@ -83,19 +82,8 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<Option<BranchPlan>
             ));
         }
     };
-    let harmonics = harmonics.unwrap_or(8);
-    if !(1..=256).contains(&harmonics) {
-        return Err(SceneError::invalid(
-            "harmonics",
-            harmonics,
-            "between 1 and 256",
-        ));
-    }
     let options = TraceOptions {
-        method: match method.unwrap_or(SteadyChoice::HarmonicBalance) {
-            SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
-            SteadyChoice::Shooting => SteadyMethod::Shooting,
-        },
+        method: steady_method(*method, *harmonics)?,
         shooting: ShootingOptions {
             solver: s.solver()?,
             ..ShootingOptions::default()

@@ -145,6 +145,26 @@ fn steady_scene(
     Ok(s)
 }
 
+/// A study's steady-state method: its `method` (harmonic balance by default) with its
+/// `harmonics` (8 by default, 1 to 256).
+pub(crate) fn steady_method(
+    method: Option<SteadyChoice>,
+    harmonics: Option<usize>,
+) -> Result<SteadyMethod, SceneError> {
+    let harmonics = harmonics.unwrap_or(8);
+    if !(1..=256).contains(&harmonics) {
+        return Err(SceneError::invalid(
+            "harmonics",
+            harmonics,
+            "between 1 and 256",
+        ));
+    }
+    Ok(match method.unwrap_or(SteadyChoice::HarmonicBalance) {
+        SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
+        SteadyChoice::Shooting => SteadyMethod::Shooting,
+    })
+}
+
 fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
     Ok(SimulationOptions {
         solver: scene.solver()?,
@@ -273,19 +293,8 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
             harmonics,
         } => {
             let s = steady_scene(scene, *b, *a, "a frequency response needs Phi_ac")?;
-            let harmonics = harmonics.unwrap_or(8);
-            if !(1..=256).contains(&harmonics) {
-                return Err(SceneError::invalid(
-                    "harmonics",
-                    harmonics,
-                    "between 1 and 256",
-                ));
-            }
             let options = ResponseOptions {
-                method: match method.unwrap_or(SteadyChoice::HarmonicBalance) {
-                    SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
-                    SteadyChoice::Shooting => SteadyMethod::Shooting,
-                },
+                method: steady_method(*method, *harmonics)?,
                 ..ResponseOptions::default()
             };
             DynamicsPlan::Response {
