@@ -64,4 +64,6 @@ class Scene:
         harmonics: int = 8,
     ) -> Result:
         """A branch of periodic orbits traced by continuation (Hz, or V for amplitude and bias)."""
+    def run(self, out: Union[str, "PathLike[str]"], only: Optional[str] = None, keep_going: bool = False) -> Result:
+        """Every study of the scene written to the directory ``out``, as ``dea run`` writes it."""
     def __reduce__(self) -> Any: ...

@@ -240,6 +240,22 @@ impl PyScene {
         self.ask(py, |s| branch(s, &args))
     }
 
+    /// Every study of the scene (its `[[study]]` tables), or only the one named `only`, written
+    /// to the directory `out` whole or not at all, as `dea run` writes it: a CSV per table, an
+    /// SVG per chart, report.md and summary.json. Returns `out`, `studies` and `files`.
+    #[pyo3(signature = (out, only = None, keep_going = false))]
+    fn run<'py>(
+        &self,
+        py: Python<'py>,
+        out: PathBuf,
+        only: Option<String>,
+        keep_going: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        self.ask(py, |s| {
+            dea_cli::study::run_scene(s, "the scene", &out, only.as_deref(), keep_going)
+        })
+    }
+
     /// The scene as its TOML text and the keys set since (what pickling keeps).
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();

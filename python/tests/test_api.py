@@ -61,3 +61,20 @@ def test_with_values_changes_the_design(paper, cli, tmp_path):
     f = tmp_path / "wide.toml"
     f.write_text(text)
     same(wide.failure(), cli("failure", str(f)))
+
+
+def test_run_writes_the_studies_as_dea_run(tmp_path, cli):
+    import json
+    from conftest import ROOT
+    import dea_toolkit as dea
+
+    scene = dea.Scene.load(ROOT / "scenes" / "silicone.toml")
+    out = tmp_path / "py"
+    r = scene.run(out)
+    cli("run", str(ROOT / "scenes" / "silicone.toml"), "--out", str(tmp_path / "cli"))
+    assert sorted(p.name for p in out.iterdir()) == sorted(p.name for p in (tmp_path / "cli").iterdir())
+    assert sorted(r["files"]) == sorted(p.name for p in out.iterdir() if not p.name.startswith("."))
+    for f in r["files"]:
+        if f.endswith(".csv") or f == "summary.json":
+            assert (out / f).read_text() == (tmp_path / "cli" / f).read_text(), f
+    assert json.loads((out / "summary.json").read_text())

@@ -16,7 +16,7 @@ pub mod branch;
 mod error;
 mod output;
 pub mod questions;
-mod study;
+pub mod study;
 
 use std::io::Write;
 use std::path::Path;

@@ -19,7 +19,7 @@ fn io_error(out: &Path, e: &std::io::Error) -> CliError {
     }
 }
 
-/// Runs the studies of `scene` (or only `only`) and writes them to `out`.
+/// Runs the studies of the scene file `scene` (or only `only`) and writes them to `out`.
 pub(crate) fn run(
     scene: &Path,
     out: &Path,
@@ -27,7 +27,20 @@ pub(crate) fn run(
     keep_going: bool,
 ) -> Result<Output, CliError> {
     let s = dea_scene::Scene::read(scene)?;
-    let plans = engine::plans(&s, only)?;
+    run_scene(&s, &scene.display().to_string(), out, only, keep_going)
+}
+
+/// Runs the studies of `s` (or only `only`) and writes them to `out` whole or not at all;
+/// `label` names the scene in the report. With `keep_going`, the studies that finish are
+/// written and the first that failed is the error.
+pub fn run_scene(
+    s: &dea_scene::Scene,
+    label: &str,
+    out: &Path,
+    only: Option<&str>,
+    keep_going: bool,
+) -> Result<Output, CliError> {
+    let plans = engine::plans(s, only)?;
     check_directory(out).map_err(|e| io_error(out, &e))?;
     let total: usize = plans.iter().map(engine::Plan::size).sum();
     let bar = std::io::stderr().is_terminal().then(|| {
@@ -74,8 +87,7 @@ pub(crate) fn run(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let files =
-        run_files(&scene.display().to_string(), &results, &failed).map_err(CliError::Compute)?;
+    let files = run_files(label, &results, &failed).map_err(CliError::Compute)?;
     let names: Vec<String> = files.iter().map(|f| f.name.clone()).collect();
     let files: Vec<(String, Vec<u8>)> = files.into_iter().map(|f| (f.name, f.bytes)).collect();
     write_directory(out, &files).map_err(|e| io_error(out, &e))?;
