@@ -48,8 +48,9 @@ class Scene:
         duration: float,
         sample_rate: float,
         bias: float = 0.0,
+        tolerance: Optional[float] = None,
     ) -> Result:
-        """A transient from rest: time (s), displacement (m), velocity (m/s)."""
+        """A transient from rest: time (s), displacement (m), velocity (m/s); to ``tolerance`` (m) in D if given."""
     def envelope(self, frequencies: Sequence[float], bias: float = 0.0) -> Result:
         """The safe operating envelope at ``frequencies`` (Hz): amplitude_limit (V), limit, stroke (m)."""
     def branch(

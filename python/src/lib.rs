@@ -175,7 +175,10 @@ impl PyScene {
 
     /// A transient from rest at D0 under bias + amplitude·sin(2πft) (V, Hz), sampled at
     /// `sample_rate` (Hz) for `duration` (s): `time` (s), `displacement` (m), `velocity` (m/s).
-    #[pyo3(signature = (amplitude, frequency, duration, sample_rate, bias = 0.0))]
+    /// With `tolerance` (m), D is within it of the exact solution and `accuracy` says the
+    /// settings used and the error estimate.
+    #[pyo3(signature = (amplitude, frequency, duration, sample_rate, bias = 0.0, tolerance = None))]
+    #[allow(clippy::too_many_arguments)]
     fn simulate<'py>(
         &self,
         py: Python<'py>,
@@ -184,9 +187,18 @@ impl PyScene {
         duration: f64,
         sample_rate: f64,
         bias: f64,
+        tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.ask(py, |s| {
-            questions::simulate(s, amplitude, frequency, bias, duration, sample_rate)
+            questions::simulate(
+                s,
+                amplitude,
+                frequency,
+                bias,
+                duration,
+                sample_rate,
+                tolerance,
+            )
         })
     }
 

@@ -49,6 +49,11 @@ def test_response_simulate_envelope_and_branch(paper, cli):
     js.pop("stats")
     same(s, js)
     assert isinstance(s["displacement"], np.ndarray) and len(s["time"]) == 201
+    t = paper.simulate(2000.0, 24.1, 0.2, 1000.0, tolerance=1e-9)
+    js = cli("simulate", p, "--amplitude", "2000", "--frequency", "24.1", "--duration", "0.2", "--sample-rate", "1000", "--tolerance", "1e-9")
+    js.pop("stats")
+    same(t, js)
+    assert t["accuracy"]["error_estimate"] <= 1e-9
     same(paper.envelope([20.0, 23.0]), cli("envelope", p, "--frequencies", "20:23:2"))
     same(paper.branch(22.0, 26.0, amplitude=2000.0), cli("branch", p, "--from", "22", "--to", "26", "--amplitude", "2000"))
 

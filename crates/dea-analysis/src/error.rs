@@ -105,6 +105,18 @@ pub enum AnalysisError {
         /// The matrix's size, 2(2H + 1).
         size: usize,
     },
+    /// Repeated runs at tighter tolerances did not bring the error estimate below the target.
+    #[error(
+        "the tolerance {tolerance} m was not met in {runs} runs: the last error estimate is {estimate} m"
+    )]
+    ToleranceNotMet {
+        /// The target, in m.
+        tolerance: f64,
+        /// The last estimate, in m.
+        estimate: f64,
+        /// Runs made.
+        runs: usize,
+    },
     /// No grid frequency of a frequency response has a steady state inside the limits.
     #[error("no steady state at any of the {} frequencies (the first: {})", failures.len(),
         failures.first().map_or("", |p| p.failure.reason.as_str()))]

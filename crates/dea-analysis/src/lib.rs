@@ -23,6 +23,7 @@
 //! - [`settle`]: the steady amplitude of a transient integrated period by period, the
 //!   brute-force reference.
 //! - [`extremes`]: the extremes of a sampled trajectory between samples.
+//! - [`accuracy`]: transients to a target error in D, measured by a tighter run.
 //!
 //! **dea-analysis depends on dea-dynamics and the crates below it, never on a program.**
 //!
@@ -43,6 +44,7 @@
 //! ## Features
 //! None.
 
+pub mod accuracy;
 pub mod bifurcation;
 pub mod continuation;
 pub mod envelope;

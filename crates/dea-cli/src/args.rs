@@ -193,6 +193,11 @@ pub enum Command {
         /// Samples per second, in Hz.
         #[arg(long, allow_negative_numbers = true)]
         sample_rate: f64,
+        /// The error allowed in D, in m, instead of the scene's solver tolerances: the run is
+        /// checked against one 20 times tighter, and the output's `accuracy` gives the settings
+        /// used and the error estimate.
+        #[arg(long, allow_negative_numbers = true)]
+        tolerance: Option<f64>,
     },
 }
 

@@ -132,14 +132,25 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             bias,
             duration,
             sample_rate,
-        } => questions::simulate(
-            &read_scene(scene)?,
-            finite_arg("amplitude", *amplitude)?,
-            *frequency,
-            finite_arg("bias", *bias)?,
-            *duration,
-            *sample_rate,
-        ),
+            tolerance,
+        } => {
+            if let Some(t) = tolerance
+                && !(t.is_finite() && *t > 0.0)
+            {
+                return Err(CliError::Input(format!(
+                    "invalid --tolerance {t}: must be a finite positive error in D, in m"
+                )));
+            }
+            questions::simulate(
+                &read_scene(scene)?,
+                finite_arg("amplitude", *amplitude)?,
+                *frequency,
+                finite_arg("bias", *bias)?,
+                *duration,
+                *sample_rate,
+                *tolerance,
+            )
+        }
     }
 }
 

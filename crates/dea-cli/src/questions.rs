@@ -4,6 +4,7 @@
 
 use std::io::IsTerminal;
 
+use dea_analysis::accuracy::simulate_to_tolerance;
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{FailureOptions, failure as failure_of};
@@ -271,7 +272,8 @@ pub fn bifurcation(
     })
 }
 
-/// `dea simulate`: a transient from rest at D0, sampled at `sample_rate` (Hz) for `duration` (s).
+/// `dea simulate`: a transient from rest at D0, sampled at `sample_rate` (Hz) for `duration` (s),
+/// with the scene's solver settings or to a `tolerance` in D (m) with its `accuracy`.
 pub fn simulate(
     scene: &Scene,
     amplitude: f64,
@@ -279,6 +281,7 @@ pub fn simulate(
     bias: f64,
     duration: f64,
     sample_rate: f64,
+    tolerance: Option<f64>,
 ) -> Result<Output, CliError> {
     let s = scene;
     let model = s.model()?;
@@ -287,15 +290,17 @@ pub fn simulate(
         solver: s.solver()?,
         ..SimulationOptions::default()
     };
-    let run = simulate_of(
-        &model,
-        &drive,
-        &Sampling::Rate {
-            rate: sample_rate,
-            duration,
-        },
-        &options,
-    )?;
+    let sampling = Sampling::Rate {
+        rate: sample_rate,
+        duration,
+    };
+    let (run, accuracy) = match tolerance {
+        None => (simulate_of(&model, &drive, &sampling, &options)?, None),
+        Some(t) => {
+            let (run, acc) = simulate_to_tolerance(&model, &drive, &sampling, t, &options)?;
+            (run, Some(acc))
+        }
+    };
     if let Some(ev) = run.event {
         return Err(CliError::Compute(format!(
             "the run stopped at t = {} s: {:?} at D = {} m, Phi = {} V",
@@ -312,12 +317,22 @@ pub fn simulate(
             .zip(&run.velocity)
             .map(|((t, d), v)| vec![t.to_string(), d.to_string(), v.to_string()]),
     );
-    let json = serde_json::json!({
+    let mut json = serde_json::json!({
         "time": run.time,
         "displacement": disp,
         "velocity": run.velocity,
         "stats": to_json(&run.stats)?,
     });
+    if let Some(a) = accuracy {
+        json["accuracy"] = serde_json::json!({
+            "tolerance": a.tolerance,
+            "method": a.solver.method.name(),
+            "rtol": a.solver.rtol,
+            "atol": a.solver.atol,
+            "error_estimate": a.error_estimate,
+            "runs": a.runs,
+        });
+    }
     Ok(Output {
         json,
         csv: Some(csv),

@@ -1,0 +1,134 @@
+//! Accuracy on request for transients: a target error in D (m) instead of solver tolerances.
+//!
+//! The solver's tolerances bound the error of each step, not of the trajectory, so the target
+//! is met by measurement: a run at tolerances set from the target (rtol = 0.5 tol / L0,
+//! atol = 0.5 tol, in m and m/s; on the paper's Fig. 6 transient Tsit45's error in D is about
+//! 0.2 rtol L0) and a run 20 times tighter; the largest difference in D over
+//! the samples estimates the first run's error, and bounds the tighter run's (whose error is,
+//! for the methods here, about an order of magnitude smaller). While the estimate exceeds the
+//! target, both tolerances shrink by twice the excess and the pair is run again. The answer is
+//! the tighter run, with the estimate: `error_estimate` ≥ its true error, by construction
+//! conservative by about the tightening factor.
+//!
+//! Below a target of 1e-13 L0 round-off over the thousands of steps of a run is of the order
+//! of the target itself: such a target is refused, naming the floor.
+
+use dea_dynamics::{
+    Drive, Model, Sampling, SimulationOptions, SolverOptions, Trajectory, simulate,
+};
+use dea_numerics::{ParameterError, check};
+use serde::{Deserialize, Serialize};
+
+use crate::error::AnalysisError;
+
+/// The smallest target, as a fraction of L0, that double precision can deliver.
+pub const TOLERANCE_FLOOR: f64 = 1e-13;
+
+/// How much tighter the checking run is.
+const TIGHTER: f64 = 20.0;
+
+/// The most pairs of runs before giving up.
+const MAX_ROUNDS: usize = 6;
+
+/// How a transient met its target.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TransientAccuracy {
+    /// The target error in D, in m.
+    pub tolerance: f64,
+    /// The solver settings of the returned run.
+    pub solver: SolverOptions,
+    /// The largest difference in D between the returned run and one 20 times looser, in m:
+    /// an upper estimate of the returned run's error.
+    pub error_estimate: f64,
+    /// Runs made.
+    pub runs: usize,
+}
+
+/// A transient of `model` under `drive`, sampled by `sampling`, with D within `tolerance` (m)
+/// of the exact solution; `options` give the method, the initial state and the events (their
+/// tolerances are replaced). Errors for a target that is not finite and positive or below
+/// [`TOLERANCE_FLOOR`] × L0, and when six rounds do not meet it.
+///
+/// # Example
+/// ```
+/// use dea_analysis::accuracy::simulate_to_tolerance;
+/// use dea_dynamics::{Drive, Model, Sampling, SimulationOptions};
+/// let (model, drive) = (Model::paper(), Drive::sine(0.0, 2e3, 24.1));
+/// let sampling = Sampling::Rate { rate: 1e3, duration: 0.5 };
+/// let (run, acc) = simulate_to_tolerance(&model, &drive, &sampling, 1e-9, &SimulationOptions::default())?;
+/// assert!(acc.error_estimate <= 1e-9 && run.position.len() == 501);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
+pub fn simulate_to_tolerance(
+    model: &Model,
+    drive: &Drive,
+    sampling: &Sampling,
+    tolerance: f64,
+    options: &SimulationOptions,
+) -> Result<(Trajectory, TransientAccuracy), AnalysisError> {
+    check::positive("tolerance", tolerance)?;
+    let l0 = model.actuator().geometry().support_length();
+    if tolerance < TOLERANCE_FLOOR * l0 {
+        return Err(ParameterError {
+            name: "tolerance",
+            value: tolerance,
+            requirement: "at least the floor of 1e-13 L0 that double precision delivers",
+        }
+        .into());
+    }
+    let at = |rtol: f64, atol: f64| SimulationOptions {
+        solver: SolverOptions {
+            rtol,
+            atol,
+            ..options.solver
+        },
+        ..*options
+    };
+    let (mut rtol, mut atol) = (0.5 * tolerance / l0, 0.5 * tolerance);
+    let mut loose = simulate(model, drive, sampling, &at(rtol, atol))?;
+    let mut runs = 1;
+    let mut estimate = f64::INFINITY;
+    for _ in 0..MAX_ROUNDS {
+        let tight_options = at(rtol / TIGHTER, atol / TIGHTER);
+        let tight = simulate(model, drive, sampling, &tight_options)?;
+        runs += 1;
+        estimate = difference(&loose, &tight)?;
+        if estimate <= tolerance {
+            return Ok((
+                tight,
+                TransientAccuracy {
+                    tolerance,
+                    solver: tight_options.solver,
+                    error_estimate: estimate,
+                    runs,
+                },
+            ));
+        }
+        // Tighten by twice the excess (at least the checking factor), from the tight run on.
+        let shrink = (2.0 * estimate / tolerance).max(TIGHTER);
+        rtol /= shrink;
+        atol /= shrink;
+        loose = simulate(model, drive, sampling, &at(rtol, atol))?;
+        runs += 1;
+    }
+    Err(AnalysisError::ToleranceNotMet {
+        tolerance,
+        estimate,
+        runs,
+    })
+}
+
+/// The largest |ΔD| over the samples two runs share. Where only one of them stops at an
+/// event (the block at a frame, the film at a limit, near the end of the samples), or they
+/// stop at different ones, that event is the answer's limit, not a tolerance question.
+fn difference(a: &Trajectory, b: &Trajectory) -> Result<f64, AnalysisError> {
+    match (a.event, b.event) {
+        (Some(x), Some(y)) if x.kind == y.kind => {}
+        (None, None) => {}
+        (Some(e), _) | (None, Some(e)) => return Err(AnalysisError::TransientStopped(e)),
+    }
+    Ok(a.position
+        .iter()
+        .zip(&b.position)
+        .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs())))
+}
