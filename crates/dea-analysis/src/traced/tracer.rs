@@ -155,9 +155,28 @@ impl<'m> BranchTracer<'m> {
             },
             BranchEnd::MaxPoints => TraceEnd::MaxPoints,
             BranchEnd::Stopped { parameter, message } => {
-                let failure = stop
-                    .and_then(SteadyFailure::from_error)
-                    .unwrap_or_else(|| SteadyFailure::no_orbit(message.clone()));
+                let failure = match stop {
+                    // The corrector's parameter is scaled: say where in physical units.
+                    Some(AnalysisError::NoBranchPoint {
+                        parameter: p,
+                        iterations,
+                        residual,
+                    }) => SteadyFailure {
+                        iterations: Some(*iterations),
+                        residual: Some(*residual),
+                        ..SteadyFailure::no_orbit(format!(
+                            "the branch could not be continued beyond {} ({:?}): the corrector \
+                             did not converge near {} in {iterations} iterations (residual \
+                             {residual})",
+                            self.family.value(*parameter),
+                            self.family.parameter,
+                            self.family.value(*p),
+                        ))
+                    },
+                    other => other
+                        .and_then(SteadyFailure::from_error)
+                        .unwrap_or_else(|| SteadyFailure::no_orbit(message.clone())),
+                };
                 TraceEnd::Stopped {
                     parameter: self.family.value(*parameter),
                     failure,
