@@ -4,11 +4,12 @@
 //! is met by measurement: a run at tolerances set from the target (rtol = 0.5 tol / L0,
 //! atol = 0.5 tol, in m and m/s; on the paper's Fig. 6 transient Tsit45's error in D is about
 //! 0.2 rtol L0) and a run 20 times tighter; the largest difference in D over
-//! the samples estimates the first run's error, and bounds the tighter run's (whose error is,
-//! for the methods here, about an order of magnitude smaller). While the estimate exceeds the
-//! target, both tolerances shrink by twice the excess and the pair is run again. The answer is
-//! the tighter run, with the estimate: `error_estimate` ≥ its true error, by construction
-//! conservative by about the tightening factor.
+//! the samples estimates the first run's error, and usually over-estimates the tighter run's
+//! (whose error is, for the methods here, about an order of magnitude smaller). While the
+//! estimate exceeds the target, both tolerances shrink by twice the excess and the pair is run
+//! again. The answer is the tighter run, with the estimate. Measured over 20 000 random designs
+//! and drives (docs/numerics.md), the answer's error was at most 0.11 of the target and the
+//! estimate at least 0.89 times the true error; the tests allow a factor 3 below.
 //!
 //! Below a target of 1e-13 L0 round-off over the thousands of steps of a run is of the order
 //! of the target itself: such a target is refused, naming the floor.
@@ -38,7 +39,7 @@ pub struct TransientAccuracy {
     /// The solver settings of the returned run.
     pub solver: SolverOptions,
     /// The largest difference in D between the returned run and one 20 times looser, in m:
-    /// an upper estimate of the returned run's error.
+    /// an estimate of the returned run's error, usually above it.
     pub error_estimate: f64,
     /// Runs made.
     pub runs: usize,

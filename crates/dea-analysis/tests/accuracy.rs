@@ -1,7 +1,7 @@
 //! Accuracy on request for transients, over random designs and drives: the answer's true error
 //! (against a run at rtol 1e-13) is within the requested tolerance, and the reported estimate
 //! is not below the true error by more than a factor of 3 (docs/numerics.md records a large
-//! run of this property; the default suite draws a few cases, `DEA_ACCURACY_CASES` more).
+//! run; the default suite draws 12 cases, `DEA_ACCURACY_CASES` more).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use dea_analysis::AnalysisError;
@@ -10,7 +10,7 @@ use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::linear::natural_frequency;
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{Damping, Drive, Model, Sampling, SimulationOptions, SolverOptions, simulate};
-use proptest::prelude::*;
+use proptest::prelude::Strategy;
 
 /// The factor by which an estimate may fall below the true error.
 const ESTIMATE_FACTOR: f64 = 3.0;
@@ -98,55 +98,66 @@ fn drawn() -> impl Strategy<Value = (dea_dynamics::Actuator, f64, f64, f64, f64,
     )
 }
 
-proptest! {
-    #![proptest_config(ProptestConfig { cases: cases(), ..ProptestConfig::default() })]
-
-    #[test]
-    fn the_answer_meets_the_tolerance_and_the_estimate_is_honest(d in drawn()) {
-        if let Some((truth, estimate, tolerance)) = case(d.0, d.1, d.2, d.3, d.4, d.5, d.6) {
-            prop_assert!(truth <= tolerance, "true error {truth} m above the tolerance {tolerance} m");
-            prop_assert!(estimate * ESTIMATE_FACTOR >= truth,
-                "estimate {estimate} m below the true error {truth} m by more than {ESTIMATE_FACTOR}");
-            prop_assert!(estimate <= tolerance);
-        }
-    }
-}
-
-/// The measurement behind docs/numerics.md: over `DEA_ACCURACY_CASES` random cases, how often
-/// the true error is within the tolerance and the estimate within the factor, and the worst
-/// ratios. `cargo test --release -p dea-analysis --test accuracy -- --ignored --nocapture`.
+/// Over `DEA_ACCURACY_CASES` random cases (12 by default; docs/numerics.md records 10 000,
+/// `DEA_ACCURACY_CASES=10000 cargo test --release -p dea-analysis --test accuracy -- --nocapture`):
+/// in every case compared, the true error is within the tolerance, the estimate within it too,
+/// and the estimate at most a factor [`ESTIMATE_FACTOR`] below the true error. Prints how often
+/// each held and the worst ratios, then asserts that all held.
 #[test]
-#[ignore = "a measurement of many cases, run by hand"]
-fn measure_how_often_the_estimates_hold() {
+fn the_answer_meets_the_tolerance_and_the_estimate_is_honest() {
     use proptest::test_runner::{Config, TestRunner};
     let n = cases();
     let mut runner = TestRunner::new(Config {
         cases: n,
         ..Config::default()
     });
-    let stats = std::cell::RefCell::new((0_u32, 0_u32, 0_u32, 0_u32, 0.0_f64, f64::INFINITY));
+    #[derive(Default)]
+    struct Counts {
+        compared: u32,
+        within: u32,
+        estimate_within: u32,
+        honest: u32,
+        stopped: u32,
+        worst: f64,
+        smallest_ratio: Option<f64>,
+    }
+    let counts = std::cell::RefCell::new(Counts::default());
     runner
         .run(&drawn(), |d| {
-            let mut s = stats.borrow_mut();
+            let mut c = counts.borrow_mut();
             match case(d.0, d.1, d.2, d.3, d.4, d.5, d.6) {
-                None => s.3 += 1,
+                None => c.stopped += 1,
                 Some((truth, estimate, tolerance)) => {
-                    s.0 += 1;
-                    s.1 += u32::from(truth <= tolerance);
-                    s.2 += u32::from(estimate * ESTIMATE_FACTOR >= truth);
-                    s.4 = s.4.max(truth / tolerance);
+                    c.compared += 1;
+                    c.within += u32::from(truth <= tolerance);
+                    c.estimate_within += u32::from(estimate <= tolerance);
+                    c.honest += u32::from(estimate * ESTIMATE_FACTOR >= truth);
+                    c.worst = c.worst.max(truth / tolerance);
                     if truth > 0.0 {
-                        s.5 = s.5.min(estimate / truth);
+                        let r = estimate / truth;
+                        c.smallest_ratio = Some(c.smallest_ratio.map_or(r, |m| m.min(r)));
                     }
                 }
             }
             Ok(())
         })
         .unwrap();
-    let s = stats.into_inner();
+    let c = counts.into_inner();
     println!(
-        "{} cases: {} compared, {} stopped at an event; true error within the tolerance in {}, estimate within {ESTIMATE_FACTOR}x of the true error in {}; worst true error / tolerance {:.3e}, smallest estimate / true error {:.3e}",
-        n, s.0, s.3, s.1, s.2, s.4, s.5
+        "{n} cases: {} compared, {} stopped at an event; true error within the tolerance in {}, \
+         estimate within the tolerance in {}, estimate within {ESTIMATE_FACTOR}x of the true \
+         error in {}; worst true error / tolerance {:.3e}, smallest estimate / true error {:?}",
+        c.compared, c.stopped, c.within, c.estimate_within, c.honest, c.worst, c.smallest_ratio
+    );
+    assert!(c.compared > 0);
+    assert_eq!(c.within, c.compared, "a true error above the tolerance");
+    assert_eq!(
+        c.estimate_within, c.compared,
+        "an estimate above the tolerance"
+    );
+    assert_eq!(
+        c.honest, c.compared,
+        "an estimate more than {ESTIMATE_FACTOR}x below the true error"
     );
 }
 

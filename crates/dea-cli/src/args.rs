@@ -210,6 +210,26 @@ pub enum MethodArg {
     Shooting,
 }
 
+impl MethodArg {
+    /// The library's steady-state method with `harmonics` for harmonic balance (1 to 256,
+    /// checked here so that the error names `--harmonics`).
+    pub fn steady_method(
+        self,
+        harmonics: usize,
+    ) -> Result<dea_analysis::response::SteadyMethod, CliError> {
+        use dea_analysis::response::SteadyMethod;
+        if !(1..=256).contains(&harmonics) {
+            return Err(CliError::Input(format!(
+                "invalid --harmonics {harmonics}: must be between 1 and 256"
+            )));
+        }
+        Ok(match self {
+            Self::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
+            Self::Shooting => SteadyMethod::Shooting,
+        })
+    }
+}
+
 /// The continued parameter of `dea branch`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum ParameterArg {

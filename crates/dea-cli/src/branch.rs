@@ -3,7 +3,6 @@
 
 use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
-use dea_analysis::response::SteadyMethod;
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_scene::tables::branch_table;
@@ -41,18 +40,10 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
             "invalid --to {to}: must differ from --from"
         )));
     }
-    if !(1..=256).contains(&a.harmonics) {
-        return Err(CliError::Input(format!(
-            "invalid --harmonics {}: must be between 1 and 256",
-            a.harmonics
-        )));
-    }
+    let method = a.method.steady_method(a.harmonics)?;
     let model = s.model()?;
     let options = TraceOptions {
-        method: match a.method {
-            MethodArg::HarmonicBalance => SteadyMethod::HarmonicBalance(a.harmonics),
-            MethodArg::Shooting => SteadyMethod::Shooting,
-        },
+        method,
         shooting: ShootingOptions {
             solver: s.solver()?,
             ..ShootingOptions::default()

@@ -10,7 +10,7 @@ use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{FailureOptions, failure as failure_of};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
-use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response_observed};
+use dea_analysis::response::{ResponseOptions, frequency_response_observed};
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
@@ -102,16 +102,8 @@ pub fn response(
     let s = scene;
     let model = s.model()?;
     let f = frequencies;
-    if harmonics == 0 || harmonics > 256 {
-        return Err(CliError::Input(format!(
-            "invalid --harmonics {harmonics}: must be between 1 and 256"
-        )));
-    }
     let options = ResponseOptions {
-        method: match method {
-            MethodArg::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
-            MethodArg::Shooting => SteadyMethod::Shooting,
-        },
+        method: method.steady_method(harmonics)?,
         shooting: ShootingOptions {
             solver: s.solver()?,
             ..ShootingOptions::default()

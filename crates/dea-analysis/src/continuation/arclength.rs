@@ -213,25 +213,13 @@ impl<'p, P: BranchProblem> Tracer<'p, P> {
                 break BranchEnd::MaxPoints;
             }
             let last = &points[points.len() - 1];
-            let attempt = self.point_at(last, &gp, h).and_then(|c| {
-                let turn: f64 = c
-                    .point
-                    .tangent
-                    .iter()
-                    .zip(&last.tangent)
-                    .map(|(a, b)| a * b)
-                    .sum();
-                if turn < o.max_turn.cos() && h > o.min_step {
-                    Err(AnalysisError::NoBranchPoint {
-                        parameter: c.point.parameter,
-                        iterations: c.iterations,
-                        residual: 0.0,
-                    })
-                } else {
-                    Ok(c)
+            let mut next = match self.point_at(last, &gp, h) {
+                // A tangent that turns too far: a shorter step, down to the shortest, which is
+                // taken whatever the turn.
+                Ok(c) if h > o.min_step && turn(&c.point, last) < o.max_turn.cos() => {
+                    h = (0.5 * h).max(o.min_step);
+                    continue;
                 }
-            });
-            let mut next = match attempt {
                 Ok(c) => c,
                 Err(e) => {
                     h *= 0.5;
@@ -412,6 +400,11 @@ pub(super) fn predictor(from: &BranchPoint, s: f64) -> Vec<f64> {
         .collect();
     z.push(from.parameter + s * from.tangent[n]);
     z
+}
+
+/// The cosine of the angle between two branch points' tangents.
+fn turn(a: &BranchPoint, b: &BranchPoint) -> f64 {
+    a.tangent.iter().zip(&b.tangent).map(|(x, y)| x * y).sum()
 }
 
 /// The Euclidean distance between two branch points in (u, p).

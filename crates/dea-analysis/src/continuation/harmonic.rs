@@ -78,15 +78,16 @@ impl<'m> HarmonicBranch<'m> {
         c.iter().map(|x| x / self.l0).collect()
     }
 
-    /// The harmonic-balance orbit of coefficients `c` (m) under `forcing`, polished in this
-    /// branch's workspace, with its extremes and error estimate.
+    /// The harmonic-balance orbit under `forcing` from the coefficients `guess` (m; by default
+    /// the equilibrium at the drive's root-mean-square voltage), solved in this branch's
+    /// workspace, with its extremes and error estimate.
     pub fn orbit(
         &mut self,
         forcing: &SineForcing,
-        c: &[f64],
+        guess: Option<&[f64]>,
         options: &HarmonicOptions,
     ) -> Result<HarmonicOrbit, AnalysisError> {
-        harmonic_balance_in(&mut self.ws, self.model, forcing, Some(c), options)
+        harmonic_balance_in(&mut self.ws, self.model, forcing, guess, options)
     }
 
     /// G and the physical Jacobian at (u, p), with the damping and period there.

@@ -10,7 +10,7 @@ use crate::continuation::shooting::{DriveFamily, DriveParameter, ShootingBranch}
 use crate::continuation::{Branch, BranchEnd, BranchPoint, Start, continue_branch, point_along};
 use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{HarmonicOptions, harmonic_balance_in};
+use crate::harmonic::HarmonicOptions;
 use crate::reasons::SteadyFailure;
 use crate::response::{Resonance, ResponsePoint, SteadyMethod, harmonic_margins};
 use crate::shooting::{periodic_orbit, sample_orbit};
@@ -206,8 +206,7 @@ impl<'m> BranchTracer<'m> {
     fn first_guess(&mut self, forcing: &SineForcing) -> Result<Vec<f64>, AnalysisError> {
         Ok(match &mut self.problem {
             Problem::Harmonic(p, o) => {
-                let mut ws = crate::harmonic::HarmonicWorkspace::new(o.harmonics)?;
-                let orbit = harmonic_balance_in(&mut ws, self.model, forcing, None, o)?;
+                let orbit = p.orbit(forcing, None, o)?;
                 p.unknowns(&orbit.coefficients)
             }
             Problem::Shooting(p) => {
@@ -224,7 +223,7 @@ impl<'m> BranchTracer<'m> {
         let (amplitude, mean, max, min, margins, start) = match &mut self.problem {
             Problem::Harmonic(p, o) => {
                 let c = p.coefficients(&b.state);
-                let orbit = p.orbit(&forcing, &c, o)?;
+                let orbit = p.orbit(&forcing, Some(&c), o)?;
                 let margins = harmonic_margins(self.model, &forcing, &orbit)?;
                 (
                     orbit.amplitude,
