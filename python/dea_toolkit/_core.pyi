@@ -37,10 +37,15 @@ class Scene:
         amplitude: float,
         frequencies: Sequence[float],
         bias: float = 0.0,
-        method: str = "harmonic-balance",
-        harmonics: int = 8,
+        method: Optional[str] = None,
+        harmonics: Optional[int] = None,
+        tolerance: Optional[float] = None,
     ) -> Result:
-        """Steady amplitudes (m) at ``frequencies`` (Hz) under Phi_dc + Phi_ac sin(2 pi f t) (V)."""
+        """Steady amplitudes (m) at ``frequencies`` (Hz) under Phi_dc + Phi_ac sin(2 pi f t) (V).
+
+        ``method`` is "harmonic-balance" (the default, 8 harmonics) or "shooting"; with
+        ``tolerance`` (relative, instead of both) every point meets it and carries its
+        ``error_estimate`` and the method ``chosen``."""
     def simulate(
         self,
         amplitude: float,

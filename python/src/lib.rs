@@ -157,19 +157,24 @@ impl PyScene {
     /// The steady amplitude (m) at each of `frequencies` (Hz) under bias + amplitude·sin(2πft)
     /// (V): `points` (each with `amplitude`, `mean`, `stable`, or `failure`), `resonance`, and
     /// each field as an array (NaN where a point has no steady state).
-    #[pyo3(signature = (amplitude, frequencies, bias = 0.0, method = "harmonic-balance", harmonics = 8))]
+    /// With `tolerance` (relative, instead of `method` and `harmonics`), each point is found to
+    /// it by the cheapest method and has its `error_estimate` and the method `chosen`.
+    #[pyo3(signature = (amplitude, frequencies, bias = 0.0, method = None, harmonics = None, tolerance = None))]
+    #[allow(clippy::too_many_arguments)]
     fn response<'py>(
         &self,
         py: Python<'py>,
         amplitude: f64,
         frequencies: Vec<f64>,
         bias: f64,
-        method: &str,
-        harmonics: usize,
+        method: Option<&str>,
+        harmonics: Option<usize>,
+        tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method_arg(method)?;
+        let method = method.map(method_arg).transpose()?;
         self.ask(py, |s| {
-            questions::response(s, amplitude, &frequencies, bias, method, harmonics)
+            let m = dea_cli::response_method(method, harmonics, tolerance, s.tolerance()?)?;
+            questions::response(s, amplitude, &frequencies, bias, m)
         })
     }
 

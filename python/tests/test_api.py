@@ -44,6 +44,12 @@ def test_response_simulate_envelope_and_branch(paper, cli):
     js.pop("stats")
     same(r, js)
     assert r["amplitude"].tolist() == [q["amplitude"] for q in r["points"]]
+    # To a tolerance: the same answers as `dea response --tolerance`, every estimate within it.
+    r = paper.response(2000.0, f, tolerance=1e-6)
+    js = cli("response", p, "--amplitude", "2000", "--frequencies", "20:28:5", "--tolerance", "1e-6")
+    js.pop("stats")
+    same(r, js)
+    assert all(q["error_estimate"] <= 1e-6 and q["chosen"]["method"] for q in r["points"])
     s = paper.simulate(2000.0, 24.1, 0.2, 1000.0)
     js = cli("simulate", p, "--amplitude", "2000", "--frequency", "24.1", "--duration", "0.2", "--sample-rate", "1000")
     js.pop("stats")

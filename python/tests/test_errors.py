@@ -38,6 +38,8 @@ def test_questions_without_an_answer_or_with_bad_arguments(paper):
         paper.response(2000.0, [24.0], method="magic")
     with pytest.raises(dea.AnalysisError, match="harmonics"):
         paper.response(2000.0, [24.0], harmonics=0)
+    with pytest.raises(dea.AnalysisError, match="--tolerance"):
+        paper.response(2000.0, [24.0], tolerance=1e-12)
     static_only = paper.from_toml(
         "[actuator]\nblock_radius = 0.015\nframe_radius = 0.035\nsupport_length = 0.028\n"
         "thickness = 0.224e-3\nactive_prestretch = 1.5\npassive_prestretch = 1.5\n"

@@ -7,8 +7,12 @@
 //!   CSV data, failing where a number differs by more than the stated tolerance.
 //! - `work-precision` (run it on the release build: `cargo run --release -p xtask --
 //!   work-precision`): measures the speed–accuracy trade and writes docs/performance.md.
+//! - `bench-peer`: times the scipy peer (`bench/peer/`) and `dea` on the three tasks of the
+//!   comparison as whole processes, checks their answers agree, and writes the ratios into
+//!   docs/performance.md.
 
 mod figures;
+mod peer;
 mod perf;
 
 use std::path::{Path, PathBuf};
@@ -37,8 +41,11 @@ fn main() -> ExitCode {
         ["reproduce-figures"] => reproduce(false),
         ["reproduce-figures", "--check"] => reproduce(true),
         ["work-precision"] => perf::work_precision(&root()),
+        ["bench-peer"] => peer::bench_peer(&root()),
         _ => {
-            eprintln!("usage: cargo xtask reproduce-figures [--check] | work-precision");
+            eprintln!(
+                "usage: cargo xtask reproduce-figures [--check] | work-precision | bench-peer"
+            );
             return ExitCode::from(2);
         }
     };

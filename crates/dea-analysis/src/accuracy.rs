@@ -77,46 +77,79 @@ pub fn simulate_to_tolerance(
         }
         .into());
     }
-    let at = |rtol: f64, atol: f64| SimulationOptions {
+    let at = |scale: f64| SimulationOptions {
         solver: SolverOptions {
-            rtol,
-            atol,
+            rtol: 0.5 * tolerance / l0 * scale,
+            atol: 0.5 * tolerance * scale,
             ..options.solver
         },
         ..*options
     };
-    let (mut rtol, mut atol) = (0.5 * tolerance / l0, 0.5 * tolerance);
-    let mut loose = simulate(model, drive, sampling, &at(rtol, atol))?;
+    let r = refine(
+        tolerance,
+        |scale| Ok(simulate(model, drive, sampling, &at(scale))?),
+        difference,
+    )?;
+    if r.estimate > tolerance {
+        return Err(AnalysisError::ToleranceNotMet {
+            tolerance,
+            estimate: r.estimate,
+            runs: r.runs,
+        });
+    }
+    Ok((
+        r.answer,
+        TransientAccuracy {
+            tolerance,
+            solver: at(r.scale).solver,
+            error_estimate: r.estimate,
+            runs: r.runs,
+        },
+    ))
+}
+
+/// The answer of [`refine`]: the tighter run of the last pair, the difference of the pair,
+/// the tighter run's scale and the runs made.
+pub(crate) struct Refined<T> {
+    pub answer: T,
+    pub estimate: f64,
+    pub scale: f64,
+    pub runs: usize,
+}
+
+/// The pair-of-runs check shared by every answer to a tolerance: `run(scale)` computes with
+/// its tolerances multiplied by `scale`; the runs at scale s and s/20 are compared by
+/// `difference`, an estimate of the first one's error. While the estimate exceeds
+/// `tolerance`, the scale shrinks by twice the excess (at least the checking factor), for at
+/// most six rounds. The last pair is returned whether or not it met the tolerance: the
+/// caller says what a miss means.
+pub(crate) fn refine<T>(
+    tolerance: f64,
+    mut run: impl FnMut(f64) -> Result<T, AnalysisError>,
+    difference: impl Fn(&T, &T) -> Result<f64, AnalysisError>,
+) -> Result<Refined<T>, AnalysisError> {
+    let mut scale = 1.0;
+    let mut loose = run(scale)?;
     let mut runs = 1;
-    let mut estimate = f64::INFINITY;
-    for _ in 0..MAX_ROUNDS {
-        let tight_options = at(rtol / TIGHTER, atol / TIGHTER);
-        let tight = simulate(model, drive, sampling, &tight_options)?;
+    let mut round = 0;
+    loop {
+        let tight = run(scale / TIGHTER)?;
         runs += 1;
-        estimate = difference(&loose, &tight)?;
-        if estimate <= tolerance {
-            return Ok((
-                tight,
-                TransientAccuracy {
-                    tolerance,
-                    solver: tight_options.solver,
-                    error_estimate: estimate,
-                    runs,
-                },
-            ));
+        round += 1;
+        let estimate = difference(&loose, &tight)?;
+        if estimate <= tolerance || round == MAX_ROUNDS {
+            return Ok(Refined {
+                answer: tight,
+                estimate,
+                scale: scale / TIGHTER,
+                runs,
+            });
         }
         // Tighten by twice the excess (at least the checking factor), from the tight run on.
-        let shrink = (2.0 * estimate / tolerance).max(TIGHTER);
-        rtol /= shrink;
-        atol /= shrink;
-        loose = simulate(model, drive, sampling, &at(rtol, atol))?;
+        scale /= (2.0 * estimate / tolerance).max(TIGHTER);
+        loose = run(scale)?;
         runs += 1;
     }
-    Err(AnalysisError::ToleranceNotMet {
-        tolerance,
-        estimate,
-        runs,
-    })
 }
 
 /// The largest |ΔD| over the samples two runs share. Where only one of them stops at an

@@ -138,7 +138,8 @@ fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
         }
         FailureKind::LossOfTension => Limit::LossOfTension,
         FailureKind::ElectricalBreakdown => Limit::ElectricalBreakdown,
-        FailureKind::NoOrbit => Limit::Fold,
+        // The envelope shoots at fixed settings: a missed tolerance cannot arise.
+        FailureKind::NoOrbit | FailureKind::ToleranceNotMet => Limit::Fold,
     })
 }
 

@@ -117,6 +117,18 @@ pub enum AnalysisError {
         /// Runs made.
         runs: usize,
     },
+    /// A steady state did not meet its relative tolerance by any method.
+    #[error(
+        "at {frequency} Hz the relative tolerance {tolerance} was not met by harmonic balance or shooting: {reason}"
+    )]
+    SteadyToleranceNotMet {
+        /// The drive frequency, in Hz.
+        frequency: f64,
+        /// The relative target.
+        tolerance: f64,
+        /// Why: the last estimate, or the setting that would be needed.
+        reason: String,
+    },
     /// No grid frequency of a frequency response has a steady state inside the limits.
     #[error("no steady state at any of the {} frequencies (the first: {})", failures.len(),
         failures.first().map_or("", |p| p.failure.reason.as_str()))]
@@ -226,10 +238,12 @@ pub enum FailureKind {
     UpperFrame,
     /// No periodic orbit was found.
     NoOrbit,
+    /// An orbit was found but not to the requested tolerance.
+    ToleranceNotMet,
 }
 
 impl FailureKind {
-    /// `loss-of-tension`, `electrical-breakdown`, `lower-frame`, `upper-frame` or `no-orbit`.
+    /// `loss-of-tension`, `electrical-breakdown`, `lower-frame`, `upper-frame`, `no-orbit` or `tolerance-not-met`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -238,6 +252,7 @@ impl FailureKind {
             Self::LowerFrame => "lower-frame",
             Self::UpperFrame => "upper-frame",
             Self::NoOrbit => "no-orbit",
+            Self::ToleranceNotMet => "tolerance-not-met",
         }
     }
 }

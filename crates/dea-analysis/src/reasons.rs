@@ -124,6 +124,9 @@ impl SteadyFailure {
                 residual: Some(*residual),
                 ..Self::of(FailureKind::NoOrbit, reason)
             },
+            AnalysisError::SteadyToleranceNotMet { .. } => {
+                Self::of(FailureKind::ToleranceNotMet, reason)
+            }
             AnalysisError::PastFailure {
                 mode,
                 critical_voltage,

@@ -91,12 +91,18 @@ pub enum Command {
         #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
         bias: f64,
         /// The steady-state method: harmonic-balance (fast; falls back to shooting where it
-        /// does not converge) or shooting (exact to the ODE tolerance).
-        #[arg(long, value_enum, default_value_t = MethodArg::HarmonicBalance)]
-        method: MethodArg,
-        /// Harmonics for harmonic balance.
-        #[arg(long, default_value_t = 8)]
-        harmonics: usize,
+        /// does not converge; the default) or shooting (exact to the ODE tolerance).
+        #[arg(long, value_enum)]
+        method: Option<MethodArg>,
+        /// Harmonics for harmonic balance [default: 8].
+        #[arg(long)]
+        harmonics: Option<usize>,
+        /// The relative error allowed in each point's amplitude and mean, instead of
+        /// --method and --harmonics (and of the scene's solver.tolerance): the cheapest method
+        /// that meets it is chosen point by point, and each point reports its
+        /// `error_estimate` and the method chosen.
+        #[arg(long, allow_negative_numbers = true)]
+        tolerance: Option<f64>,
     },
     /// A branch of periodic orbits traced by continuation, through folds: in the drive
     /// frequency (Hz, the default), Φac or Φdc (V), from --from towards --to. Each point: the
@@ -172,6 +178,32 @@ pub enum Command {
         #[arg(long, default_value_t = 40)]
         settle_periods: usize,
     },
+    /// A swept-sine test (Fig. 7c): from rest at D0 under Φdc + Φac sin(2π(f0 t + ½ k t²)),
+    /// sampled at a rate (Hz) for a duration (s): the response's peak (its time and the drive
+    /// frequency then) and the spectrum's peak (Hz); with --csv the record (time, D − D0,
+    /// drive frequency). Needs actuator.mass and `[damping]`.
+    Sweep {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// f0, the drive frequency at t = 0, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        start: f64,
+        /// k, the sweep rate, in Hz/s (negative: down).
+        #[arg(long, allow_negative_numbers = true)]
+        rate: f64,
+        /// The record's length, in s.
+        #[arg(long, allow_negative_numbers = true)]
+        duration: f64,
+        /// Φac, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: f64,
+        /// Samples per second, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        sample_rate: f64,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+    },
     /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
     /// duration (s): time (s), displacement D − D0 (m), velocity (m/s). Needs actuator.mass
     /// and `[damping]`.
@@ -227,6 +259,36 @@ impl MethodArg {
             Self::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
             Self::Shooting => SteadyMethod::Shooting,
         })
+    }
+}
+
+/// The steady-state method of `dea response`: `--tolerance` (refused beside `--method` or
+/// `--harmonics`), else the method and harmonics given, else the scene's `solver.tolerance`,
+/// else harmonic balance with 8 harmonics.
+pub fn response_method(
+    method: Option<MethodArg>,
+    harmonics: Option<usize>,
+    tolerance: Option<f64>,
+    scene_tolerance: Option<f64>,
+) -> Result<dea_analysis::response::SteadyMethod, CliError> {
+    use dea_analysis::response::{STEADY_TOLERANCE_FLOOR, SteadyMethod};
+    if let Some(t) = tolerance
+        && !(t.is_finite() && (STEADY_TOLERANCE_FLOOR..1.0).contains(&t))
+    {
+        return Err(CliError::Input(format!(
+            "invalid --tolerance {t}: must be a relative error of at least {STEADY_TOLERANCE_FLOOR:e} \
+             (the floor that double precision delivers for an amplitude and mean) and below 1"
+        )));
+    }
+    let chosen = method.is_some() || harmonics.is_some();
+    match tolerance.or(scene_tolerance.filter(|_| !chosen)) {
+        Some(_) if chosen => Err(CliError::Input(
+            "invalid --tolerance beside --method/--harmonics: give one or the other".into(),
+        )),
+        Some(t) => Ok(SteadyMethod::Tolerance(t)),
+        None => method
+            .unwrap_or(MethodArg::HarmonicBalance)
+            .steady_method(harmonics.unwrap_or(8)),
     }
 }
 

@@ -21,7 +21,7 @@ pub mod study;
 use std::io::Write;
 use std::path::Path;
 
-pub use args::{Cli, Command, MethodArg, ParameterArg, parse_range};
+pub use args::{Cli, Command, MethodArg, ParameterArg, parse_range, response_method};
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Output, write_atomically};
@@ -62,18 +62,35 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             bias,
             method,
             harmonics,
+            tolerance,
         } => {
             let s = read_scene(scene)?;
             let f = parse_range("frequencies", frequencies)?;
+            let method = args::response_method(*method, *harmonics, *tolerance, s.tolerance()?)?;
             questions::response(
                 &s,
                 finite_arg("amplitude", *amplitude)?,
                 &f,
                 finite_arg("bias", *bias)?,
-                *method,
-                *harmonics,
+                method,
             )
         }
+        Command::Sweep {
+            scene,
+            start,
+            rate,
+            duration,
+            amplitude,
+            sample_rate,
+            bias,
+        } => questions::sweep(
+            &read_scene(scene)?,
+            finite_arg("bias", *bias)?,
+            finite_arg("amplitude", *amplitude)?,
+            (*start, *rate),
+            *duration,
+            *sample_rate,
+        ),
         Command::Bifurcation {
             scene,
             frequency,

@@ -10,12 +10,12 @@ use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{FailureOptions, failure as failure_of};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
-use dea_analysis::response::{ResponseOptions, frequency_response_observed};
+use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response_observed};
 use dea_analysis::shooting::ShootingOptions;
+use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
-use crate::args::MethodArg;
 use crate::output::{EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use crate::{CliError, Output, Scene};
 
@@ -90,20 +90,22 @@ pub fn natural_frequency(scene: &Scene, bias: f64) -> Result<Output, CliError> {
 }
 
 /// `dea response`: the steady amplitude at each of `frequencies` (Hz) under Φdc + Φac sin(2πft)
-/// (`bias`, `amplitude`, V), with a progress line on a terminal.
+/// (`bias`, `amplitude`, V) by `method` ([`crate::args::response_method`]), with a progress
+/// line on a terminal. To a tolerance, each point has its `error_estimate` and the method
+/// chosen (also as CSV columns).
 pub fn response(
     scene: &Scene,
     amplitude: f64,
     frequencies: &[f64],
     bias: f64,
-    method: MethodArg,
-    harmonics: usize,
+    method: SteadyMethod,
 ) -> Result<Output, CliError> {
     let s = scene;
     let model = s.model()?;
     let f = frequencies;
+    let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     let options = ResponseOptions {
-        method: method.steady_method(harmonics)?,
+        method,
         shooting: ShootingOptions {
             solver: s.solver()?,
             ..ShootingOptions::default()
@@ -135,31 +137,36 @@ pub fn response(
     // Every grid frequency in order: its steady state, or why it has none.
     let mut rows: Vec<(f64, serde_json::Value, Vec<String>)> = Vec::new();
     for p in &points {
-        let cells = vec![
+        let mut cells = vec![
             p.frequency.to_string(),
             p.amplitude.to_string(),
             p.mean.to_string(),
             p.stable.to_string(),
-            String::new(),
         ];
+        if to_tolerance {
+            cells.extend(match p.accuracy {
+                Some(a) => [a.error_estimate.to_string(), a.chosen.label()],
+                None => [String::new(), String::new()],
+            });
+        }
+        cells.push(String::new());
         rows.push((p.frequency, to_json(p)?, cells));
     }
+    let empty = if to_tolerance { 5 } else { 3 };
     for p in &failures {
         let json = serde_json::json!({ "frequency": p.frequency, "failure": to_json(&p.failure)? });
-        let cells = vec![
-            p.frequency.to_string(),
-            String::new(),
-            String::new(),
-            String::new(),
-            p.failure.kind.name().to_string(),
-        ];
+        let mut cells = vec![p.frequency.to_string()];
+        cells.extend(std::iter::repeat_n(String::new(), empty));
+        cells.push(p.failure.kind.name().to_string());
         rows.push((p.frequency, json, cells));
     }
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let csv = csv_table(
-        "frequency,amplitude,mean,stable,failure",
-        rows.iter().map(|r| r.2.clone()),
-    );
+    let header = if to_tolerance {
+        "frequency,amplitude,mean,stable,error_estimate,method,failure"
+    } else {
+        "frequency,amplitude,mean,stable,failure"
+    };
+    let csv = csv_table(header, rows.iter().map(|r| r.2.clone()));
     let json = serde_json::json!({
         "points": rows.into_iter().map(|r| r.1).collect::<Vec<_>>(),
         "resonance": resonance.map(|r| serde_json::json!({
@@ -264,8 +271,59 @@ pub fn bifurcation(
     })
 }
 
+/// `dea sweep`: a swept-sine record from rest at D0 under a drive of `bias` and `amplitude` (V)
+/// whose frequency starts at `start` (Hz) and changes at `rate` (Hz/s), for `duration` (s) at
+/// `sample_rate` (Hz), with the scene's solver settings: the response's peak and the
+/// spectrum's; CSV: the record.
+pub fn sweep(
+    scene: &Scene,
+    bias: f64,
+    amplitude: f64,
+    (start, rate): (f64, f64),
+    duration: f64,
+    sample_rate: f64,
+) -> Result<Output, CliError> {
+    let model = scene.model()?;
+    let sweep = Sweep::new(bias, amplitude, start, rate)?;
+    let options = SweepOptions {
+        duration,
+        sample_rate,
+        simulation: SimulationOptions {
+            solver: scene.solver()?,
+            ..SimulationOptions::default()
+        },
+    };
+    let r = swept_sine(&model, &sweep, &options)?;
+    let d0 = model.actuator().reference_position();
+    let json = serde_json::json!({
+        "peak": { "time": r.peak_time, "drive_frequency": r.peak_drive_frequency },
+        "spectral_peak": r.spectral_peak,
+        "samples": r.response.time.len(),
+        "stats": to_json(&r.response.stats)?,
+    });
+    let csv = csv_table(
+        "time,displacement,drive_frequency",
+        r.response
+            .time
+            .iter()
+            .zip(&r.response.position)
+            .map(|(&t, &d)| {
+                vec![
+                    t.to_string(),
+                    (d - d0).to_string(),
+                    sweep.frequency_at(t).to_string(),
+                ]
+            }),
+    );
+    Ok(Output {
+        json,
+        csv: Some(csv),
+    })
+}
+
 /// `dea simulate`: a transient from rest at D0, sampled at `sample_rate` (Hz) for `duration` (s),
-/// with the scene's solver settings or to a `tolerance` in D (m) with its `accuracy`.
+/// with the scene's solver settings or to a `tolerance` in D (m; without one, the scene's
+/// `solver.tolerance` times L0) with its `accuracy`.
 pub fn simulate(
     scene: &Scene,
     amplitude: f64,
@@ -285,6 +343,12 @@ pub fn simulate(
     let sampling = Sampling::Rate {
         rate: sample_rate,
         duration,
+    };
+    // Without --tolerance, the scene's solver.tolerance, a fraction of L0.
+    let l0 = model.actuator().geometry().support_length();
+    let tolerance = match tolerance {
+        Some(t) => Some(t),
+        None => s.tolerance()?.map(|t| t * l0),
     };
     let (run, accuracy) = match tolerance {
         None => (simulate_of(&model, &drive, &sampling, &options)?, None),

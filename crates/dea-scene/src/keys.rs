@@ -6,7 +6,7 @@ use crate::scene::{DampingTable, DriveTable, Scene};
 
 /// Every numeric key path a study may name, apart from the elements of
 /// `damping.polynomial`, which are `damping.polynomial[0]`, `damping.polynomial[1]`, ….
-pub const NUMERIC_KEYS: [&str; 19] = [
+pub const NUMERIC_KEYS: [&str; 20] = [
     "actuator.block_radius",
     "actuator.frame_radius",
     "actuator.support_length",
@@ -25,6 +25,7 @@ pub const NUMERIC_KEYS: [&str; 19] = [
     "drive.frequency",
     "solver.rtol",
     "solver.atol",
+    "solver.tolerance",
     "damping.polynomial[i]",
 ];
 
@@ -75,8 +76,9 @@ impl Scene {
             "drive.bias" => d.bias,
             "drive.amplitude" => d.amplitude,
             "drive.frequency" => d.frequency,
-            "solver.rtol" => Some(self.solver.unwrap_or_default().rtol),
-            "solver.atol" => Some(self.solver.unwrap_or_default().atol),
+            "solver.rtol" => Some(self.solver.unwrap_or_default().options().rtol),
+            "solver.atol" => Some(self.solver.unwrap_or_default().options().atol),
+            "solver.tolerance" => self.solver.unwrap_or_default().tolerance,
             _ => match polynomial_index(key) {
                 Some(i) => {
                     let c = self.damping.as_ref().and_then(|t| t.polynomial.as_ref());
@@ -120,8 +122,11 @@ impl Scene {
             "drive.bias" => self.drive.get_or_insert_with(drive).bias = Some(value),
             "drive.amplitude" => self.drive.get_or_insert_with(drive).amplitude = Some(value),
             "drive.frequency" => self.drive.get_or_insert_with(drive).frequency = Some(value),
-            "solver.rtol" => self.solver.get_or_insert_with(Default::default).rtol = value,
-            "solver.atol" => self.solver.get_or_insert_with(Default::default).atol = value,
+            "solver.rtol" => self.solver.get_or_insert_with(Default::default).rtol = Some(value),
+            "solver.atol" => self.solver.get_or_insert_with(Default::default).atol = Some(value),
+            "solver.tolerance" => {
+                self.solver.get_or_insert_with(Default::default).tolerance = Some(value);
+            }
             _ => {
                 let i = polynomial_index(key).ok_or_else(|| unknown(key))?;
                 let c = self.damping.as_mut().and_then(|t| t.polynomial.as_mut());

@@ -51,7 +51,7 @@ pub mod values;
 pub use engine::{Outcome, RunError, StudyResult};
 pub use error::SceneError;
 pub use keys::NUMERIC_KEYS;
-pub use scene::Scene;
+pub use scene::{Scene, SolverTable};
 pub use study::{Study, StudyKind};
 
 /// The crate README's examples, compiled and run as doc tests so that they stay true.

@@ -25,6 +25,9 @@
 //! rtol = 1e-8
 //! atol = 1e-12
 //! max_steps = 20000000
+//! # or, instead of rtol and atol, the error wanted (relative): steady states to this fraction
+//! # of their amplitude and mean, transients to this fraction of L0 in D
+//! # tolerance = 1e-6
 //! [drive]                         # optional: what studies use when they do not say
 //! bias = 0.0                      # Phi_dc, V
 //! amplitude = 2000.0              # Phi_ac, V
@@ -35,9 +38,9 @@
 //! voltages = "0:6000:7"
 //! ```
 //!
-//! The `[actuator]` geometry is the library's [`GeometryParameters`] and `[solver]` is the
-//! library's [`SolverOptions`], read with their own serde and validated by their own
-//! constructors; a preset is looked up with [`Material::preset`]. An analysis reads only the
+//! The `[actuator]` geometry is the library's [`GeometryParameters`] and `[solver]` holds the
+//! library's [`SolverOptions`] (or a `tolerance` in their place, [`SolverTable`]), read with
+//! their own serde and validated by their own constructors; a preset is looked up with [`Material::preset`]. An analysis reads only the
 //! tables it needs: a static scene with no mass and no damping is complete. Unknown keys,
 //! wrong types, missing keys and invalid values are [`SceneError`]s that name the key path.
 
@@ -147,9 +150,10 @@ pub struct Scene {
     /// The damping law (dynamic analyses).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damping: Option<DampingTable>,
-    /// Solver settings: the library's [`SolverOptions`], any field omitted at its default.
+    /// Solver settings: the library's [`SolverOptions`], any field omitted at its default, or
+    /// a `tolerance`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub solver: Option<SolverOptions>,
+    pub solver: Option<SolverTable>,
     /// The default drive of the studies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drive: Option<DriveTable>,
@@ -166,6 +170,44 @@ pub struct Scene {
     pub directory: Option<PathBuf>,
 }
 
+/// The `[solver]` table: the ODE method and step cap, and either the tolerances rtol and atol
+/// of [`SolverOptions`] or a `tolerance`, the error wanted, relative: for steady states of
+/// their amplitude and mean (the library's `SteadyMethod::Tolerance`), for transients of L0 in
+/// D. Each omitted field is at its default.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SolverTable {
+    /// The ODE method.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub method: Option<dea_dynamics::Method>,
+    /// Relative tolerance.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance, in m and m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    /// The largest number of steps of one run.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_steps: Option<usize>,
+    /// The error wanted, relative, instead of rtol and atol.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+}
+
+impl SolverTable {
+    /// The solver options: the table's fields over the defaults.
+    #[must_use]
+    pub fn options(&self) -> SolverOptions {
+        let d = SolverOptions::default();
+        SolverOptions {
+            method: self.method.unwrap_or(d.method),
+            rtol: self.rtol.unwrap_or(d.rtol),
+            atol: self.atol.unwrap_or(d.atol),
+            max_steps: self.max_steps.unwrap_or(d.max_steps),
+        }
+    }
+}
+
 /// The scene as read, before its studies are parsed one by one (so that an error in a study
 /// names it).
 #[derive(Deserialize)]
@@ -176,7 +218,7 @@ struct RawScene {
     #[serde(default)]
     damping: Option<DampingTable>,
     #[serde(default)]
-    solver: Option<SolverOptions>,
+    solver: Option<SolverTable>,
     #[serde(default)]
     drive: Option<DriveTable>,
     #[serde(default)]
@@ -433,12 +475,40 @@ impl Scene {
 
     /// The solver options: `[solver]`, or the defaults.
     pub fn solver(&self) -> Result<SolverOptions, SceneError> {
-        let o = self.solver.unwrap_or_default();
+        let table = self.solver.unwrap_or_default();
+        let o = table.options();
         o.validate().map_err(|e| match e {
             dea_dynamics::DynamicsError::InvalidParameter(p) => parameter("solver", p),
             other => SceneError::Parse(other.to_string()),
         })?;
+        self.tolerance()?;
         Ok(o)
+    }
+
+    /// `solver.tolerance`, if given: finite, positive, below 1, and not beside rtol or atol.
+    pub fn tolerance(&self) -> Result<Option<f64>, SceneError> {
+        let table = self.solver.unwrap_or_default();
+        let Some(t) = table.tolerance else {
+            return Ok(None);
+        };
+        if let Some((key, _)) = [("solver.rtol", table.rtol), ("solver.atol", table.atol)]
+            .into_iter()
+            .find(|(_, v)| v.is_some())
+        {
+            return Err(SceneError::invalid(
+                key,
+                "given",
+                "absent beside solver.tolerance, which sets the tolerances itself",
+            ));
+        }
+        if !(t.is_finite() && t > 0.0 && t < 1.0) {
+            return Err(SceneError::invalid(
+                "solver.tolerance",
+                t,
+                "a relative error, finite, positive and below 1",
+            ));
+        }
+        Ok(Some(t))
     }
 
     /// The study named `name`.

@@ -8,14 +8,18 @@
 //! | failure-map | NAME.csv | X, Y, mode, voltage (V), displacement (m) |
 //! | parameter-study | NAME.csv | KEY, reference_position (m), displacement (m), mode, critical_voltage (V), critical_displacement (m), natural_frequency (Hz) (those reported), status |
 //! | transient | NAME.csv, NAME_section.csv, NAME_cycle.csv | time (s) or period (count), displacement (m, D − D0), velocity (m/s) |
-//! | frequency-response | NAME.csv | frequency (Hz), amplitude (m), mean (m, D − D0), stable, status |
-//! | resonance-study | NAME.csv, NAME_resonance.csv | KEY, frequency (Hz), amplitude (m), mean (m), stable, status; KEY, resonance_frequency (Hz), resonance_amplitude (m), bracketed, status |
+//! | frequency-response | NAME.csv | frequency (Hz), amplitude (m), mean (m, D − D0), stable, [error_estimate (relative), method,] status |
+//! | resonance-study | NAME.csv, NAME_resonance.csv | KEY, frequency (Hz), amplitude (m), mean (m), stable, [error_estimate, method,] status; KEY, resonance_frequency (Hz), resonance_amplitude (m), bracketed, status |
 //! | swept-sine | NAME.csv, NAME_spectrum.csv | time (s), displacement (m), drive_frequency (Hz); frequency (Hz), magnitude (m) |
 //! | identify-damping | NAME.csv | frequency (Hz), amplitude (m), damping (N s/m), fitted_damping (N s/m), status |
 //! | natural-frequency | NAME.csv | bias (V), frequency (Hz), position (m), status |
 //! | bifurcation | NAME.csv | amplitude (V), displacement (m, D − D0, one row per Poincaré point), velocity (m/s), lyapunov (1/s), period (1, 2, … or empty), status |
 //! | envelope | NAME.csv | frequency (Hz), amplitude_limit (V), limit, stroke (m, peak to peak), status |
 //! | branch | NAME.csv | parameter (Hz or V), frequency (Hz), amplitude (m), mean, max, min (m, D itself), stable, forward, failure (the limit the cycle crosses, or empty), special (`fold`, `period-doubling`, `neimark-sacker` on the rows of special points, after the branch's points) |
+//!
+//! Columns in brackets appear when the scene's `solver.tolerance` set the steady states:
+//! each point's relative `error_estimate` and the `method` chosen (`harmonic-balance-H` or
+//! `shooting-rtol-R`).
 
 use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
 use crate::study::Quantity;
@@ -198,18 +202,14 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
             }
         }
         Outcome::FrequencyResponse(c) => {
-            let mut t = Table::new(
-                name,
-                &["frequency", "amplitude", "mean", "stable", "status"],
-            );
-            response_rows(&mut t, None, c);
+            let accurate = to_tolerance(std::iter::once(c));
+            let mut t = Table::new(name, &response_header(None, accurate));
+            response_rows(&mut t, None, c, accurate);
             vec![t]
         }
         Outcome::ResonanceStudy { key, curves } => {
-            let mut t = Table::new(
-                name,
-                &[key, "frequency", "amplitude", "mean", "stable", "status"],
-            );
+            let accurate = to_tolerance(curves.iter().filter_map(|(_, c)| c.as_ref().ok()));
+            let mut t = Table::new(name, &response_header(Some(key), accurate));
             let mut r = Table::new(
                 format!("{name}_resonance"),
                 &[
@@ -223,7 +223,7 @@ pub fn tables(result: &StudyResult) -> Vec<Table> {
             for (v, c) in curves {
                 match c {
                     Ok(c) => {
-                        response_rows(&mut t, Some(*v), c);
+                        response_rows(&mut t, Some(*v), c, accurate);
                         let mut row = vec![number(*v)];
                         match &c.resonance {
                             Some(p) => row.extend([
@@ -421,13 +421,41 @@ pub fn branch_table(name: &str, branch: &dea_analysis::traced::TracedBranch) -> 
     t
 }
 
-fn response_rows(t: &mut Table, value: Option<f64>, c: &ResponseCurve) {
+/// Whether any point of the curves was found to a tolerance (and the tables carry each point's
+/// `error_estimate` and `method`).
+fn to_tolerance<'c>(mut curves: impl Iterator<Item = &'c ResponseCurve>) -> bool {
+    curves.any(|c| {
+        c.points
+            .iter()
+            .any(|(_, p)| p.as_ref().is_ok_and(|p| p.accuracy.is_some()))
+    })
+}
+
+/// The columns of a response table: the swept key's, if any, then the point's, with the
+/// accuracy's where the points were found to a tolerance.
+fn response_header(key: Option<&str>, accurate: bool) -> Vec<&str> {
+    let mut h: Vec<&str> = key.into_iter().collect();
+    h.extend(["frequency", "amplitude", "mean", "stable"]);
+    if accurate {
+        h.extend(["error_estimate", "method"]);
+    }
+    h.push("status");
+    h
+}
+
+fn response_rows(t: &mut Table, value: Option<f64>, c: &ResponseCurve, accurate: bool) {
     for (f, p) in &c.points {
         let mut row: Vec<String> = value.map(number).into_iter().collect();
         row.push(number(*f));
         row.extend(cells(p, 3, |p| {
             vec![number(p.amplitude), number(p.mean), p.stable.to_string()]
         }));
+        if accurate {
+            row.extend(cells(p, 2, |p| match p.accuracy {
+                Some(a) => vec![number(a.error_estimate), a.chosen.label()],
+                None => vec![String::new(); 2],
+            }));
+        }
         row.push(status(p));
         t.rows.push(row);
     }

@@ -180,15 +180,38 @@ impl HarmonicWorkspace {
     /// least 4H and 16.
     pub fn new(harmonics: usize) -> Result<Self, AnalysisError> {
         let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
-        let n = (4 * h).max(16).next_power_of_two();
+        Self::with_samples(h, default_samples(h))
+    }
+
+    /// The workspace for `harmonics` harmonics (1 to 256) on `samples` samples of the period
+    /// (a power of two, at least 4H and 16): more samples than [`HarmonicWorkspace::new`]'s
+    /// change the aliasing of the force's higher harmonics, which is how an error estimate
+    /// sees it. The error-estimate grid stays eight times the default N.
+    pub fn with_samples(harmonics: usize, samples: usize) -> Result<Self, AnalysisError> {
+        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
+        let n = default_samples(h);
+        if samples < n || !samples.is_power_of_two() {
+            return Err(ParameterError::count(
+                "samples",
+                samples,
+                "a power of two, at least 4H and 16",
+            )
+            .into());
+        }
         Ok(Self {
-            coarse: Basis::new(h, n),
+            coarse: Basis::new(h, samples),
             fine: Basis::new(h, 8 * n),
-            fft: FftPlanner::new().plan_fft_forward(n),
-            buf: vec![Complex::new(0.0, 0.0); n],
-            residual: vec![0.0; n],
-            stiffness: vec![0.0; n],
+            fft: FftPlanner::new().plan_fft_forward(samples),
+            buf: vec![Complex::new(0.0, 0.0); samples],
+            residual: vec![0.0; samples],
+            stiffness: vec![0.0; samples],
         })
+    }
+
+    /// N, the samples of the solution grid.
+    #[must_use]
+    pub fn samples(&self) -> usize {
+        self.coarse.n
     }
 
     /// H, the number of harmonics.
@@ -196,6 +219,11 @@ impl HarmonicWorkspace {
     pub fn harmonics(&self) -> usize {
         self.coarse.h
     }
+}
+
+/// The default N for H harmonics: the smallest power of two at least 4H and 16.
+pub(crate) fn default_samples(h: usize) -> usize {
+    (4 * h).max(16).next_power_of_two()
 }
 
 /// The harmonic-balance orbit of `model` under a sine `forcing`, starting from `guess`
@@ -247,6 +275,28 @@ pub fn harmonic_balance_in(
     guess: Option<&[f64]>,
     options: &HarmonicOptions,
 ) -> Result<HarmonicOrbit, AnalysisError> {
+    let converged = converge_in(ws, model, forcing, guess, options)?;
+    Ok(orbit_of(ws, model, forcing, converged))
+}
+
+/// Newton's converged Fourier coefficients, before the orbit's extremes and error estimate.
+pub(crate) struct Converged {
+    /// [a0, a1, b1, ..., aH, bH], in m.
+    pub(crate) coefficients: Vec<f64>,
+    /// Newton iterations taken.
+    pub(crate) iterations: usize,
+    /// Evaluations of the force balance.
+    pub(crate) force_evaluations: u64,
+}
+
+/// Newton's method of [`harmonic_balance_in`], without the orbit's extremes.
+pub(crate) fn converge_in(
+    ws: &mut HarmonicWorkspace,
+    model: &Model,
+    forcing: &SineForcing,
+    guess: Option<&[f64]>,
+    options: &HarmonicOptions,
+) -> Result<Converged, AnalysisError> {
     options.validate()?;
     if ws.harmonics() != options.harmonics {
         return Err(ParameterError::count(
@@ -257,12 +307,10 @@ pub fn harmonic_balance_in(
         .into());
     }
     forcing.check_below_failure(model)?;
-    let (frequency, period, bias) = (forcing.frequency(), forcing.period(), forcing.bias());
+    let (frequency, period) = (forcing.frequency(), forcing.period());
     let drive = forcing.to_drive();
     let h = options.harmonics;
-    let omega = TAU / period;
     let a = model.actuator();
-    let n = ws.coarse.n;
     let dim = 2 * h + 1;
     let mut c = match guess {
         Some(g) if g.len() == dim => g.to_vec(),
@@ -333,6 +381,36 @@ pub fn harmonic_balance_in(
             *ci += scale * delta[(i, 0)];
         }
     }
+    Ok(Converged {
+        coefficients: c,
+        iterations,
+        force_evaluations: evals,
+    })
+}
+
+/// The orbit of converged coefficients: its extremes, residual on the fine grid and start.
+pub(crate) fn orbit_of(
+    ws: &HarmonicWorkspace,
+    model: &Model,
+    forcing: &SineForcing,
+    converged: Converged,
+) -> HarmonicOrbit {
+    let Converged {
+        coefficients: c,
+        iterations,
+        force_evaluations: mut evals,
+    } = converged;
+    let (frequency, period, bias) = (forcing.frequency(), forcing.period(), forcing.bias());
+    let drive = forcing.to_drive();
+    let omega = TAU / period;
+    let a = model.actuator();
+    let n = ws.fine.n / 8;
+    let m = model.mass();
+    let zeta = model.damping().at_frequency(frequency);
+    let k0 = a
+        .stiffness(a.reference_position(), 0.0)
+        .map_or(f64::MIN_POSITIVE, f64::abs)
+        .max(f64::MIN_POSITIVE);
     // The residual on a grid eight times finer, and the extremes of D: every local extreme of
     // that grid, polished by Newton's method on Ḋ(τ) = 0 with the series' exact derivatives.
     #[allow(clippy::cast_precision_loss)]
@@ -384,7 +462,7 @@ pub fn harmonic_balance_in(
         .abs()
         .max(f64::MIN_POSITIVE);
     let [d0, v0, _] = ws.coarse.state(&c, omega, 0);
-    Ok(HarmonicOrbit {
+    HarmonicOrbit {
         frequency,
         period,
         amplitude: 0.5 * (max - min),
@@ -397,7 +475,16 @@ pub fn harmonic_balance_in(
         iterations,
         force_evaluations: evals,
         coefficients: c,
-    })
+    }
+}
+
+/// Half the peak-to-peak of the series `c` over the workspace's N samples, in m: the amplitude
+/// to within the sampling, without the extremes' polishing.
+pub(crate) fn sampled_amplitude(ws: &HarmonicWorkspace, c: &[f64]) -> f64 {
+    let (max, min) = (0..ws.coarse.n)
+        .map(|j| ws.coarse.state(c, 1.0, j)[0])
+        .fold((f64::MIN, f64::MAX), |(hi, lo), d| (hi.max(d), lo.min(d)));
+    0.5 * (max - min)
 }
 
 /// (D, Ḋ, D̈) of the series at any τ.

@@ -60,8 +60,19 @@ impl TraceOptions {
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.shooting.validate()?;
         self.continuation.validate()?;
-        if let SteadyMethod::HarmonicBalance(h) = self.method {
-            check::count("harmonics", h, 1, 256, "between 1 and 256")?;
+        match self.method {
+            SteadyMethod::HarmonicBalance(h) => {
+                check::count("harmonics", h, 1, 256, "between 1 and 256")?;
+            }
+            SteadyMethod::Tolerance(t) => {
+                return Err(ParameterError {
+                    name: "tolerance",
+                    value: t,
+                    requirement: "absent: a traced branch keeps one method along it; give harmonics or shooting",
+                }
+                .into());
+            }
+            SteadyMethod::Shooting => {}
         }
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
         Ok(())

@@ -258,6 +258,7 @@ impl<'m> BranchTracer<'m> {
             min,
             multipliers,
             margins,
+            accuracy: None,
         };
         Ok((point, start))
     }

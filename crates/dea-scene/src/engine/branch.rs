@@ -83,7 +83,8 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<Option<BranchPlan>
         }
     };
     let options = TraceOptions {
-        method: steady_method(*method, *harmonics)?,
+        // A traced branch keeps one method along it: the scene's tolerance does not apply.
+        method: steady_method(*method, *harmonics, None)?,
         shooting: ShootingOptions {
             solver: s.solver()?,
             ..ShootingOptions::default()

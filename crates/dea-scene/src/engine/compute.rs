@@ -219,12 +219,16 @@ impl DynamicsPlan {
                 values,
                 frequencies,
             } => {
-                let options = ResponseOptions::default();
                 let curves = values
                     .par_iter()
                     .map(|&v| {
-                        let c = with_value(scene, key, v)
-                            .and_then(|s| curve_of(&s, frequencies, &options, tick));
+                        let c = with_value(scene, key, v).and_then(|s| {
+                            let options = ResponseOptions {
+                                method: super::dynamics::steady_method(None, None, s.tolerance()?)?,
+                                ..ResponseOptions::default()
+                            };
+                            curve_of(&s, frequencies, &options, tick)
+                        });
                         (v, c)
                     })
                     .collect();

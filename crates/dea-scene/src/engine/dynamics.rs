@@ -146,11 +146,16 @@ fn steady_scene(
 }
 
 /// A study's steady-state method: its `method` (harmonic balance by default) with its
-/// `harmonics` (8 by default, 1 to 256).
+/// `harmonics` (8 by default, 1 to 256); where the study names neither, the scene's
+/// `solver.tolerance` when there is one (`tolerance`).
 pub(crate) fn steady_method(
     method: Option<SteadyChoice>,
     harmonics: Option<usize>,
+    tolerance: Option<f64>,
 ) -> Result<SteadyMethod, SceneError> {
+    if let (None, None, Some(t)) = (method, harmonics, tolerance) {
+        return Ok(SteadyMethod::Tolerance(t));
+    }
     let harmonics = harmonics.unwrap_or(8);
     if !(1..=256).contains(&harmonics) {
         return Err(SceneError::invalid(
@@ -294,7 +299,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
         } => {
             let s = steady_scene(scene, *b, *a, "a frequency response needs Phi_ac")?;
             let options = ResponseOptions {
-                method: steady_method(*method, *harmonics)?,
+                method: steady_method(*method, *harmonics, s.tolerance()?)?,
                 ..ResponseOptions::default()
             };
             DynamicsPlan::Response {

@@ -4,7 +4,8 @@
 //! points by golden-section search on the amplitude, so the reported peak is not the largest
 //! grid value. Each point is an orbit with its extremes, multipliers and margins to failure,
 //! or a typed reason why there is none ([`crate::reasons`]): one failing point never aborts a
-//! curve.
+//! curve. With [`SteadyMethod::Tolerance`] each point is found to a requested relative error
+//! by the cheapest method that meets it, and carries its estimate ([`tolerance`]).
 
 use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
 use dea_numerics::roots::golden_section_max;
@@ -18,7 +19,12 @@ use crate::forcing::{SineDrive, SineForcing};
 use crate::harmonic::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, harmonic_balance_in};
 use crate::margins::{OrbitMargins, orbit_margins};
 pub use crate::reasons::{FailedPoint, SteadyFailure};
-use crate::shooting::{ShootingOptions, periodic_orbit};
+use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
+
+pub mod tolerance;
+
+pub use tolerance::{ChosenMethod, STEADY_TOLERANCE_FLOOR, SteadyAccuracy};
+use tolerance::{Found, ToleranceSolver};
 
 /// One point of a frequency response: a periodic orbit inside every limit.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -39,6 +45,11 @@ pub struct ResponsePoint {
     pub multipliers: [Multiplier; 2],
     /// The smallest margin over the cycle to each limit, and where.
     pub margins: OrbitMargins,
+    /// How the orbit met a requested tolerance ([`SteadyMethod::Tolerance`]): the method
+    /// chosen and the error estimate. Absent for the other methods; in JSON its fields
+    /// (`tolerance`, `chosen`, `error_estimate`) sit beside the point's.
+    #[serde(flatten)]
+    pub accuracy: Option<SteadyAccuracy>,
 }
 
 /// The resonance of a frequency response, refined between grid points.
@@ -77,6 +88,11 @@ pub enum SteadyMethod {
     /// [`ResponseOptions::stability_solver`], and a point where harmonic balance does not
     /// converge falls back to shooting.
     HarmonicBalance(usize),
+    /// A target relative error on each orbit's amplitude and mean, from
+    /// [`STEADY_TOLERANCE_FLOOR`] to below 1: harmonic balance with the harmonics raised until
+    /// its error estimate meets it, shooting where harmonic balance cannot
+    /// ([`tolerance`]); each point reports the method chosen and its estimate.
+    Tolerance(f64),
 }
 
 /// Options of a frequency response.
@@ -103,8 +119,14 @@ impl ResponseOptions {
     /// tolerance in (0, 1) and the stability solver.
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.shooting.validate()?;
-        if let SteadyMethod::HarmonicBalance(h) = self.method {
-            check::count("harmonics", h, 1, 256, "between 1 and 256")?;
+        match self.method {
+            SteadyMethod::HarmonicBalance(h) => {
+                check::count("harmonics", h, 1, 256, "between 1 and 256")?;
+            }
+            SteadyMethod::Tolerance(t) => {
+                tolerance::check_tolerance(t)?;
+            }
+            SteadyMethod::Shooting => {}
         }
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
         // The stability solver's errors name it, to tell them from the shooting solver's.
@@ -152,27 +174,35 @@ struct Steady {
     stats: RunStats,
 }
 
-/// What a frequency response keeps between its points: the options and, for harmonic balance,
-/// the workspace built once for its number of harmonics.
+/// What a frequency response keeps between its points: the options and the method's state
+/// (for harmonic balance the workspace built once for its number of harmonics; to a
+/// tolerance, one per number of harmonics used).
 struct Solver<'o> {
     options: &'o ResponseOptions,
-    harmonic: Option<(HarmonicOptions, HarmonicWorkspace)>,
+    engine: Engine,
+}
+
+enum Engine {
+    Shooting,
+    Harmonic(HarmonicOptions, HarmonicWorkspace),
+    Tolerance(ToleranceSolver),
 }
 
 impl<'o> Solver<'o> {
     fn new(options: &'o ResponseOptions) -> Result<Self, AnalysisError> {
         options.validate()?;
-        let harmonic = match options.method {
-            SteadyMethod::HarmonicBalance(h) => Some((
+        let engine = match options.method {
+            SteadyMethod::HarmonicBalance(h) => Engine::Harmonic(
                 HarmonicOptions {
                     harmonics: h,
                     ..HarmonicOptions::default()
                 },
                 HarmonicWorkspace::new(h)?,
-            )),
-            SteadyMethod::Shooting => None,
+            ),
+            SteadyMethod::Tolerance(t) => Engine::Tolerance(ToleranceSolver::new(t)?),
+            SteadyMethod::Shooting => Engine::Shooting,
         };
-        Ok(Self { options, harmonic })
+        Ok(Self { options, engine })
     }
 
     /// The steady state at drive frequency f by the chosen method, from the nearest known
@@ -185,11 +215,24 @@ impl<'o> Solver<'o> {
         near: Option<&Steady>,
     ) -> Result<Steady, AnalysisError> {
         let forcing = drive.at(f)?;
-        if let Some((hb_opts, ws)) = &mut self.harmonic {
-            let guess = near.and_then(|n| n.coefficients.as_deref());
-            if let Ok(o) = harmonic_balance_in(ws, model, &forcing, guess, hb_opts) {
-                return self.harmonic_point(model, &forcing, o);
+        match &mut self.engine {
+            Engine::Harmonic(hb_opts, ws) => {
+                let guess = near.and_then(|n| n.coefficients.as_deref());
+                if let Ok(o) = harmonic_balance_in(ws, model, &forcing, guess, hb_opts) {
+                    return self.harmonic_point(model, &forcing, o, None);
+                }
             }
+            Engine::Tolerance(t) => {
+                let near = near.and_then(|n| {
+                    let c = n.coefficients.as_deref()?;
+                    Some((c, n.start, n.point.amplitude))
+                });
+                return match t.steady(model, &forcing, near)? {
+                    (Found::Harmonic(o), acc) => self.harmonic_point(model, &forcing, o, Some(acc)),
+                    (Found::Shooting(o), acc) => Ok(shooting_point(o, Some(acc))),
+                };
+            }
+            Engine::Shooting => {}
         }
         let o = periodic_orbit(
             model,
@@ -197,21 +240,7 @@ impl<'o> Solver<'o> {
             near.map(|n| n.start),
             &self.options.shooting,
         )?;
-        Ok(Steady {
-            point: ResponsePoint {
-                frequency: f,
-                amplitude: o.amplitude,
-                mean: o.mean,
-                stable: o.stable,
-                max: o.max,
-                min: o.min,
-                multipliers: o.multipliers,
-                margins: o.margins,
-            },
-            start: o.start,
-            coefficients: None,
-            stats: o.stats,
-        })
+        Ok(shooting_point(o, None))
     }
 
     /// A harmonic-balance orbit as a response point, with its stability from one monodromy
@@ -221,6 +250,7 @@ impl<'o> Solver<'o> {
         model: &Model,
         forcing: &SineForcing,
         o: HarmonicOrbit,
+        accuracy: Option<SteadyAccuracy>,
     ) -> Result<Steady, AnalysisError> {
         let map = flow_map(
             model,
@@ -244,11 +274,32 @@ impl<'o> Solver<'o> {
                 min: o.min,
                 multipliers: mu,
                 margins,
+                accuracy,
             },
             start: o.start,
             coefficients: Some(o.coefficients),
             stats,
         })
+    }
+}
+
+/// A shooting orbit as a response point.
+fn shooting_point(o: PeriodicOrbit, accuracy: Option<SteadyAccuracy>) -> Steady {
+    Steady {
+        point: ResponsePoint {
+            frequency: o.frequency,
+            amplitude: o.amplitude,
+            mean: o.mean,
+            stable: o.stable,
+            max: o.max,
+            min: o.min,
+            multipliers: o.multipliers,
+            margins: o.margins,
+            accuracy,
+        },
+        start: o.start,
+        coefficients: None,
+        stats: o.stats,
     }
 }
 

@@ -1,0 +1,355 @@
+//! Steady states to a requested relative error on the amplitude and the mean
+//! ([`super::SteadyMethod::Tolerance`]): the cheapest method that meets it, with the estimate
+//! that shows it did.
+//!
+//! **Harmonic balance first.** Its truncation error falls geometrically with the number of
+//! harmonics H for the smooth orbits of this model, so the error of the answer at H is
+//! estimated by its difference from the answer at the next H of a ladder
+//! (1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 20, 24, 32, 48): the finer one, whose error is smaller
+//! still, is returned with the difference as its `error_estimate`. While the difference is
+//! above the target H climbs the ladder; each point starts at the level its neighbour
+//! needed (one lower when the neighbour had three orders of magnitude to spare), so a
+//! response costs two harmonic-balance solves per point, the finer started from the coarser's
+//! coefficients. Newton's tolerance is set from the target and the amplitude (a thousandth of
+//! the target's share of L0, between 1e-15 and the default 1e-12), so a small amplitude is not
+//! left to a residual set for large ones.
+//!
+//! **Shooting where harmonic balance cannot** (Newton does not converge, or the ladder ends):
+//! shooting at rtol = 0.1 × target (atol the same fraction of the amplitude) checked against a
+//! run 20 times tighter, tightened until met ([`crate::accuracy`]'s pair of runs).
+//!
+//! The small-signal linear model is not a rung: its error at the paper's resonance is 2e-4 at
+//! 2 kV (docs/performance.md) and has no bound short of solving the nonlinear orbit, which
+//! harmonic balance with one or two harmonics does in about 25 µs.
+
+use dea_dynamics::{Model, SolverOptions};
+use dea_numerics::{ParameterError, check};
+use serde::{Deserialize, Serialize};
+
+use crate::accuracy::refine;
+use crate::error::AnalysisError;
+use crate::forcing::SineForcing;
+use crate::harmonic::{
+    Converged, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, converge_in, default_samples,
+    orbit_of, sampled_amplitude,
+};
+use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
+
+/// The smallest relative target that double precision delivers for the amplitude and the mean
+/// (the shooting fallback's sampled extremes are good to about 1e-10 of the amplitude).
+pub const STEADY_TOLERANCE_FLOOR: f64 = 1e-10;
+
+/// The smallest rtol of the shooting fallback.
+const SHOOTING_RTOL_FLOOR: f64 = 1e-13;
+
+/// The numbers of harmonics tried, in order.
+const LADDER: [usize; 11] = [1, 2, 4, 6, 8, 12, 16, 24, 32, 48, 64];
+
+/// Newton's tolerance in harmonic balance and shooting, as a fraction of L0, is kept between
+/// these: the lower one is about a hundred round-offs of the force balance.
+const NEWTON_TOLERANCE: (f64, f64) = (1e-15, 1e-12);
+
+/// The method and settings that met a tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "method", rename_all = "kebab-case")]
+pub enum ChosenMethod {
+    /// Harmonic balance with this many harmonics.
+    HarmonicBalance {
+        /// H.
+        harmonics: usize,
+    },
+    /// Shooting with these ODE tolerances.
+    Shooting {
+        /// The relative tolerance of each period's integration.
+        rtol: f64,
+        /// The absolute tolerance, in m and m/s.
+        atol: f64,
+    },
+}
+
+impl ChosenMethod {
+    /// `harmonic-balance-H` or `shooting-rtol-R`, as tables name it.
+    #[must_use]
+    pub fn label(&self) -> String {
+        match self {
+            Self::HarmonicBalance { harmonics } => format!("harmonic-balance-{harmonics}"),
+            Self::Shooting { rtol, .. } => format!("shooting-rtol-{rtol:e}"),
+        }
+    }
+}
+
+/// How a steady state met its tolerance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SteadyAccuracy {
+    /// The requested relative error on the amplitude and the mean.
+    pub tolerance: f64,
+    /// The method and settings of the answer.
+    pub chosen: ChosenMethod,
+    /// The estimated relative error of the answer: the larger of |ΔA|/A and |Δmean|/|mean|
+    /// between the answer and one at the next coarser setting (an over-estimate, usually by
+    /// an order of magnitude or more).
+    pub error_estimate: f64,
+}
+
+/// Checks a relative steady-state tolerance: finite, at least [`STEADY_TOLERANCE_FLOOR`] and
+/// below 1.
+pub(crate) fn check_tolerance(tolerance: f64) -> Result<f64, AnalysisError> {
+    check::positive("tolerance", tolerance)?;
+    if !(STEADY_TOLERANCE_FLOOR..1.0).contains(&tolerance) {
+        return Err(ParameterError {
+            name: "tolerance",
+            value: tolerance,
+            requirement: "a relative error of at least the floor of 1e-10 that double precision delivers for the amplitude and mean, and below 1",
+        }
+        .into());
+    }
+    Ok(tolerance)
+}
+
+/// An orbit found to a tolerance.
+pub(super) enum Found {
+    Harmonic(HarmonicOrbit),
+    Shooting(PeriodicOrbit),
+}
+
+/// What a response to a tolerance keeps between points: the workspaces built so far (one per
+/// rung, built when first needed) and the rung the last point started from.
+pub(super) struct ToleranceSolver {
+    tolerance: f64,
+    workspaces: Vec<Option<HarmonicWorkspace>>,
+    level: usize,
+}
+
+impl ToleranceSolver {
+    pub(super) fn new(tolerance: f64) -> Result<Self, AnalysisError> {
+        Ok(Self {
+            tolerance: check_tolerance(tolerance)?,
+            workspaces: LADDER.iter().map(|_| None).collect(),
+            level: 0,
+        })
+    }
+
+    /// The steady state under `forcing` to the tolerance, from a neighbour's coefficients,
+    /// start and amplitude when there is one.
+    pub(super) fn steady(
+        &mut self,
+        model: &Model,
+        forcing: &SineForcing,
+        near: Option<(&[f64], [f64; 2], f64)>,
+    ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
+        let l0 = model.actuator().geometry().support_length();
+        let mut level = self.level;
+        let guess = near.map(|(c, ..)| resized(c, LADDER[level]));
+        let hint = near.map(|(.., a)| a);
+        let mut evaluations = 0;
+        if let Ok((mut coarse, _)) = self.converge(level, model, forcing, guess.as_deref(), hint) {
+            evaluations += coarse.force_evaluations;
+            while level + 1 < LADDER.len() {
+                let fine_level = level + 1;
+                let guess = resized(&coarse.coefficients, LADDER[fine_level]);
+                let hint = Some(self.amplitude(level, &coarse.coefficients)?);
+                let Ok((mut fine, newton)) =
+                    self.converge(fine_level, model, forcing, Some(&guess), hint)
+                else {
+                    break;
+                };
+                evaluations += fine.force_evaluations;
+                let amplitude = self.amplitude(fine_level, &fine.coefficients)?;
+                let floor = round_off(fine.coefficients[0], amplitude)
+                    .max(newton * l0 / amplitude.max(f64::MIN_POSITIVE));
+                if floor > self.tolerance {
+                    // More harmonics cannot help: Newton's floor or round-off is the error.
+                    break;
+                }
+                let estimate =
+                    coefficient_difference(&coarse.coefficients, &fine.coefficients, amplitude)
+                        .max(floor);
+                if estimate <= self.tolerance {
+                    self.level = if estimate < 1e-3 * self.tolerance {
+                        level.saturating_sub(1)
+                    } else {
+                        level
+                    };
+                    fine.force_evaluations = evaluations;
+                    let orbit = orbit_of(self.workspace(fine_level)?, model, forcing, fine);
+                    let accuracy = SteadyAccuracy {
+                        tolerance: self.tolerance,
+                        chosen: ChosenMethod::HarmonicBalance {
+                            harmonics: LADDER[fine_level],
+                        },
+                        error_estimate: estimate,
+                    };
+                    return Ok((Found::Harmonic(orbit), accuracy));
+                }
+                level = fine_level;
+                coarse = fine;
+            }
+        }
+        self.shoot(model, forcing, near.map(|(_, s, _)| s), hint)
+    }
+
+    /// The workspace of rung `level` (twice the default samples), built when first needed.
+    fn workspace(&mut self, level: usize) -> Result<&mut HarmonicWorkspace, AnalysisError> {
+        let h = LADDER[level];
+        Ok(match &mut self.workspaces[level] {
+            Some(ws) => ws,
+            slot => slot.insert(HarmonicWorkspace::with_samples(h, 2 * default_samples(h))?),
+        })
+    }
+
+    /// The sampled amplitude of coefficients at rung `level`.
+    fn amplitude(&mut self, level: usize, c: &[f64]) -> Result<f64, AnalysisError> {
+        Ok(sampled_amplitude(self.workspace(level)?, c))
+    }
+
+    /// Newton's method of harmonic balance at rung `level`, its tolerance set from the
+    /// amplitude (the hint's, or, without one, polished once the amplitude is known); the
+    /// coefficients and the Newton tolerance used (a fraction of k0 L0).
+    fn converge(
+        &mut self,
+        level: usize,
+        model: &Model,
+        forcing: &SineForcing,
+        guess: Option<&[f64]>,
+        hint: Option<f64>,
+    ) -> Result<(Converged, f64), AnalysisError> {
+        let (l0, tol) = (model.actuator().geometry().support_length(), self.tolerance);
+        let h = LADDER[level];
+        let ws = self.workspace(level)?;
+        let newton = |amplitude: Option<f64>| HarmonicOptions {
+            harmonics: h,
+            tolerance: newton_tolerance(tol, amplitude, l0),
+            ..HarmonicOptions::default()
+        };
+        let first = newton(hint);
+        let o = converge_in(ws, model, forcing, guess, &first)?;
+        let needed = newton(Some(sampled_amplitude(ws, &o.coefficients)));
+        if needed.tolerance < first.tolerance {
+            let mut polished = converge_in(ws, model, forcing, Some(&o.coefficients), &needed)?;
+            polished.force_evaluations += o.force_evaluations;
+            return Ok((polished, needed.tolerance));
+        }
+        Ok((o, first.tolerance))
+    }
+
+    /// Shooting to the tolerance by a pair of runs, tightened until they agree.
+    fn shoot(
+        &self,
+        model: &Model,
+        forcing: &SineForcing,
+        start: Option<[f64; 2]>,
+        hint: Option<f64>,
+    ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
+        let l0 = model.actuator().geometry().support_length();
+        let base = ShootingOptions::default();
+        let amplitude = hint.unwrap_or(1e-3 * l0);
+        let newton = newton_tolerance(self.tolerance, Some(amplitude), l0);
+        let frequency = forcing.frequency();
+        let settings = |scale: f64| {
+            let rtol = (0.1 * self.tolerance * scale).min(1e-4);
+            ShootingOptions {
+                solver: SolverOptions {
+                    rtol,
+                    atol: rtol * amplitude,
+                    ..base.solver
+                },
+                tolerance: newton,
+                ..base
+            }
+        };
+        let mut stats = dea_dynamics::RunStats::default();
+        let r = refine(
+            self.tolerance,
+            |scale| {
+                let s = settings(scale);
+                // Tighter than this the integration's round-off is the error.
+                if s.solver.rtol < SHOOTING_RTOL_FLOOR {
+                    return Err(AnalysisError::SteadyToleranceNotMet {
+                        frequency,
+                        tolerance: self.tolerance,
+                        reason: format!(
+                            "shooting would need rtol {} below its floor {SHOOTING_RTOL_FLOOR}",
+                            s.solver.rtol
+                        ),
+                    });
+                }
+                let o = periodic_orbit(model, forcing, start, &s)?;
+                stats = stats + o.stats;
+                Ok(o)
+            },
+            |a, b| {
+                Ok(
+                    relative_difference((a.amplitude, a.mean), (b.amplitude, b.mean))
+                        .max(round_off(b.mean, b.amplitude))
+                        .max(newton * l0 / b.amplitude.max(f64::MIN_POSITIVE)),
+                )
+            },
+        )?;
+        if r.estimate > self.tolerance {
+            return Err(AnalysisError::SteadyToleranceNotMet {
+                frequency,
+                tolerance: self.tolerance,
+                reason: format!("the last error estimate is {}", r.estimate),
+            });
+        }
+        let solver = settings(r.scale).solver;
+        let mut orbit = r.answer;
+        orbit.stats = stats;
+        let accuracy = SteadyAccuracy {
+            tolerance: self.tolerance,
+            chosen: ChosenMethod::Shooting {
+                rtol: solver.rtol,
+                atol: solver.atol,
+            },
+            error_estimate: r.estimate,
+        };
+        Ok((Found::Shooting(orbit), accuracy))
+    }
+}
+
+/// Newton's tolerance (a fraction of L0) for a relative target on an orbit of `amplitude`.
+fn newton_tolerance(tolerance: f64, amplitude: Option<f64>, l0: f64) -> f64 {
+    amplitude.map_or(NEWTON_TOLERANCE.1, |a| {
+        (1e-3 * tolerance * a / l0).clamp(NEWTON_TOLERANCE.0, NEWTON_TOLERANCE.1)
+    })
+}
+
+/// The relative error in an amplitude that the round-off of D itself makes: a few units in the
+/// last place of the mean position, over the amplitude. An estimate is never below it.
+fn round_off(mean: f64, amplitude: f64) -> f64 {
+    4.0 * f64::EPSILON * mean.abs() / amplitude.max(f64::MIN_POSITIVE)
+}
+
+/// The larger relative difference of amplitude and mean between two answers, relative to the
+/// second.
+fn relative_difference(a: (f64, f64), b: (f64, f64)) -> f64 {
+    let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(f64::MIN_POSITIVE);
+    rel(a.0, b.0).max(rel(a.1, b.1))
+}
+
+/// The larger of the bound Σₖ |Δcₖ| on the change of D − a0 over the cycle (which bounds the
+/// change of the amplitude) relative to `amplitude`, and the relative change of the mean a0,
+/// between two series (the shorter padded with zeros).
+fn coefficient_difference(a: &[f64], b: &[f64], amplitude: f64) -> f64 {
+    let at = |c: &[f64], i: usize| c.get(i).copied().unwrap_or(0.0);
+    let harmonics = (a.len().max(b.len()) - 1) / 2;
+    let change: f64 = (1..=harmonics)
+        .map(|k| {
+            let (da, db) = (
+                at(a, 2 * k - 1) - at(b, 2 * k - 1),
+                at(a, 2 * k) - at(b, 2 * k),
+            );
+            da.hypot(db)
+        })
+        .sum();
+    let mean = (a[0] - b[0]).abs() / b[0].abs().max(f64::MIN_POSITIVE);
+    (change / amplitude.max(f64::MIN_POSITIVE)).max(mean)
+}
+
+/// Fourier coefficients [a0, a1, b1, …] cut or padded with zeros to `h` harmonics.
+fn resized(c: &[f64], h: usize) -> Vec<f64> {
+    let mut out = vec![0.0; 2 * h + 1];
+    let n = out.len().min(c.len());
+    out[..n].copy_from_slice(&c[..n]);
+    out
+}
