@@ -195,7 +195,7 @@ fn agree(task: &str, peer: &str, dea: &str) -> Result<String, String> {
                 .iter()
                 .zip(&b)
                 .fold(0.0_f64, |m, (x, y)| m.max((x - y).abs()));
-            (m, 1e-9, "m, largest |ΔD|")
+            (m, 1e-9, "m, largest difference in D")
         }
         "T2" => {
             let a = numbers(&p, "amplitude");
