@@ -10,8 +10,11 @@
 //! - `bench-peer`: times the scipy peer (`bench/peer/`) and `dea` on the three tasks of the
 //!   comparison as whole processes, checks their answers agree, and writes the ratios into
 //!   docs/performance.md.
+//! - `cost-growth` (on the release build): how each analysis's cost grows with its work, the
+//!   fitted exponent and the two-thread speed-up, into docs/performance.md.
 
 mod figures;
+mod growth;
 mod peer;
 mod perf;
 
@@ -42,9 +45,10 @@ fn main() -> ExitCode {
         ["reproduce-figures", "--check"] => reproduce(true),
         ["work-precision"] => perf::work_precision(&root()),
         ["bench-peer"] => peer::bench_peer(&root()),
+        ["cost-growth"] => growth::cost_growth(&root()),
         _ => {
             eprintln!(
-                "usage: cargo xtask reproduce-figures [--check] | work-precision | bench-peer"
+                "usage: cargo xtask reproduce-figures [--check] | work-precision | bench-peer | cost-growth"
             );
             return ExitCode::from(2);
         }
@@ -151,6 +155,25 @@ fn compare_amplitudes(points: &[[f64; 2]], path: &Path) -> Vec<String> {
         )],
         Err(e) => vec![format!("{name}: {e} (run cargo xtask reproduce-figures)")],
     }
+}
+
+/// Replaces the generated section of docs/performance.md that starts with `begin` and ends with
+/// the line `end` by `section`, or appends it under `heading` if there is none yet.
+fn replace_section(
+    root: &Path,
+    (begin, end): (&str, &str),
+    section: &str,
+    heading: &str,
+) -> Result<(), String> {
+    let path = root.join("docs").join("performance.md");
+    let old = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let new = match (old.find(begin), old.find(end)) {
+        (Some(a), Some(b)) => format!("{}{section}{}", &old[..a], &old[b + end.len()..]),
+        _ => format!("{old}\n## {heading}\n\n{section}"),
+    };
+    write(&path, new.as_bytes())?;
+    eprintln!("wrote {}", path.display());
+    Ok(())
 }
 
 fn write(path: &Path, bytes: &[u8]) -> Result<(), String> {

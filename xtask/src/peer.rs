@@ -124,15 +124,7 @@ pub fn bench_peer(root: &Path) -> Result<(), String> {
          | task | peer, DOP853 | peer, LSODA | `dea` | ratio | agreement |\n|---|---|---|---|---|---|\n\
          {rows}{END}"
     );
-    let path = root.join("docs").join("performance.md");
-    let old = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let new = match (old.find(BEGIN), old.find(END)) {
-        (Some(a), Some(b)) => format!("{}{section}{}", &old[..a], &old[b + END.len()..]),
-        _ => format!("{old}\n## The peer, side by side\n\n{section}"),
-    };
-    crate::write(&path, new.as_bytes())?;
-    eprintln!("wrote {}", path.display());
-    Ok(())
+    crate::replace_section(root, (BEGIN, END), &section, "The peer, side by side")
 }
 
 /// The peer's Python, in `target/peer-venv`, made on first use.

@@ -21,12 +21,12 @@ use dea_scene::plot::{Mark, Series, chart};
 
 type R<T> = Result<T, String>;
 
-fn err(e: impl std::fmt::Display) -> String {
+pub(crate) fn err(e: impl std::fmt::Display) -> String {
     e.to_string()
 }
 
 /// The median wall time in seconds of `f` over `repeats` runs (at least one), and its result.
-fn timed<T>(repeats: usize, mut f: impl FnMut() -> R<T>) -> R<(f64, T)> {
+pub(crate) fn timed<T>(repeats: usize, mut f: impl FnMut() -> R<T>) -> R<(f64, T)> {
     let mut times = Vec::new();
     let mut out = None;
     for _ in 0..repeats.max(1) {
@@ -307,7 +307,7 @@ fn table(rows: &[Row], cost: f64) -> String {
     s
 }
 
-fn human(secs: f64) -> String {
+pub(crate) fn human(secs: f64) -> String {
     if secs >= 1.0 {
         format!("{secs:.2} s")
     } else if secs >= 1e-3 {
@@ -396,21 +396,10 @@ pub fn work_precision(root: &std::path::Path) -> R<()> {
         ));
     }
     s.push_str("<!-- work-precision:end -->\n");
-    let path = root.join("docs").join("performance.md");
-    let old = std::fs::read_to_string(&path).unwrap_or_default();
-    let new = match (
-        old.find("<!-- work-precision:begin"),
-        old.find("<!-- work-precision:end -->"),
-    ) {
-        (Some(a), Some(b)) => format!(
-            "{}{}{}",
-            &old[..a],
-            s,
-            &old[b + "<!-- work-precision:end -->\n".len().min(old.len() - b)..]
-        ),
-        _ => format!("{old}\n## Work-precision measurements\n\n{s}"),
-    };
-    crate::write(&path, new.as_bytes())?;
-    eprintln!("wrote {}", path.display());
-    Ok(())
+    crate::replace_section(
+        root,
+        ("<!-- work-precision:begin", "<!-- work-precision:end -->\n"),
+        &s,
+        "Work-precision measurements",
+    )
 }

@@ -198,6 +198,26 @@ impl Actuator {
         })
     }
 
+    /// (r0, r1) of R(D, Φ) = r0 + Φ² r1 at position D (m), in N and N/V²: the force of
+    /// [`Actuator::split`] without its derivatives, bit for bit the same, for a right-hand side
+    /// that needs no stiffness.
+    pub fn force_terms(&self, position: f64) -> Result<(f64, f64), DynamicsError> {
+        let g = &self.geometry;
+        let active = g.active_cone(position)?;
+        let passive = g.passive_cone(position)?;
+        let elastic = self.material.elastic();
+        let two_pi_a = 2.0 * std::f64::consts::PI * g.block_radius();
+        let h0 = g.thickness();
+        let pull = |c: &Cone| -> Result<f64, MaterialError> {
+            let w1 = elastic.radial_gradient(c.radial_stretch, c.hoop_stretch)?;
+            let k = two_pi_a * h0 / c.hoop_stretch;
+            Ok(k * w1 * c.sin_theta)
+        };
+        let (fa, fp) = (pull(&active)?, pull(&passive)?);
+        let e = two_pi_a * self.material.permittivity() * active.hoop_stretch / h0;
+        Ok((fa - fp, -e * active.radial_stretch * active.sin_theta))
+    }
+
     /// R(D, Φ) = M G(D, Φ), the restoring force on the block in N (positive towards smaller
     /// D), at position D (`position`, m) and voltage Φ (`voltage`, V).
     ///

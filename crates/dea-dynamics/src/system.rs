@@ -71,10 +71,30 @@ impl<'a> ForceField<'a> {
         self.model.damping().at_frequency(f)
     }
 
+    /// R at (D, t), in N: inside the travel without the stiffness (bit for bit the force of
+    /// [`ForceField::force`]), outside it continued linearly as there.
+    fn force_only(&self, position: f64, time: f64) -> f64 {
+        if !(self.inner.0..=self.inner.1).contains(&position) {
+            return self.force(position, time).0;
+        }
+        let phi = self.drive.voltage(time);
+        if !phi.is_finite() {
+            self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
+            return 0.0;
+        }
+        match self.model.actuator().force_terms(position) {
+            Ok((r0, r1)) => r0 + phi * phi * r1,
+            Err(e) => {
+                self.fail(e);
+                0.0
+            }
+        }
+    }
+
     /// dx/dt for x = (D − D0, Ḋ).
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
         self.evaluations.set(self.evaluations.get() + 1);
-        let (r, _) = self.force(self.origin + x[0], t);
+        let r = self.force_only(self.origin + x[0], t);
         y[0] = x[1];
         y[1] = -(r + self.damping(t) * x[1]) / self.model.mass();
     }

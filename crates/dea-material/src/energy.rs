@@ -71,6 +71,12 @@ pub trait StrainEnergy {
     /// law has no limit. The energy is defined for λ1 strictly below this value.
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64>;
 
+    /// ∂W/∂λ1 alone, in Pa, bit for bit the first of [`StrainEnergy::radial_derivatives`]:
+    /// what a right-hand side needs of each film when it needs no stiffness.
+    fn radial_gradient(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        Ok(self.radial_derivatives(stretch_1, stretch_2)?[0])
+    }
+
     /// (∂W/∂λ1, ∂²W/∂λ1²) together, in Pa: what the force balance needs of each film at every
     /// ODE step. Laws override it to share the work of the two.
     fn radial_derivatives(
@@ -218,6 +224,12 @@ impl StrainEnergy for Gent {
         Ok([c * g, c * (dg + 2.0 * g * g / (self.limiting_stretch * q))])
     }
 
+    fn radial_gradient(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        let q = self.margin(stretch_1, stretch_2)?;
+        let c = self.shear_modulus / q;
+        Ok(c * half_di_d1(stretch_1, stretch_2))
+    }
+
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64> {
         // I < J_lim with x = λ1²: x + λ2⁻²/x < K, K = J_lim + 3 − λ2². The larger root of
         // x² − K x + λ2⁻² = 0 bounds x from above (the smaller bounds it from below, at stretches
@@ -361,5 +373,8 @@ impl StrainEnergy for ElasticModel {
         stretch_2: f64,
     ) -> Result<[f64; 2], MaterialError> {
         dispatch!(self, m => m.radial_derivatives(stretch_1, stretch_2))
+    }
+    fn radial_gradient(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        dispatch!(self, m => m.radial_gradient(stretch_1, stretch_2))
     }
 }

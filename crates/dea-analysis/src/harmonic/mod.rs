@@ -487,13 +487,18 @@ pub(crate) fn sampled_amplitude(ws: &HarmonicWorkspace, c: &[f64]) -> f64 {
     0.5 * (max - min)
 }
 
-/// (D, Ḋ, D̈) of the series at any τ.
+/// (D, Ḋ, D̈) of the series at any τ. sin kωτ and cos kωτ come from one `sin_cos` by the
+/// angle-addition recurrence (its error grows like k ε, below 1e-13 for H ≤ 256).
 fn series_at(c: &[f64], omega: f64, tau: f64) -> [f64; 3] {
     let (mut d, mut v, mut a) = (c[0], 0.0, 0.0);
+    let (s1, c1) = (omega * tau).sin_cos();
+    let (mut sk, mut ck) = (s1, c1);
     for k in 1..=(c.len() - 1) / 2 {
         #[allow(clippy::cast_precision_loss)]
         let kw = k as f64 * omega;
-        let (sk, ck) = (kw * tau).sin_cos();
+        if k > 1 {
+            (sk, ck) = (sk * c1 + ck * s1, ck * c1 - sk * s1);
+        }
         let (ak, bk) = (c[2 * k - 1], c[2 * k]);
         d += ak * ck + bk * sk;
         v += kw * (bk * ck - ak * sk);

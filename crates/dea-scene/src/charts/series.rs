@@ -27,14 +27,38 @@ pub fn axis_of(key: &str) -> (String, f64) {
     }
 }
 
+/// The most rows or columns of a map a chart marks, and the most lines and points per line it
+/// draws: a larger map is drawn from evenly spaced rows and columns (its table keeps every
+/// cell), so that a 1000 × 1000 map makes a chart a browser opens.
+const CHART_CELLS: usize = 200;
+const CHART_LINES: usize = 12;
+
+/// Every `stride`-th index of `n` so that at most `most` remain, the last always kept.
+fn spaced(n: usize, most: usize) -> Vec<usize> {
+    if n <= most {
+        return (0..n).collect();
+    }
+    let step = n.div_ceil(most - 1);
+    let mut v: Vec<usize> = (0..n).step_by(step).collect();
+    if v.last() != Some(&(n - 1)) {
+        v.push(n - 1);
+    }
+    v
+}
+
 /// The first failure mode of each cell of a map, as marks over its (row, column) axes scaled by
 /// `x_unit` and `y_unit`: squares for loss of tension, triangles for breakdown, dots for pull-in
 /// or none (a series drawn only where there are such cells). Cells without an answer are left
-/// out.
+/// out; of a map larger than 200 × 200, evenly spaced rows and columns are marked.
 #[must_use]
 pub fn failure_modes(grid: &Grid<Answer<Failure>>, x_unit: f64, y_unit: f64) -> Vec<Series> {
+    let rows = spaced(grid.rows().len(), CHART_CELLS);
+    let columns = spaced(grid.columns().len(), CHART_CELLS);
+    let shown =
+        |i: usize, j: usize| rows.binary_search(&i).is_ok() && columns.binary_search(&j).is_ok();
     let pick = |keep: &dyn Fn(FailureMode) -> bool| -> Vec<(f64, f64)> {
         grid.iter()
+            .filter(|((i, j), _)| shown(*i, *j))
             .filter_map(|((i, j), f)| {
                 let f = f.as_ref().ok()?;
                 keep(f.mode).then(|| (grid.rows()[i] * x_unit, grid.columns()[j] * y_unit))
@@ -70,18 +94,22 @@ pub(crate) fn ok_points<T>(
         .collect()
 }
 
-/// One line per column of a map, over its rows.
+/// One line per column of a map, over its rows (of a map with more than 12 columns, 12 evenly
+/// spaced ones; of more than 200 rows, 200 evenly spaced ones).
 pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<Series> {
     let (_, xu) = axis_of(&map.x_key);
     let (y, yu) = axis_of(&map.y_key);
-    (0..map.grid.columns().len())
+    let rows = spaced(map.grid.rows().len(), CHART_CELLS);
+    spaced(map.grid.columns().len(), CHART_LINES)
+        .into_iter()
         .map(|j| {
-            let pts = map
-                .grid
-                .rows()
+            let column: Vec<&Answer<T>> = map.grid.column(j).collect();
+            let pts = rows
                 .iter()
-                .zip(map.grid.column(j))
-                .filter_map(|(&x, c)| Some((x * xu, value(c.as_ref().ok()?)?)))
+                .filter_map(|&i| {
+                    let x = map.grid.rows()[i];
+                    Some((x * xu, value(column[i].as_ref().ok()?)?))
+                })
                 .collect();
             Series::line(
                 format!(

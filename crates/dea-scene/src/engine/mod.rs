@@ -35,9 +35,13 @@ pub use compute::identify;
 pub(crate) use dynamics::DynamicsPlan;
 pub(crate) use statics::StaticsPlan;
 
-/// The most cells a map (or points a study) may have: about 10 minutes of static work on two
-/// cores for a failure map, and the largest table a report can show.
+/// The most values an axis or a list of frequencies (or points a dynamic study) may have.
 pub const MAX_CELLS: usize = 10_000;
+
+/// The most cells a static map (design or failure) may have: a 1000 × 1000 failure map is
+/// about 3 s of work on two cores and some 0.3 GB at its peak (docs/performance.md, "How cost
+/// grows"); its chart is drawn from at most 200 × 200 of its cells.
+pub const MAX_MAP_CELLS: usize = 1_000_000;
 
 /// An answer at one point, or why there is none.
 pub type Answer<T> = Result<T, PointError>;

@@ -8,7 +8,9 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_dynamics::Actuator;
 use rayon::prelude::*;
 
-use super::{Answer, MAX_CELLS, Map, Outcome, ParameterPoint, PointError, axis, with_value};
+use super::{
+    Answer, MAX_CELLS, MAX_MAP_CELLS, Map, Outcome, ParameterPoint, PointError, axis, with_value,
+};
 use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::{Axis, Quantity, StudyKind};
@@ -117,11 +119,11 @@ fn map(scene: &Scene, x: &Axis, y: &Axis, voltage: Option<f64>) -> Result<Static
         ));
     }
     let cells = xs.len() * ys.len();
-    if cells > MAX_CELLS {
+    if cells > MAX_MAP_CELLS {
         return Err(SceneError::invalid(
             "y.values",
             format!("({} × {} = {cells} cells)", xs.len(), ys.len()),
-            format!("a map of at most {MAX_CELLS} cells"),
+            format!("a map of at most {MAX_MAP_CELLS} cells"),
         ));
     }
     if let Some(v) = voltage {
