@@ -26,7 +26,8 @@
 //! atol = 1e-12
 //! max_steps = 20000000
 //! # or, instead of rtol and atol, the error wanted (relative): steady states to this fraction
-//! # of their amplitude and mean, transients to this fraction of L0 in D
+//! # of their amplitude and mean, `dea simulate` to this fraction of L0 in D (the transient
+//! # studies set rtol and atol from it)
 //! # tolerance = 1e-6
 //! [drive]                         # optional: what studies use when they do not say
 //! bias = 0.0                      # Phi_dc, V

@@ -515,3 +515,72 @@ fn bifurcation_study_is_the_library_diagram() {
         assert_eq!(s.as_ref().unwrap(), d.as_ref().unwrap());
     }
 }
+
+/// `[solver] tolerance`: the frequency-response study is the library's response to that
+/// tolerance (each point with its accuracy, the table with its columns), unless the study
+/// names a method; a transient study sets rtol and atol from it.
+#[test]
+fn the_solver_tolerance_reaches_the_studies() {
+    let run = |solver: &str, study: &str| {
+        let text = format!("{DESIGN}\n[solver]\n{solver}\n[[study]]\nname = \"s\"\n{study}");
+        let scene = Scene::from_toml(&text).unwrap();
+        prepare(&scene, &scene.studies[0])
+            .unwrap()
+            .run(&|_| {})
+            .unwrap()
+    };
+    let response = "kind = \"frequency-response\"\nfrequencies = \"22:26:5\"";
+    let result = run("tolerance = 1e-7", response);
+    let Outcome::FrequencyResponse(c) = &result.outcome else {
+        panic!("kind")
+    };
+    let f: Vec<f64> = (0..5).map(|i| 22.0 + f64::from(i)).collect();
+    let options = ResponseOptions {
+        method: dea_analysis::response::SteadyMethod::Tolerance(1e-7),
+        ..ResponseOptions::default()
+    };
+    let direct =
+        frequency_response(&model(), &SineDrive::new(0.0, 2e3).unwrap(), &f, &options).unwrap();
+    let points: Vec<_> = c.points.iter().map(|p| *p.1.as_ref().unwrap()).collect();
+    assert_eq!(points, direct.points);
+    assert!(
+        points
+            .iter()
+            .all(|p| p.accuracy.is_some_and(|a| a.error_estimate <= 1e-7))
+    );
+    let table = &dea_scene::tables::tables(&result)[0];
+    assert!(
+        table.header.contains(&"error_estimate".to_string()),
+        "{:?}",
+        table.header
+    );
+    // A study that names its method keeps it.
+    let Outcome::FrequencyResponse(c) =
+        run("tolerance = 1e-7", &format!("{response}\nharmonics = 8")).outcome
+    else {
+        panic!("kind")
+    };
+    assert!(
+        c.points
+            .iter()
+            .all(|p| p.1.as_ref().unwrap().accuracy.is_none())
+    );
+    // A transient study: the tolerance's rtol and atol, the same run as those set by hand.
+    let transient = "kind = \"transient\"\nfrequency = 24.1\nduration = 0.125\nsample_rate = 482.0";
+    let (Outcome::Transient { run: a, .. }, Outcome::Transient { run: b, .. }) = (
+        run("tolerance = 1e-7", transient).outcome,
+        run(
+            &format!("rtol = 5e-8\natol = {}", 0.5 * 1e-7 * 0.028),
+            transient,
+        )
+        .outcome,
+    ) else {
+        panic!("kind")
+    };
+    let (TransientRun::Periodic { section: a, .. }, TransientRun::Periodic { section: b, .. }) =
+        (a, b)
+    else {
+        panic!("section")
+    };
+    assert_eq!(a.transient.position, b.transient.position);
+}

@@ -3,16 +3,24 @@
 //! that shows it did.
 //!
 //! **Harmonic balance first.** Its truncation error falls geometrically with the number of
-//! harmonics H for the smooth orbits of this model, so the error of the answer at H is
-//! estimated by its difference from the answer at the next H of a ladder
-//! (1, 2, 3, 4, 5, 6, 8, 10, 12, 16, 20, 24, 32, 48): the finer one, whose error is smaller
-//! still, is returned with the difference as its `error_estimate`. While the difference is
-//! above the target H climbs the ladder; each point starts at the level its neighbour
-//! needed (one lower when the neighbour had three orders of magnitude to spare), so a
-//! response costs two harmonic-balance solves per point, the finer started from the coarser's
-//! coefficients. Newton's tolerance is set from the target and the amplitude (a thousandth of
-//! the target's share of L0, between 1e-15 and the default 1e-12), so a small amplitude is not
-//! left to a residual set for large ones.
+//! harmonics H for the smooth orbits of this model, so the error of the answer at one rung of
+//! the ladder 1, 2, 4, 6, 8, 12, 16, 24, 32, 48, 64 is estimated by its difference from the
+//! answer at the next: the finer one, whose error is smaller still, is returned with the
+//! difference as its `error_estimate`. Each step adds at least two harmonics (with a small
+//! bias the odd harmonics are small, and one more harmonic would hide the next even one), and
+//! every rung runs on twice the default samples, so two rungs alias the force's higher
+//! harmonics differently and the difference sees aliasing too. The difference is measured on
+//! the coefficients: Σₖ |Δcₖ| bounds the change of D − a0 over the cycle, hence of the
+//! amplitude, and is taken relative to the amplitude; the mean's is |Δa0| / |a0|. It is never
+//! below two floors: the round-off of D itself (4 ε |a0| over the amplitude) and Newton's
+//! tolerance (as a fraction of L0, over the amplitude); where a floor exceeds the target, more
+//! harmonics cannot help and shooting is tried. While the difference is above the target H
+//! climbs the ladder; each point starts at the rung its neighbour started from (one lower
+//! when the neighbour had three orders of magnitude to spare), so a response costs two
+//! harmonic-balance solves per point, the finer started from the coarser's coefficients, and
+//! the extremes only of the answer. Newton's tolerance is set from the target and the
+//! amplitude (a thousandth of the target's share of L0, between 1e-15 and the default
+//! 1e-12), so a small amplitude is not left to a residual set for large ones.
 //!
 //! **Shooting where harmonic balance cannot** (Newton does not converge, or the ladder ends):
 //! shooting at rtol = 0.1 × target (atol the same fraction of the amplitude) checked against a

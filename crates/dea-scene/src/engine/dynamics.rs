@@ -170,9 +170,18 @@ pub(crate) fn steady_method(
     })
 }
 
+/// The transient studies' solver: the scene's, or with `solver.tolerance` (a fraction of L0
+/// in D) rtol = tolerance / 2 and atol = tolerance L0 / 2, the first run of
+/// `dea_analysis::accuracy::simulate_to_tolerance` (a study does not make its check run).
 fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
+    let mut solver = scene.solver()?;
+    if let Some(t) = scene.tolerance()? {
+        let l0 = scene.actuator()?.geometry().support_length();
+        solver.rtol = 0.5 * t;
+        solver.atol = 0.5 * t * l0;
+    }
     Ok(SimulationOptions {
-        solver: scene.solver()?,
+        solver,
         ..SimulationOptions::default()
     })
 }
