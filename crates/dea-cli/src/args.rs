@@ -178,6 +178,67 @@ pub enum Command {
         #[arg(long, default_value_t = 40)]
         settle_periods: usize,
     },
+    /// Numeric scene keys fitted to measurements (Levenberg–Marquardt): each key's value and
+    /// standard error, the residual RMS, the condition number and the correlations; with
+    /// --csv the data beside the fitted curve. The data file's header says what was measured:
+    /// voltage,displacement (V, m: a static curve, D − D0), frequency,amplitude (Hz, m: steady
+    /// amplitudes under --amplitude and --bias) or time,displacement (s, m: a run from rest
+    /// under --bias + --amplitude sin(2π --frequency t)). Parameters the data cannot tell
+    /// apart are exit 1, naming them.
+    Fit {
+        /// The scene file (TOML): the model and the fit's start.
+        scene: PathBuf,
+        /// The measurements (CSV with a header).
+        #[arg(long)]
+        data: PathBuf,
+        /// The keys to fit, comma-separated (e.g. material.shear_modulus,damping.coefficient).
+        #[arg(long, value_delimiter = ',')]
+        parameters: Vec<String>,
+        /// Φac, in V (amplitude and transient data).
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: Option<f64>,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// The drive frequency, in Hz (transient data under a sine).
+        #[arg(long, allow_negative_numbers = true)]
+        frequency: Option<f64>,
+    },
+    /// The best design in a box of scene keys for an objective, under a margin to failure
+    /// (COBYLA from several space-filling starts, in parallel): the keys' values, the
+    /// objective, the critical voltage, whether the margin is active, the evaluations.
+    /// Objectives: static-stroke (D − D0 at --voltage), stroke-before-failure,
+    /// resonant-amplitude (at --amplitude and --bias), natural-frequency (--target Hz). The
+    /// margin: the first static failure voltage at least --margin times --voltage (or
+    /// --bias + --amplitude for the dynamic objectives).
+    Optimise {
+        /// The scene file (TOML): the design the box is around.
+        scene: PathBuf,
+        /// What to optimise.
+        #[arg(long, value_enum)]
+        objective: ObjectiveArg,
+        /// A key and its box, KEY=LO:HI (repeat for more keys).
+        #[arg(long = "vary", required = true)]
+        vary: Vec<String>,
+        /// The operating voltage of static-stroke, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        voltage: Option<f64>,
+        /// Φac of resonant-amplitude, in V.
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: Option<f64>,
+        /// Φdc, in V.
+        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
+        bias: f64,
+        /// The natural frequency wanted by natural-frequency, in Hz.
+        #[arg(long, allow_negative_numbers = true)]
+        target: Option<f64>,
+        /// The safety factor K on the operating voltage (at least 1).
+        #[arg(long, default_value_t = 1.0, allow_negative_numbers = true)]
+        margin: f64,
+        /// COBYLA runs from a Halton set of starts.
+        #[arg(long, default_value_t = 8)]
+        starts: usize,
+    },
     /// A swept-sine test (Fig. 7c): from rest at D0 under Φdc + Φac sin(2π(f0 t + ½ k t²)),
     /// sampled at a rate (Hz) for a duration (s): the response's peak (its time and the drive
     /// frequency then) and the spectrum's peak (Hz); with --csv the record (time, D − D0,
@@ -290,6 +351,19 @@ pub fn response_method(
             .unwrap_or(MethodArg::HarmonicBalance)
             .steady_method(harmonics.unwrap_or(8)),
     }
+}
+
+/// The objective of `dea optimise`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ObjectiveArg {
+    /// D − D0 at --voltage.
+    StaticStroke,
+    /// The largest static D − D0 before the first failure.
+    StrokeBeforeFailure,
+    /// The steady amplitude at resonance.
+    ResonantAmplitude,
+    /// The natural frequency nearest --target.
+    NaturalFrequency,
 }
 
 /// The continued parameter of `dea branch`.

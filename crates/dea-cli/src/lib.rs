@@ -13,6 +13,7 @@
 
 mod args;
 pub mod branch;
+pub mod design;
 mod error;
 mod output;
 pub mod questions;
@@ -21,7 +22,7 @@ pub mod study;
 use std::io::Write;
 use std::path::Path;
 
-pub use args::{Cli, Command, MethodArg, ParameterArg, parse_range, response_method};
+pub use args::{Cli, Command, MethodArg, ObjectiveArg, ParameterArg, parse_range, response_method};
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Output, write_atomically};
@@ -75,6 +76,46 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 method,
             )
         }
+        Command::Fit {
+            scene,
+            data,
+            parameters,
+            amplitude,
+            bias,
+            frequency,
+        } => design::fit(
+            &read_scene(scene)?,
+            data,
+            parameters,
+            design::FitDrive {
+                amplitude: amplitude.map(|a| finite_arg("amplitude", a)).transpose()?,
+                bias: finite_arg("bias", *bias)?,
+                frequency: *frequency,
+            },
+        ),
+        Command::Optimise {
+            scene,
+            objective,
+            vary,
+            voltage,
+            amplitude,
+            bias,
+            target,
+            margin,
+            starts,
+        } => design::optimise(
+            &read_scene(scene)?,
+            *objective,
+            vary,
+            design::OptimiseDrive {
+                voltage: *voltage,
+                amplitude: *amplitude,
+                bias: finite_arg("bias", *bias)?,
+                target: *target,
+            },
+            *margin,
+            *starts,
+        ),
         Command::Sweep {
             scene,
             start,

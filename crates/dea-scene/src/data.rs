@@ -7,10 +7,9 @@ use crate::SceneError;
 /// The largest data file read, in bytes.
 pub const MAX_DATA_BYTES: u64 = 16 << 20;
 
-/// Reads a CSV of steady amplitudes, header `frequency,amplitude` (Hz, m), at `path` (relative
-/// to `directory`, the scene's; `-` is standard input). Errors name the key `data` and the
-/// line.
-pub fn read_amplitudes(directory: Option<&Path>, path: &str) -> Result<Vec<[f64; 2]>, SceneError> {
+/// The bytes of a data file at `path` (relative to `directory`, the scene's; `-` is standard
+/// input) as UTF-8 text, at most [`MAX_DATA_BYTES`]. Errors name the key `data`.
+fn read_text(directory: Option<&Path>, path: &str) -> Result<String, SceneError> {
     let full = match directory {
         Some(d) if path != "-" && Path::new(path).is_relative() => d.join(path),
         _ => Path::new(path).to_path_buf(),
@@ -22,19 +21,37 @@ pub fn read_amplitudes(directory: Option<&Path>, path: &str) -> Result<Vec<[f64;
             format!("a readable data file ({e})"),
         )
     })?;
-    let text = std::str::from_utf8(&bytes).map_err(|e| {
+    String::from_utf8(bytes).map_err(|e| {
         SceneError::invalid(
             "data",
             format!("{path:?}"),
-            format!("UTF-8 text (byte {} is invalid)", e.valid_up_to()),
+            format!(
+                "UTF-8 text (byte {} is invalid)",
+                e.utf8_error().valid_up_to()
+            ),
         )
-    })?;
-    parse_amplitudes(text, path)
+    })
 }
 
-/// Parses the text of a `frequency,amplitude` CSV (`name` names it in errors). Lines that are
-/// empty or start with `#` are skipped.
-pub fn parse_amplitudes(text: &str, name: &str) -> Result<Vec<[f64; 2]>, SceneError> {
+/// Reads a CSV of steady amplitudes, header `frequency,amplitude` (Hz, m), at `path` (relative
+/// to `directory`, the scene's; `-` is standard input). Errors name the key `data` and the
+/// line.
+pub fn read_amplitudes(directory: Option<&Path>, path: &str) -> Result<Vec<[f64; 2]>, SceneError> {
+    parse_amplitudes(&read_text(directory, path)?, path)
+}
+
+/// Reads a two-column CSV of measurements: its header's two names and its rows, numbers,
+/// the first column finite and strictly increasing (sorted, no duplicates), the second finite.
+pub fn read_measurements(
+    directory: Option<&Path>,
+    path: &str,
+) -> Result<([String; 2], Vec<[f64; 2]>), SceneError> {
+    parse_pairs(&read_text(directory, path)?, path)
+}
+
+/// Parses a two-column CSV (`name` names it in errors): the header's names and the rows. Lines
+/// that are empty or start with `#` are skipped.
+pub fn parse_pairs(text: &str, name: &str) -> Result<([String; 2], Vec<[f64; 2]>), SceneError> {
     let mut lines = text
         .lines()
         .enumerate()
@@ -45,23 +62,56 @@ pub fn parse_amplitudes(text: &str, name: &str) -> Result<Vec<[f64; 2]>, SceneEr
     let Some((i, header)) = lines.next() else {
         return Err(bad(
             0,
-            "a CSV with the header frequency,amplitude and at least one row (the file is empty)",
+            "a CSV with a header of two column names and at least one row (the file is empty)",
         ));
     };
     let cols: Vec<&str> = header.split(',').map(str::trim).collect();
-    if cols != ["frequency", "amplitude"] {
-        return Err(bad(i, "the header frequency,amplitude (Hz, m)"));
-    }
-    let mut points = Vec::new();
+    let [x, y] = cols.as_slice() else {
+        return Err(bad(i, "a header of two column names"));
+    };
+    let header = [(*x).to_string(), (*y).to_string()];
+    let mut points: Vec<[f64; 2]> = Vec::new();
     for (i, line) in lines {
         let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let [f, a] = cells.as_slice() else {
-            return Err(bad(i, "two numbers, frequency,amplitude"));
+        let pair = match cells.as_slice() {
+            [a, b] => a.parse::<f64>().ok().zip(b.parse::<f64>().ok()),
+            _ => None,
         };
-        let (Ok(f), Ok(a)) = (f.parse::<f64>(), a.parse::<f64>()) else {
-            return Err(bad(i, "two numbers, frequency,amplitude"));
+        let Some((a, b)) = pair.filter(|(a, b)| a.is_finite() && b.is_finite()) else {
+            return Err(bad(
+                i,
+                &format!("two numbers, {},{}, both finite", header[0], header[1]),
+            ));
         };
-        points.push([f, a]);
+        if let Some(last) = points.last()
+            && a <= last[0]
+        {
+            return Err(bad(
+                i,
+                &format!(
+                    "{} = {a} above the previous row's {}: sorted, without duplicates",
+                    header[0], last[0]
+                ),
+            ));
+        }
+        points.push([a, b]);
+    }
+    if points.is_empty() {
+        return Err(bad(i, "at least one row after the header"));
+    }
+    Ok((header, points))
+}
+
+/// Parses the text of a `frequency,amplitude` CSV (`name` names it in errors). Lines that are
+/// empty or start with `#` are skipped.
+pub fn parse_amplitudes(text: &str, name: &str) -> Result<Vec<[f64; 2]>, SceneError> {
+    let (header, points) = parse_pairs(text, name)?;
+    if header != ["frequency", "amplitude"] {
+        return Err(SceneError::invalid(
+            "data",
+            format!("{name:?} header {:?}", header.join(",")),
+            "the header frequency,amplitude (Hz, m)",
+        ));
     }
     check_amplitudes(points, "data")
 }

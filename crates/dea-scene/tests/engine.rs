@@ -359,7 +359,7 @@ fn bad_studies_name_their_key_path() {
             "study[0].x.values",
         ),
         (
-            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"actuator.frame_radius\", values = \"0.02:0.05:200\" }\ny = { key = \"actuator.thickness\", values = \"1e-4:3e-4:200\" }",
+            "name = \"a\"\nkind = \"failure-map\"\nx = { key = \"actuator.frame_radius\", values = \"0.02:0.05:1001\" }\ny = { key = \"actuator.thickness\", values = \"1e-4:3e-4:1000\" }",
             "study[0].y.values",
         ),
         (

@@ -29,16 +29,17 @@ use dea_dynamics::Model;
 use dea_numerics::{ParameterError, check};
 use faer::Mat;
 use faer::linalg::solvers::Solve;
-use rustfft::num_complex::Complex;
-use rustfft::{Fft, FftPlanner};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
 
 mod balance;
+mod workspace;
 
 pub(crate) use balance::{Terms, balance, jacobian};
+pub use workspace::HarmonicWorkspace;
+pub(crate) use workspace::default_samples;
 
 /// Options of harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -112,118 +113,6 @@ impl HarmonicOrbit {
             time,
         )[0]
     }
-}
-
-/// The basis cos(kωτ_j), sin(kωτ_j) for k = 1..H on N equally spaced samples of a period,
-/// row-major by j: the same for every period, since ωτ_j = 2πj/N.
-struct Basis {
-    h: usize,
-    n: usize,
-    cos: Vec<f64>,
-    sin: Vec<f64>,
-}
-
-impl Basis {
-    fn new(h: usize, n: usize) -> Self {
-        let mut cos = Vec::with_capacity(n * h);
-        let mut sin = Vec::with_capacity(n * h);
-        for j in 0..n {
-            for k in 1..=h {
-                #[allow(clippy::cast_precision_loss)]
-                let x = TAU * (k * j) as f64 / n as f64;
-                cos.push(x.cos());
-                sin.push(x.sin());
-            }
-        }
-        Self { h, n, cos, sin }
-    }
-
-    /// (D, Ḋ, D̈) of the series with coefficients `c` at sample j, for ω = `omega`.
-    fn state(&self, c: &[f64], omega: f64, j: usize) -> [f64; 3] {
-        let (mut d, mut v, mut a) = (c[0], 0.0, 0.0);
-        for k in 1..=self.h {
-            #[allow(clippy::cast_precision_loss)]
-            let kw = k as f64 * omega;
-            let (ck, sk) = (self.cos[j * self.h + k - 1], self.sin[j * self.h + k - 1]);
-            let (ak, bk) = (c[2 * k - 1], c[2 * k]);
-            d += ak * ck + bk * sk;
-            v += kw * (bk * ck - ak * sk);
-            a -= kw * kw * (ak * ck + bk * sk);
-        }
-        [d, v, a]
-    }
-}
-
-/// The scratch memory of harmonic balance with H harmonics: the basis on the solution grid
-/// (N samples) and on the error-estimate grid (8N), the FFT plan and buffers. Build it once
-/// with [`HarmonicWorkspace::new`] and pass it to [`harmonic_balance_in`] for every orbit.
-pub struct HarmonicWorkspace {
-    coarse: Basis,
-    fine: Basis,
-    fft: std::sync::Arc<dyn Fft<f64>>,
-    buf: Vec<Complex<f64>>,
-    residual: Vec<f64>,
-    stiffness: Vec<f64>,
-}
-
-impl std::fmt::Debug for HarmonicWorkspace {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.debug_struct("HarmonicWorkspace")
-            .field("harmonics", &self.coarse.h)
-            .field("samples", &self.coarse.n)
-            .finish_non_exhaustive()
-    }
-}
-
-impl HarmonicWorkspace {
-    /// The workspace for `harmonics` harmonics (1 to 256). N is the smallest power of two at
-    /// least 4H and 16.
-    pub fn new(harmonics: usize) -> Result<Self, AnalysisError> {
-        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
-        Self::with_samples(h, default_samples(h))
-    }
-
-    /// The workspace for `harmonics` harmonics (1 to 256) on `samples` samples of the period
-    /// (a power of two, at least 4H and 16): more samples than [`HarmonicWorkspace::new`]'s
-    /// change the aliasing of the force's higher harmonics, which is how an error estimate
-    /// sees it. The error-estimate grid stays eight times the default N.
-    pub fn with_samples(harmonics: usize, samples: usize) -> Result<Self, AnalysisError> {
-        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
-        let n = default_samples(h);
-        if samples < n || !samples.is_power_of_two() {
-            return Err(ParameterError::count(
-                "samples",
-                samples,
-                "a power of two, at least 4H and 16",
-            )
-            .into());
-        }
-        Ok(Self {
-            coarse: Basis::new(h, samples),
-            fine: Basis::new(h, 8 * n),
-            fft: FftPlanner::new().plan_fft_forward(samples),
-            buf: vec![Complex::new(0.0, 0.0); samples],
-            residual: vec![0.0; samples],
-            stiffness: vec![0.0; samples],
-        })
-    }
-
-    /// N, the samples of the solution grid.
-    #[must_use]
-    pub fn samples(&self) -> usize {
-        self.coarse.n
-    }
-
-    /// H, the number of harmonics.
-    #[must_use]
-    pub fn harmonics(&self) -> usize {
-        self.coarse.h
-    }
-}
-
-/// The default N for H harmonics: the smallest power of two at least 4H and 16.
-pub(crate) fn default_samples(h: usize) -> usize {
-    (4 * h).max(16).next_power_of_two()
 }
 
 /// The harmonic-balance orbit of `model` under a sine `forcing`, starting from `guess`

@@ -146,8 +146,7 @@ fn steady_scene(
 }
 
 /// A study's steady-state method: its `method` (harmonic balance by default) with its
-/// `harmonics` (8 by default, 1 to 256); where the study names neither, the scene's
-/// `solver.tolerance` when there is one (`tolerance`).
+/// `harmonics` (8 by default, 1 to 256), or where it names neither the scene's `tolerance`.
 pub(crate) fn steady_method(
     method: Option<SteadyChoice>,
     harmonics: Option<usize>,
@@ -170,9 +169,8 @@ pub(crate) fn steady_method(
     })
 }
 
-/// The transient studies' solver: the scene's, or with `solver.tolerance` (a fraction of L0
-/// in D) rtol = tolerance / 2 and atol = tolerance L0 / 2, the first run of
-/// `dea_analysis::accuracy::simulate_to_tolerance` (a study does not make its check run).
+/// The transient studies' solver: the scene's, or from `solver.tolerance` t the first run of
+/// `simulate_to_tolerance` (rtol t/2, atol t L0/2; a study makes no check run).
 fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
     let mut solver = scene.solver()?;
     if let Some(t) = scene.tolerance()? {

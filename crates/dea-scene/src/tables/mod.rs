@@ -21,8 +21,12 @@
 //! each point's relative `error_estimate` and the `method` chosen (`harmonic-balance-H` or
 //! `shooting-rtol-R`).
 
-use crate::engine::{Answer, Outcome, ParameterPoint, ResponseCurve, StudyResult, TransientRun};
+use crate::engine::{Answer, Outcome, ParameterPoint, StudyResult, TransientRun};
 use crate::study::Quantity;
+
+mod response;
+
+use response::{response_header, response_rows, to_tolerance};
 
 /// One CSV table.
 #[derive(Debug, Clone, PartialEq)]
@@ -69,7 +73,7 @@ pub fn number(x: f64) -> String {
     }
 }
 
-fn status<T>(a: &Answer<T>) -> String {
+pub(crate) fn status<T>(a: &Answer<T>) -> String {
     match a {
         Ok(_) => "ok".into(),
         Err(e) => e.label().into(),
@@ -77,7 +81,7 @@ fn status<T>(a: &Answer<T>) -> String {
 }
 
 /// Cells from an answer, or as many empty cells.
-fn cells<T>(a: &Answer<T>, n: usize, f: impl Fn(&T) -> Vec<String>) -> Vec<String> {
+pub(crate) fn cells<T>(a: &Answer<T>, n: usize, f: impl Fn(&T) -> Vec<String>) -> Vec<String> {
     a.as_ref().map_or_else(|_| vec![String::new(); n], f)
 }
 
@@ -419,46 +423,6 @@ pub fn branch_table(name: &str, branch: &dea_analysis::traced::TracedBranch) -> 
         t.rows.push(row);
     }
     t
-}
-
-/// Whether any point of the curves was found to a tolerance (and the tables carry each point's
-/// `error_estimate` and `method`).
-fn to_tolerance<'c>(mut curves: impl Iterator<Item = &'c ResponseCurve>) -> bool {
-    curves.any(|c| {
-        c.points
-            .iter()
-            .any(|(_, p)| p.as_ref().is_ok_and(|p| p.accuracy.is_some()))
-    })
-}
-
-/// The columns of a response table: the swept key's, if any, then the point's, with the
-/// accuracy's where the points were found to a tolerance.
-fn response_header(key: Option<&str>, accurate: bool) -> Vec<&str> {
-    let mut h: Vec<&str> = key.into_iter().collect();
-    h.extend(["frequency", "amplitude", "mean", "stable"]);
-    if accurate {
-        h.extend(["error_estimate", "method"]);
-    }
-    h.push("status");
-    h
-}
-
-fn response_rows(t: &mut Table, value: Option<f64>, c: &ResponseCurve, accurate: bool) {
-    for (f, p) in &c.points {
-        let mut row: Vec<String> = value.map(number).into_iter().collect();
-        row.push(number(*f));
-        row.extend(cells(p, 3, |p| {
-            vec![number(p.amplitude), number(p.mean), p.stable.to_string()]
-        }));
-        if accurate {
-            row.extend(cells(p, 2, |p| match p.accuracy {
-                Some(a) => vec![number(a.error_estimate), a.chosen.label()],
-                None => vec![String::new(); 2],
-            }));
-        }
-        row.push(status(p));
-        t.rows.push(row);
-    }
 }
 
 fn parameter_table(

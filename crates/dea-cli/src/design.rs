@@ -1,0 +1,187 @@
+//! The designer's questions beyond the paper: calibration to measurements (`dea fit`) and
+//! design optimisation (`dea optimise`), each a call of `dea_scene::fit` or
+//! `dea_scene::optimise` with the command's parsing and formatting.
+
+use std::path::Path;
+
+use crate::output::{csv_table, to_json};
+use crate::{CliError, Output, Scene};
+
+/// The drive of `dea fit`'s amplitude or transient data.
+#[derive(Debug, Clone, Copy)]
+pub struct FitDrive {
+    /// Φac, in V.
+    pub amplitude: Option<f64>,
+    /// Φdc, in V.
+    pub bias: f64,
+    /// f, in Hz.
+    pub frequency: Option<f64>,
+}
+
+/// `dea fit`: `keys` of the scene fitted to the measurements in `data` (a CSV whose header says
+/// what they are) under `drive`: JSON `parameters` (each `value`, `std_error`),
+/// `residual_rms`, `condition_number`, `correlation`; CSV: the data beside the fitted curve.
+pub fn fit(
+    scene: &Scene,
+    data: &Path,
+    keys: &[String],
+    drive: FitDrive,
+) -> Result<Output, CliError> {
+    use dea_scene::fit::{FitError, Measured, fit as fit_of};
+    let path = data.to_string_lossy();
+    let (header, points) = dea_scene::data::read_measurements(None, &path)?;
+    let need = |v: Option<f64>, flag: &str, what: &str| {
+        v.ok_or_else(|| CliError::Input(format!("{what} needs --{flag}")))
+    };
+    let (measured, x, y) = match (header[0].as_str(), header[1].as_str()) {
+        ("voltage", "displacement") => (Measured::Static(points), "voltage", "displacement"),
+        ("frequency", "amplitude") => (
+            Measured::Amplitudes {
+                points: dea_scene::data::check_amplitudes(points, "data")?,
+                amplitude: need(drive.amplitude, "amplitude", "amplitude data")?,
+                bias: drive.bias,
+            },
+            "frequency",
+            "amplitude",
+        ),
+        ("time", "displacement") => {
+            let amplitude = drive.amplitude.unwrap_or(0.0);
+            let frequency = if amplitude == 0.0 {
+                drive.frequency.unwrap_or(1.0)
+            } else {
+                need(drive.frequency, "frequency", "transient data under a sine")?
+            };
+            (
+                Measured::Transient {
+                    points,
+                    bias: drive.bias,
+                    amplitude,
+                    frequency,
+                },
+                "time",
+                "displacement",
+            )
+        }
+        _ => {
+            return Err(CliError::Input(format!(
+                "invalid --data {path}: the header {:?} is none of voltage,displacement, \
+                 frequency,amplitude or time,displacement",
+                header.join(",")
+            )));
+        }
+    };
+    let f = fit_of(scene, keys, &measured).map_err(|e| match e {
+        FitError::Input(s) => CliError::Scene(s),
+        other => CliError::Compute(other.to_string()),
+    })?;
+    let mut parameters = serde_json::Map::new();
+    for (k, v) in &f.parameters {
+        parameters.insert(k.clone(), to_json(v)?);
+    }
+    let json = serde_json::json!({
+        "parameters": parameters,
+        "residual_rms": f.residual_rms,
+        "condition_number": f.condition_number,
+        "correlation": f.correlation,
+        "evaluations": f.evaluations,
+    });
+    let csv = csv_table(
+        &format!("{x},{y},fitted_{y}"),
+        measured
+            .points()
+            .iter()
+            .zip(&f.fitted)
+            .map(|(p, m)| vec![p[0].to_string(), p[1].to_string(), m.to_string()]),
+    );
+    Ok(Output {
+        json,
+        csv: Some(csv),
+    })
+}
+
+/// The drive and target of `dea optimise`.
+#[derive(Debug, Clone, Copy)]
+pub struct OptimiseDrive {
+    /// The operating voltage of static-stroke, in V.
+    pub voltage: Option<f64>,
+    /// Φac, in V.
+    pub amplitude: Option<f64>,
+    /// Φdc, in V.
+    pub bias: f64,
+    /// The natural frequency wanted, in Hz.
+    pub target: Option<f64>,
+}
+
+/// `dea optimise`: the best design in the box `vary` (each `KEY=LO:HI`) for `objective`
+/// under the margin: JSON `parameters` (KEY: value), `objective`, `critical_voltage`,
+/// `margin_active`, `evaluations`, `starts`.
+pub fn optimise(
+    scene: &Scene,
+    objective: crate::ObjectiveArg,
+    vary: &[String],
+    drive: OptimiseDrive,
+    margin: f64,
+    starts: usize,
+) -> Result<Output, CliError> {
+    use crate::ObjectiveArg as O;
+    use dea_scene::optimise::{Objective, OptimiseError, Vary, optimise as optimise_of};
+    let need = |v: Option<f64>, flag: &str| -> Result<f64, CliError> {
+        match v {
+            Some(x) if x.is_finite() => Ok(x),
+            Some(x) => Err(CliError::Input(format!(
+                "invalid --{flag} {x}: must be finite"
+            ))),
+            None => Err(CliError::Input(format!("this objective needs --{flag}"))),
+        }
+    };
+    let goal = match objective {
+        O::StaticStroke => Objective::StaticStroke {
+            voltage: need(drive.voltage, "voltage")?,
+        },
+        O::StrokeBeforeFailure => Objective::StrokeBeforeFailure,
+        O::ResonantAmplitude => Objective::ResonantAmplitude {
+            amplitude: need(drive.amplitude, "amplitude")?,
+            bias: drive.bias,
+        },
+        O::NaturalFrequency => Objective::NaturalFrequency {
+            target: need(drive.target, "target")?,
+            bias: drive.bias,
+        },
+    };
+    let boxes = vary
+        .iter()
+        .map(|v| {
+            let bad = || CliError::Input(format!("invalid --vary {v}: must be KEY=LO:HI"));
+            let (key, range) = v.split_once('=').ok_or_else(bad)?;
+            let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
+            let (low, high) = (
+                lo.trim().parse().map_err(|_| bad())?,
+                hi.trim().parse().map_err(|_| bad())?,
+            );
+            Ok(Vary {
+                key: key.trim().to_string(),
+                low,
+                high,
+            })
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
+    let o = optimise_of(scene, &boxes, goal, margin, starts).map_err(|e| match e {
+        OptimiseError::Input(s) => CliError::Scene(s),
+        other => CliError::Compute(other.to_string()),
+    })?;
+    let mut parameters = serde_json::Map::new();
+    for (k, v) in &o.parameters {
+        parameters.insert(k.clone(), serde_json::json!(v));
+    }
+    Ok(Output {
+        json: serde_json::json!({
+            "parameters": parameters,
+            "objective": o.objective,
+            "critical_voltage": o.critical_voltage,
+            "margin_active": o.margin_active,
+            "evaluations": o.evaluations,
+            "starts": o.starts,
+        }),
+        csv: None,
+    })
+}

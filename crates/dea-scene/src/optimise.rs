@@ -1,0 +1,283 @@
+//! Design optimisation (`dea optimise`): the best design in a box of numeric scene keys for an
+//! objective, under a safety margin to failure, by COBYLA (the `cobyla` crate) from several
+//! starts of a space-filling (Halton) set, run in parallel.
+//!
+//! **Objectives** (maximised, except the tuning): `static-stroke`, D − D0 at an operating
+//! voltage; `stroke-before-failure`, the largest static D − D0 before the first failure;
+//! `resonant-amplitude`, the steady amplitude at resonance under Φac and Φdc (the frequency
+//! response over 0.8–1.2 × the 2f resonance of the small-signal model, refined); and
+//! `natural-frequency`, |f_n(Φdc) − target| minimised.
+//!
+//! **Constraint.** With a margin K and an operating voltage V (the static stroke's voltage, or
+//! Φdc + Φac for the dynamic objectives), the first static failure voltage must be at least
+//! K V; every design must also be valid (a design the scene cannot build is infeasible). The
+//! keys are scaled to [0, 1] over their box, so that lengths in m and moduli in Pa are
+//! stepped alike; the result says whether the margin is active (within 1e-3 of K V).
+
+use cobyla::{Func, RhoBeg, StopTols, minimize};
+use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::SineDrive;
+use dea_analysis::linear::natural_frequency;
+use dea_analysis::response::{ResponseOptions, frequency_response};
+use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use rayon::prelude::*;
+use serde::Serialize;
+use thiserror::Error;
+
+use crate::{Scene, SceneError};
+
+/// What a design is judged by.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Objective {
+    /// D − D0 at `voltage` (V), maximised.
+    StaticStroke {
+        /// The operating voltage, in V.
+        voltage: f64,
+    },
+    /// The largest static D − D0 before the first failure, maximised.
+    StrokeBeforeFailure,
+    /// The steady amplitude at resonance under Φac = `amplitude` and Φdc = `bias` (V),
+    /// maximised.
+    ResonantAmplitude {
+        /// Φac, in V.
+        amplitude: f64,
+        /// Φdc, in V.
+        bias: f64,
+    },
+    /// |f_n(Φdc = `bias`) − `target`| (Hz), minimised.
+    NaturalFrequency {
+        /// The frequency wanted, in Hz.
+        target: f64,
+        /// Φdc, in V.
+        bias: f64,
+    },
+}
+
+impl Objective {
+    /// The operating voltage the margin refers to, where the objective has one.
+    fn operating_voltage(self) -> Option<f64> {
+        match self {
+            Self::StaticStroke { voltage } => Some(voltage.abs()),
+            Self::ResonantAmplitude { amplitude, bias } => Some(bias.abs() + amplitude.abs()),
+            Self::NaturalFrequency { bias, .. } => Some(bias.abs()).filter(|v| *v > 0.0),
+            Self::StrokeBeforeFailure => None,
+        }
+    }
+}
+
+/// One key's box.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Vary {
+    /// The numeric scene key.
+    pub key: String,
+    /// The lower end.
+    pub low: f64,
+    /// The upper end.
+    pub high: f64,
+}
+
+/// The best design found.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Optimum {
+    /// Each key's value, in the order asked.
+    pub parameters: Vec<(String, f64)>,
+    /// The objective there (m for strokes and amplitudes, Hz from the target for tuning).
+    pub objective: f64,
+    /// The first static failure voltage of the design, in V.
+    pub critical_voltage: f64,
+    /// Whether the margin constraint holds with equality (within 1e-3).
+    pub margin_active: bool,
+    /// Evaluations of the objective over all starts.
+    pub evaluations: usize,
+    /// The starts run.
+    pub starts: usize,
+}
+
+/// Why there is no optimum.
+#[derive(Debug, Error)]
+pub enum OptimiseError {
+    /// A key, a box or an option is wrong (exit 2).
+    #[error(transparent)]
+    Input(#[from] SceneError),
+    /// No design of the box meets the margin and is valid (exit 1).
+    #[error("no design in the box is valid and meets the margin: {0}")]
+    Infeasible(String),
+}
+
+/// The value a failed evaluation counts as: far worse than any design.
+const WORST: f64 = 1e6;
+
+/// What one design gives: the objective to minimise and the constraint (≥ 0 when met), and
+/// its critical voltage; `None` for a design without an answer.
+fn judge(
+    scene: &Scene,
+    vary: &[Vary],
+    objective: Objective,
+    margin: f64,
+    x: &[f64],
+) -> Option<(f64, f64, f64)> {
+    let mut s = scene.clone();
+    for (v, u) in vary.iter().zip(x) {
+        s.set(&v.key, v.low + (v.high - v.low) * u.clamp(0.0, 1.0))
+            .ok()?;
+    }
+    let a = s.actuator().ok()?;
+    let fail = failure(&a, &FailureOptions::default()).ok()?;
+    let constraint = objective
+        .operating_voltage()
+        .map_or(0.0, |v| fail.voltage / (margin * v) - 1.0);
+    // Objectives scaled to order one: strokes in mm, frequencies in Hz.
+    let value = match objective {
+        Objective::StaticStroke { voltage } => {
+            if voltage.abs() >= fail.voltage {
+                return Some((WORST, constraint, fail.voltage));
+            }
+            let e = equilibrium(&a, voltage, &EquilibriumOptions::default()).ok()?;
+            -(e.position - a.reference_position()) * 1e3
+        }
+        Objective::StrokeBeforeFailure => -fail.displacement * 1e3,
+        Objective::ResonantAmplitude { amplitude, bias } => {
+            let model = s.model().ok()?;
+            let fn0 = natural_frequency(&model.oscillator(), bias).ok()?.frequency;
+            let centre = if bias == 0.0 { 0.5 * fn0 } else { fn0 };
+            let f: Vec<f64> = (0..17)
+                .map(|i| centre * (0.8 + 0.025 * f64::from(i)))
+                .collect();
+            let drive = SineDrive::new(bias, amplitude).ok()?;
+            let r = frequency_response(&model, &drive, &f, &ResponseOptions::default()).ok()?;
+            -r.resonance.amplitude * 1e3
+        }
+        Objective::NaturalFrequency { target, bias } => {
+            let model = s.model().ok()?;
+            (natural_frequency(&model.oscillator(), bias).ok()?.frequency - target).abs()
+        }
+    };
+    Some((value, constraint, fail.voltage))
+}
+
+/// The i-th point of the Halton sequence in `dim` dimensions (bases 2, 3, 5, 7, 11, …).
+fn halton(i: usize, dim: usize) -> Vec<f64> {
+    const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
+    (0..dim)
+        .map(|d| {
+            let b = PRIMES[d % PRIMES.len()];
+            let (mut f, mut r, mut n) = (1.0, 0.0, i + 1);
+            while n > 0 {
+                #[allow(clippy::cast_precision_loss)]
+                let bf = b as f64;
+                f /= bf;
+                #[allow(clippy::cast_precision_loss)]
+                let digit = (n % b) as f64;
+                r += f * digit;
+                n /= b;
+            }
+            r
+        })
+        .collect()
+}
+
+/// The best design of `scene` over the box `vary` for `objective` under the margin `margin`
+/// (K ≥ 1; 1 for none), from `starts` COBYLA runs (at least one), in parallel. Errors: a key
+/// that is not numeric, not in the scene, repeated, or a drive or solver key; a box with
+/// LO ≥ HI or not finite; a margin below 1; no feasible design found.
+pub fn optimise(
+    scene: &Scene,
+    vary: &[Vary],
+    objective: Objective,
+    margin: f64,
+    starts: usize,
+) -> Result<Optimum, OptimiseError> {
+    if vary.is_empty() {
+        return Err(SceneError::invalid("vary", "(none)", "at least one KEY=LO:HI").into());
+    }
+    for (i, v) in vary.iter().enumerate() {
+        scene.check_key(&v.key)?;
+        if vary[..i].iter().any(|w| w.key == v.key)
+            || v.key.starts_with("drive.")
+            || v.key.starts_with("solver.")
+        {
+            return Err(SceneError::invalid(
+                "vary",
+                format!("{:?}", v.key),
+                "distinct keys of the design (not drive.* or solver.*)",
+            )
+            .into());
+        }
+        if !(v.low.is_finite() && v.high.is_finite() && v.low < v.high) {
+            return Err(SceneError::invalid(
+                format!("vary.{}", v.key),
+                format!("{}:{}", v.low, v.high),
+                "LO:HI, finite, with LO < HI",
+            )
+            .into());
+        }
+    }
+    if !(margin.is_finite() && margin >= 1.0) {
+        return Err(SceneError::invalid("margin", margin, "a factor of at least 1").into());
+    }
+    let dim = vary.len();
+    let starts = starts.max(1);
+    let run = |x0: Vec<f64>| {
+        let evaluations = std::sync::atomic::AtomicUsize::new(0);
+        let f = |x: &[f64], (): &mut ()| {
+            evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+            judge(scene, vary, objective, margin, x).map_or(WORST, |j| j.0)
+        };
+        let c =
+            |x: &[f64], (): &mut ()| judge(scene, vary, objective, margin, x).map_or(-1.0, |j| j.1);
+        let cons: Vec<&dyn Func<()>> = vec![&c];
+        let tols = StopTols {
+            xtol_abs: vec![1e-7; dim],
+            ftol_rel: 1e-10,
+            ..StopTols::default()
+        };
+        let out = minimize(
+            f,
+            &x0,
+            &vec![(0.0, 1.0); dim],
+            &cons,
+            (),
+            400,
+            RhoBeg::All(0.1),
+            Some(tols),
+        );
+        let x = match out {
+            Ok((_, x, _)) | Err((_, x, _)) => x,
+        };
+        (x, evaluations.into_inner())
+    };
+    let results: Vec<(Vec<f64>, usize)> = (0..starts)
+        .into_par_iter()
+        .map(|i| run(halton(i, dim)))
+        .collect();
+    let evaluations = results.iter().map(|r| r.1).sum();
+    let best = results
+        .iter()
+        .filter_map(|(x, _)| {
+            let (value, constraint, critical) = judge(scene, vary, objective, margin, x)?;
+            (constraint >= -1e-9 && value < WORST).then_some((x, value, constraint, critical))
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1));
+    let Some((x, value, constraint, critical)) = best else {
+        return Err(OptimiseError::Infeasible(format!(
+            "none of {starts} starts ended on a valid design with a first failure at least {margin} times the operating voltage"
+        )));
+    };
+    let parameters = vary
+        .iter()
+        .zip(x)
+        .map(|(v, u)| (v.key.clone(), v.low + (v.high - v.low) * u.clamp(0.0, 1.0)))
+        .collect();
+    let objective_value = match objective {
+        Objective::NaturalFrequency { .. } => value,
+        _ => -value * 1e-3,
+    };
+    Ok(Optimum {
+        parameters,
+        objective: objective_value,
+        critical_voltage: critical,
+        margin_active: objective.operating_voltage().is_some() && constraint.abs() < 1e-3,
+        evaluations,
+        starts,
+    })
+}
