@@ -107,15 +107,18 @@ pub enum OptimiseError {
 /// The value a failed evaluation counts as: far worse than any design.
 const WORST: f64 = 1e6;
 
-/// What one design gives: the objective to minimise and the constraint (≥ 0 when met), and
-/// its critical voltage; `None` for a design without an answer.
+/// What one design gives: the objective to minimise, the constraint (≥ 0 when met) and its
+/// critical voltage (V).
+type Judged = (f64, f64, f64);
+
+/// What one design gives ([`Judged`]); `None` for a design without an answer.
 fn judge(
     scene: &Scene,
     vary: &[Vary],
     objective: Objective,
     margin: f64,
     x: &[f64],
-) -> Option<(f64, f64, f64)> {
+) -> Option<Judged> {
     let mut s = scene.clone();
     for (v, u) in vary.iter().zip(x) {
         s.set(&v.key, v.low + (v.high - v.low) * u.clamp(0.0, 1.0))
@@ -218,13 +221,25 @@ pub fn optimise(
     let dim = vary.len();
     let starts = starts.max(1);
     let run = |x0: Vec<f64>| {
-        let evaluations = std::sync::atomic::AtomicUsize::new(0);
-        let f = |x: &[f64], (): &mut ()| {
-            evaluations.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-            judge(scene, vary, objective, margin, x).map_or(WORST, |j| j.0)
+        // COBYLA asks for the objective and the constraint at the same point one after the
+        // other: one evaluation of the design answers both.
+        let last: std::cell::RefCell<Option<(Vec<f64>, Option<Judged>)>> =
+            std::cell::RefCell::new(None);
+        let evaluations = std::cell::Cell::new(0_usize);
+        let at = |x: &[f64]| {
+            let mut last = last.borrow_mut();
+            match last.as_ref() {
+                Some((y, j)) if y.as_slice() == x => *j,
+                _ => {
+                    evaluations.set(evaluations.get() + 1);
+                    let j = judge(scene, vary, objective, margin, x);
+                    *last = Some((x.to_vec(), j));
+                    j
+                }
+            }
         };
-        let c =
-            |x: &[f64], (): &mut ()| judge(scene, vary, objective, margin, x).map_or(-1.0, |j| j.1);
+        let f = |x: &[f64], (): &mut ()| at(x).map_or(WORST, |j| j.0);
+        let c = |x: &[f64], (): &mut ()| at(x).map_or(-1.0, |j| j.1);
         let cons: Vec<&dyn Func<()>> = vec![&c];
         let tols = StopTols {
             xtol_abs: vec![1e-7; dim],
@@ -244,7 +259,7 @@ pub fn optimise(
         let x = match out {
             Ok((_, x, _)) | Err((_, x, _)) => x,
         };
-        (x, evaluations.into_inner())
+        (x, evaluations.get())
     };
     let results: Vec<(Vec<f64>, usize)> = (0..starts)
         .into_par_iter()
