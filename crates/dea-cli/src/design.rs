@@ -45,11 +45,16 @@ pub fn fit(
             "amplitude",
         ),
         ("time", "displacement") => {
+            // A step to --bias without --amplitude; a sine needs its frequency.
             let amplitude = drive.amplitude.unwrap_or(0.0);
             let frequency = if amplitude == 0.0 {
-                drive.frequency.unwrap_or(1.0)
+                None
             } else {
-                need(drive.frequency, "frequency", "transient data under a sine")?
+                Some(need(
+                    drive.frequency,
+                    "frequency",
+                    "transient data under a sine",
+                )?)
             };
             (
                 Measured::Transient {

@@ -57,16 +57,16 @@ pub enum Measured {
         bias: f64,
     },
     /// (t, D − D0) pairs, in s and m, of a run from rest at D0 under Φdc + Φac sin(2πft)
-    /// (`bias`, `amplitude`, V; `frequency`, Hz): a step to Φdc when Φac is zero.
+    /// (`bias`, `amplitude`, V; `frequency`, Hz), or without a frequency a step to Φdc.
     Transient {
         /// The points.
         points: Vec<[f64; 2]>,
         /// Φdc, in V.
         bias: f64,
-        /// Φac, in V.
+        /// Φac, in V (unused for a step).
         amplitude: f64,
-        /// f, in Hz.
-        frequency: f64,
+        /// f, in Hz; `None` for a step.
+        frequency: Option<f64>,
     },
 }
 
@@ -208,7 +208,10 @@ impl Problem<'_> {
                 frequency,
             } => {
                 let model = s.model().map_err(|e| e.to_string())?;
-                let drive = Drive::sine(*bias, *amplitude, *frequency);
+                let drive = match frequency {
+                    Some(f) => Drive::sine(*bias, *amplitude, *f),
+                    None => Drive::Constant { voltage: *bias },
+                };
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
                 let run = simulate(&model, &drive, &times, &SimulationOptions::default())
                     .map_err(|e| e.to_string())?;

@@ -206,3 +206,48 @@ fn bad_requests_name_what_is_wrong() {
         assert!(e.contains(needle), "{text:?}: {e}");
     }
 }
+
+#[test]
+fn a_step_response_gives_modulus_and_damping_back() {
+    use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate};
+    let truth = with(
+        &with(&paper(), "material.shear_modulus", 700e3),
+        "damping.coefficient",
+        0.3,
+    );
+    let model = truth.model().unwrap();
+    let times: Vec<f64> = (1..=60).map(|i| 0.005 * f64::from(i)).collect();
+    let run = simulate(
+        &model,
+        &Drive::Constant { voltage: 3e3 },
+        &Sampling::Times(times.clone()),
+        &SimulationOptions::default(),
+    )
+    .unwrap();
+    let d0 = model.actuator().reference_position();
+    let data = Measured::Transient {
+        points: times
+            .iter()
+            .zip(&run.position)
+            .map(|(&t, &d)| [t, d - d0])
+            .collect(),
+        bias: 3e3,
+        amplitude: 0.0,
+        frequency: None,
+    };
+    let keys = [
+        "material.shear_modulus".to_string(),
+        "damping.coefficient".into(),
+    ];
+    let f = fit(&paper(), &keys, &data).unwrap();
+    assert!(
+        (f.parameters[0].1.value / 700e3 - 1.0).abs() < 1e-6,
+        "{:?}",
+        f.parameters
+    );
+    assert!(
+        (f.parameters[1].1.value / 0.3 - 1.0).abs() < 1e-6,
+        "{:?}",
+        f.parameters
+    );
+}
