@@ -70,6 +70,27 @@ class Scene:
         harmonics: int = 8,
     ) -> Result:
         """A branch of periodic orbits traced by continuation (Hz, or V for amplitude and bias)."""
+    def fit(
+        self,
+        data: Union[str, "PathLike[str]"],
+        parameters: Sequence[str],
+        amplitude: Optional[float] = None,
+        bias: float = 0.0,
+        frequency: Optional[float] = None,
+    ) -> Result:
+        """Scene keys fitted to a CSV of measurements, as ``dea fit``."""
+    def optimise(
+        self,
+        objective: str,
+        vary: Dict[str, Sequence[float]],
+        voltage: Optional[float] = None,
+        amplitude: Optional[float] = None,
+        bias: float = 0.0,
+        target: Optional[float] = None,
+        margin: float = 1.0,
+        starts: int = 8,
+    ) -> Result:
+        """The best design in a box of scene keys, as ``dea optimise``."""
     def run(self, out: Union[str, "PathLike[str]"], only: Optional[str] = None, keep_going: bool = False) -> Result:
         """Every study of the scene written to the directory ``out``, as ``dea run`` writes it."""
     def __reduce__(self) -> Any: ...

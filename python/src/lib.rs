@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use dea_cli::branch::{BranchArgs, branch};
-use dea_cli::{CliError, MethodArg, Output, ParameterArg, questions};
+use dea_cli::{CliError, MethodArg, ObjectiveArg, Output, ParameterArg, design, questions};
 use dea_scene::study::Setting;
 use numpy::IntoPyArray;
 use pyo3::create_exception;
@@ -255,6 +255,74 @@ impl PyScene {
             harmonics,
         };
         self.ask(py, |s| branch(s, &args))
+    }
+
+    /// The scene's numeric `parameters` (keys) fitted to the measurements in the CSV file
+    /// `data`, as `dea fit` fits them: `parameters` (each `value`, `std_error`),
+    /// `residual_rms`, `condition_number`, `correlation`, `evaluations`.
+    #[pyo3(signature = (data, parameters, amplitude = None, bias = 0.0, frequency = None))]
+    fn fit<'py>(
+        &self,
+        py: Python<'py>,
+        data: std::path::PathBuf,
+        parameters: Vec<String>,
+        amplitude: Option<f64>,
+        bias: f64,
+        frequency: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let drive = design::FitDrive {
+            amplitude,
+            bias,
+            frequency,
+        };
+        self.ask(py, |s| design::fit(s, &data, &parameters, drive))
+    }
+
+    /// The best design in the box `vary` ({key: (low, high)}) for `objective`
+    /// ("static-stroke", "stroke-before-failure", "resonant-amplitude", "natural-frequency"), as
+    /// `dea optimise` finds it: `parameters`, `objective`, `critical_voltage`, `margin_active`,
+    /// `evaluations`, `starts`.
+    #[pyo3(signature = (objective, vary, voltage = None, amplitude = None, bias = 0.0, target = None, margin = 1.0, starts = 8))]
+    #[allow(clippy::too_many_arguments)]
+    fn optimise<'py>(
+        &self,
+        py: Python<'py>,
+        objective: &str,
+        vary: &Bound<'py, PyDict>,
+        voltage: Option<f64>,
+        amplitude: Option<f64>,
+        bias: f64,
+        target: Option<f64>,
+        margin: f64,
+        starts: usize,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let objective = match objective {
+            "static-stroke" => ObjectiveArg::StaticStroke,
+            "stroke-before-failure" => ObjectiveArg::StrokeBeforeFailure,
+            "resonant-amplitude" => ObjectiveArg::ResonantAmplitude,
+            "natural-frequency" => ObjectiveArg::NaturalFrequency,
+            other => {
+                return Err(AnalysisError::new_err(format!(
+                    "invalid objective {other:?}: must be \"static-stroke\", \"stroke-before-failure\", \"resonant-amplitude\" or \"natural-frequency\""
+                )));
+            }
+        };
+        let mut boxes = Vec::with_capacity(vary.len());
+        for (k, v) in vary.iter() {
+            let bad = || SceneError::new_err(format!("invalid box {k}: {v} (must be (low, high))"));
+            let key: String = k.extract().map_err(|_| bad())?;
+            let (lo, hi): (f64, f64) = v.extract().map_err(|_| bad())?;
+            boxes.push(format!("{key}={lo:e}:{hi:e}"));
+        }
+        let drive = design::OptimiseDrive {
+            voltage,
+            amplitude,
+            bias,
+            target,
+        };
+        self.ask(py, |s| {
+            design::optimise(s, objective, &boxes, drive, margin, starts)
+        })
     }
 
     /// Every study of the scene (its `[[study]]` tables), or only the one named `only`, written

@@ -89,3 +89,24 @@ def test_run_writes_the_studies_as_dea_run(tmp_path, cli):
         if f.endswith(".csv") or f == "summary.json":
             assert (out / f).read_text() == (tmp_path / "cli" / f).read_text(), f
     assert json.loads((out / "summary.json").read_text())
+
+
+def test_fit_and_optimise_as_the_cli(paper, cli):
+    p = str(PAPER)
+    data = PAPER.parents[1] / "docs" / "examples" / "calibration" / "static.csv"
+    r = paper.fit(str(data), ["material.shear_modulus"])
+    same(r, cli("fit", p, "--data", str(data), "--parameters", "material.shear_modulus"))
+    assert r["parameters"]["material.shear_modulus"]["std_error"] > 0.0
+    o = paper.optimise(
+        "static-stroke",
+        {"actuator.frame_radius": (0.02, 0.05), "actuator.support_length": (0.02, 0.04)},
+        voltage=3000.0,
+        margin=4.5,
+    )
+    js = cli(
+        "optimise", p, "--objective", "static-stroke", "--voltage", "3000",
+        "--vary", "actuator.frame_radius=0.02:0.05",
+        "--vary", "actuator.support_length=0.02:0.04", "--margin", "4.5",
+    )
+    same(o, js)
+    assert o["margin_active"] is True
