@@ -492,6 +492,7 @@ fn columns(points: &[Value]) -> Vec<(String, Vec<f64>)> {
 #[pymodule]
 #[pyo3(name = "_core")]
 fn core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    dea_cli::sequential_dense_algebra();
     m.add_class::<PyScene>()?;
     m.add("SceneError", m.py().get_type::<SceneError>())?;
     m.add("AnalysisError", m.py().get_type::<AnalysisError>())?;

@@ -227,6 +227,17 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
     }
 }
 
+/// Makes faer's dense factorisations and eigenvalue problems run on the calling thread, for
+/// the whole process. Every dense matrix here is small (a harmonic-balance Jacobian of at most
+/// a few hundred rows, a monodromy matrix of at most 26), where handing work to rayon's pool
+/// costs more than it saves: measured on 49 frequencies of the VHB 4910 viscous response,
+/// 0.23 s with faer's default (rayon, enabled through diffsol) against 0.13 s sequential
+/// (docs/performance.md). The sweeps' own parallelism (rayon over points) is unaffected. The
+/// `dea` binary and the Python module call it once at start.
+pub fn sequential_dense_algebra() {
+    faer::set_global_parallelism(faer::Par::Seq);
+}
+
 /// Runs the command line and returns the exit status; output goes to stdout or `--output`,
 /// errors to stderr as one line.
 pub fn main_with(cli: &Cli) -> u8 {

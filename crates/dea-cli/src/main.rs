@@ -9,6 +9,7 @@ fn main() -> ExitCode {
     if let Err(e) = dea_scene::files::remove_temporaries_on_signal() {
         eprintln!("dea: cannot install the signal handler: {e}");
     }
+    dea_cli::sequential_dense_algebra();
     let cli = dea_cli::Cli::parse();
     ExitCode::from(dea_cli::main_with(&cli))
 }

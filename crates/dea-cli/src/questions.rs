@@ -117,12 +117,7 @@ pub fn response(
     let s = scene;
     let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     if s.is_viscous() {
-        if to_tolerance {
-            return Err(CliError::Input(
-                "--tolerance (or [solver] tolerance) is not available for a viscoelastic film yet: its response is by shooting at the scene's solver settings".into(),
-            ));
-        }
-        return crate::viscous::response(s, amplitude, frequencies, bias);
+        return crate::viscous::response(s, amplitude, frequencies, bias, method);
     }
     let model = s.model()?;
     let f = frequencies;

@@ -1,7 +1,9 @@
 //! The questions of a viscoelastic film (`[[material.branch]]`): `dea creep` and `dea modes`,
 //! each a call of `dea_analysis::viscous` with the command's formatting.
 
-use dea_analysis::viscous::{creep as creep_of, viscous_modes};
+use dea_analysis::forcing::SineDrive;
+use dea_analysis::response::SteadyMethod;
+use dea_analysis::viscous::{creep as creep_of, viscous_modes, viscous_response};
 
 use crate::output::{csv_table, to_json};
 use crate::{CliError, Output, Scene};
@@ -63,24 +65,22 @@ pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
     })
 }
 
-/// `dea response` on a viscoelastic scene: each frequency's periodic orbit by shooting with
-/// the internal states (harmonic balance does not carry them yet), the same JSON and CSV
-/// contract as the elastic response (`frequency,amplitude,mean,stable,failure`); the
-/// resonance is the largest grid amplitude (`bracketed` when both neighbours have orbits),
-/// not refined between grid points. Each point also has its Floquet multipliers' moduli.
+/// `dea response` on a viscoelastic scene: each frequency's periodic orbit with the internal
+/// states by `method` (harmonic balance by default, shooting, or to a tolerance), the same
+/// JSON and CSV contract as the elastic response (`frequency,amplitude,mean,stable,failure`,
+/// with `error_estimate,method` before `failure` to a tolerance); the resonance is the largest
+/// grid amplitude (`bracketed` when both neighbours have orbits), not refined between grid
+/// points. Each point also has its Floquet multipliers' moduli.
 pub fn response(
     scene: &Scene,
     amplitude: f64,
     frequencies: &[f64],
     bias: f64,
+    method: SteadyMethod,
 ) -> Result<Output, CliError> {
-    use dea_analysis::forcing::SineDrive;
-    use dea_analysis::viscous::{ViscousShootingOptions, viscous_response};
+    let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     let v = scene.viscous_model()?;
-    let options = ViscousShootingOptions {
-        solver: scene.viscous_solver()?,
-        ..ViscousShootingOptions::default()
-    };
+    let options = scene.viscous_response_options(method)?;
     let drive = SineDrive::new(bias, amplitude)?;
     let points = viscous_response(&v, &drive, frequencies, &options);
     let mut rows = Vec::new();
@@ -88,29 +88,42 @@ pub fn response(
     for (f, p) in &points {
         match p {
             Ok(o) => {
-                rows.push(vec![
+                let mut cells = vec![
                     f.to_string(),
                     o.amplitude.to_string(),
                     o.mean.to_string(),
                     o.stable.to_string(),
-                    String::new(),
-                ]);
-                json.push(serde_json::json!({
+                ];
+                if to_tolerance {
+                    cells.extend(match o.accuracy {
+                        Some(a) => [a.error_estimate.to_string(), a.chosen.label()],
+                        None => [String::new(), String::new()],
+                    });
+                }
+                cells.push(String::new());
+                rows.push(cells);
+                let mut point = serde_json::json!({
                     "frequency": f, "amplitude": o.amplitude, "mean": o.mean, "stable": o.stable,
                     "multipliers": o.multipliers, "iterations": o.iterations,
-                }));
+                });
+                if let Some(a) = o.accuracy {
+                    point["tolerance"] = a.tolerance.into();
+                    point["chosen"] = to_json(&a.chosen)?;
+                    point["error_estimate"] = a.error_estimate.into();
+                }
+                json.push(point);
             }
             Err(e) => {
                 // An error that is not about the steady state (a bad argument) is the answer.
                 let failure = dea_analysis::reasons::SteadyFailure::from_error(e)
                     .ok_or_else(|| CliError::from(e.clone()))?;
-                rows.push(vec![
-                    f.to_string(),
+                let mut cells = vec![f.to_string()];
+                cells.extend(std::iter::repeat_n(
                     String::new(),
-                    String::new(),
-                    String::new(),
-                    failure.kind.name().to_string(),
-                ]);
+                    if to_tolerance { 5 } else { 3 },
+                ));
+                cells.push(failure.kind.name().to_string());
+                rows.push(cells);
                 json.push(serde_json::json!({ "frequency": f, "failure": to_json(&failure)? }));
             }
         }
@@ -127,11 +140,15 @@ pub fn response(
             "bracketed": ok(i.checked_sub(1)) && ok(Some(i + 1)),
         })
     });
+    let header = if to_tolerance {
+        "frequency,amplitude,mean,stable,error_estimate,method,failure"
+    } else {
+        "frequency,amplitude,mean,stable,failure"
+    };
     Ok(Output {
-        json: serde_json::json!({ "points": json, "resonance": resonance, "method": "shooting" }),
-        csv: Some(csv_table(
-            "frequency,amplitude,mean,stable,failure",
-            rows.into_iter(),
-        )),
+        json: serde_json::json!({
+            "points": json, "resonance": resonance, "method": method.label(),
+        }),
+        csv: Some(csv_table(header, rows.into_iter())),
     })
 }

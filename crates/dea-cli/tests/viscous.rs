@@ -68,7 +68,7 @@ fn creep_modes_and_response_answer_with_their_fields() {
         "--frequencies",
         "22:28:4",
     ]));
-    assert_eq!(resp["method"], "shooting");
+    assert_eq!(resp["method"], "harmonic-balance-8");
     let points = resp["points"].as_array().unwrap();
     assert_eq!(points.len(), 4);
     assert!(
@@ -77,7 +77,32 @@ fn creep_modes_and_response_answer_with_their_fields() {
             .all(|p| p["amplitude"].as_f64().unwrap() > 0.0)
     );
     assert!(resp["resonance"]["frequency"].as_f64().is_some());
-    // A tolerance is not available for a viscous film yet: exit 2, naming it.
+    // To a tolerance: every point within it of shooting at tight settings, with its estimate.
+    let amplitudes = |extra: &[&str]| -> Vec<serde_json::Value> {
+        let mut args = vec![
+            "response",
+            s,
+            "--amplitude",
+            "2000",
+            "--frequencies",
+            "22:28:4",
+        ];
+        args.extend(extra);
+        json(&dea(&args))["points"].as_array().unwrap().clone()
+    };
+    let reference = amplitudes(&["--method", "shooting"]);
+    let accurate = amplitudes(&["--tolerance", "1e-6"]);
+    for (p, q) in accurate.iter().zip(&reference) {
+        let (a, b) = (
+            p["amplitude"].as_f64().unwrap(),
+            q["amplitude"].as_f64().unwrap(),
+        );
+        assert!((a / b - 1.0).abs() < 1e-6, "{p} against {q}");
+        let estimate = p["error_estimate"].as_f64().unwrap();
+        assert!(estimate > 0.0 && estimate <= 1e-6, "{p}");
+        assert!(p["chosen"]["method"].as_str().is_some(), "{p}");
+    }
+    // Below the floor double precision delivers: exit 2, naming the flag and the floor.
     let out = dea(&[
         "response",
         s,
@@ -86,7 +111,7 @@ fn creep_modes_and_response_answer_with_their_fields() {
         "--frequencies",
         "22:28:4",
         "--tolerance",
-        "1e-6",
+        "1e-14",
     ]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("--tolerance"));

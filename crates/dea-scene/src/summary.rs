@@ -337,6 +337,7 @@ fn viscous_summary(v: &crate::engine::ViscousOutcome) -> Value {
             })
         }
         V::Response {
+            method,
             bias,
             amplitude,
             points,
@@ -348,7 +349,7 @@ fn viscous_summary(v: &crate::engine::ViscousOutcome) -> Value {
                 .max_by(|a, b| a.1.total_cmp(&b.1));
             json!({
                 "kind": "frequency-response",
-                "method": "shooting",
+                "method": method.label(),
                 "bias": bias,
                 "amplitude": amplitude,
                 "largest_amplitude": best.map(|(f, a)| json!({ "frequency": f, "amplitude": a })),

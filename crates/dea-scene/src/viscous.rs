@@ -147,4 +147,32 @@ impl Scene {
         }
         Ok(o)
     }
+
+    /// The options of a viscous frequency response by `method`: shooting with
+    /// [`Scene::viscous_solver`], and harmonic balance whose stability integration uses that
+    /// solver's method at the library's default tolerances.
+    pub fn viscous_response_options(
+        &self,
+        method: dea_analysis::response::SteadyMethod,
+    ) -> Result<dea_analysis::viscous::ViscousResponseOptions, SceneError> {
+        use dea_analysis::viscous::{
+            ViscousHarmonicOptions, ViscousResponseOptions, ViscousShootingOptions,
+        };
+        let solver = self.viscous_solver()?;
+        let harmonic = ViscousHarmonicOptions::default();
+        Ok(ViscousResponseOptions {
+            method,
+            shooting: ViscousShootingOptions {
+                solver,
+                ..ViscousShootingOptions::default()
+            },
+            harmonic: ViscousHarmonicOptions {
+                stability_solver: dea_dynamics::SolverOptions {
+                    method: solver.method,
+                    ..harmonic.stability_solver
+                },
+                ..harmonic
+            },
+        })
+    }
 }

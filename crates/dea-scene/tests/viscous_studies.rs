@@ -4,9 +4,8 @@
 #![allow(clippy::unwrap_used, clippy::panic, clippy::float_cmp, missing_docs)]
 
 use dea_analysis::forcing::SineDrive;
-use dea_analysis::viscous::{
-    ViscousShootingOptions, creep, dynamic_stiffness, viscous_modes, viscous_response,
-};
+use dea_analysis::response::SteadyMethod;
+use dea_analysis::viscous::{creep, dynamic_stiffness, viscous_modes, viscous_response};
 use dea_scene::engine::{Outcome, ViscousOutcome, prepare};
 use dea_scene::{Scene, SceneError};
 
@@ -61,10 +60,9 @@ fn each_viscous_kind_is_its_library_call() {
     let ViscousOutcome::Response { points, .. } = v else {
         panic!()
     };
-    let options = ViscousShootingOptions {
-        solver: s.viscous_solver().unwrap(),
-        ..ViscousShootingOptions::default()
-    };
+    let options = s
+        .viscous_response_options(SteadyMethod::HarmonicBalance(8))
+        .unwrap();
     let direct = viscous_response(
         &vm,
         &SineDrive::new(0.0, 2000.0).unwrap(),
@@ -73,6 +71,27 @@ fn each_viscous_kind_is_its_library_call() {
     );
     for ((f, o), (g, p)) in points.iter().zip(&direct) {
         assert_eq!(f, g);
+        assert_eq!(o.as_ref().unwrap(), p.as_ref().unwrap());
+    }
+
+    // Relative frequencies are multiples of the vibration mode's natural frequency; shooting
+    // on request; a tolerance from the study's scene gives each point its estimate.
+    let (_, v) = run(
+        "kind = \"frequency-response\"\nmethod = \"shooting\"\nfrequencies = { natural = 0.5, factors = [0.9, 1.1] }",
+    );
+    let ViscousOutcome::Response { points, .. } = v else {
+        panic!()
+    };
+    let fn_ = viscous_modes(&vm, 0.0).unwrap().frequency;
+    let shooting = s.viscous_response_options(SteadyMethod::Shooting).unwrap();
+    let direct = viscous_response(
+        &vm,
+        &SineDrive::new(0.0, 2000.0).unwrap(),
+        &[0.45 * fn_, 0.55 * fn_],
+        &shooting,
+    );
+    for ((f, o), (g, p)) in points.iter().zip(&direct) {
+        assert!((f / g - 1.0).abs() < 1e-15, "{f} against {g}");
         assert_eq!(o.as_ref().unwrap(), p.as_ref().unwrap());
     }
 }
@@ -119,8 +138,8 @@ fn bad_viscous_studies_name_their_key() {
         ),
         (
             BRANCH,
-            "kind = \"frequency-response\"\nfrequencies = [20.0]\nmethod = \"shooting\"",
-            "study[0].method",
+            "kind = \"frequency-response\"\nfrequencies = [20.0]\nharmonics = 0",
+            "study[0].harmonics",
         ),
         (
             BRANCH,

@@ -112,3 +112,70 @@ pub(crate) fn jacobian(ws: &HarmonicWorkspace, terms: &Terms<'_>) -> Mat<f64> {
     }
     jac
 }
+
+/// Adds `scale` times the projection of the signal `g` (its N samples on the workspace's grid)
+/// onto the basis to the (2H + 1)-square block of `jac` at (`row`, `col`): the matrix of
+/// p ↦ g(τ) p(τ) on the series' coefficients, as [`jacobian`] builds for ∂R/∂D. It is computed
+/// from g's own Fourier coefficients up to 2H (a product of two basis functions is a sum of
+/// two harmonics, and 2H < N keeps the grid's sums exact), in O(H²) after one FFT instead of
+/// O(N H²). Uses the workspace's FFT buffer.
+pub(crate) fn project(
+    ws: &mut HarmonicWorkspace,
+    g: &[f64],
+    jac: &mut Mat<f64>,
+    (row, col): (usize, usize),
+    scale: f64,
+) {
+    let (n, h) = (ws.coarse.n, ws.coarse.h);
+    debug_assert!(2 * h < n && g.len() == n);
+    for (b, &x) in ws.buf.iter_mut().zip(g) {
+        *b = Complex::new(x, 0.0);
+    }
+    ws.fft.process(&mut ws.buf);
+    #[allow(clippy::cast_precision_loss)]
+    let nf = n as f64;
+    // The mean of g cos mωτ and of g sin mωτ, for m = −2H..2H.
+    let gc = |m: isize| ws.buf[m.unsigned_abs()].re / nf;
+    let gs = |m: isize| -ws.buf[m.unsigned_abs()].im / nf * (m.signum() as f64);
+    // Basis function `i`: 0 the constant, 2k − 1 cos kωτ, 2k sin kωτ; its (harmonic, is_sin).
+    let kind = |i: usize| -> (isize, bool) {
+        #[allow(clippy::cast_possible_wrap)]
+        let k = i.div_ceil(2) as isize;
+        (k, i > 0 && i.is_multiple_of(2))
+    };
+    let dim = 2 * h + 1;
+    for r in 0..dim {
+        let (k, rs) = kind(r);
+        // The coefficient rows: the mean (×1) and the harmonics (×2).
+        let w = scale * if r == 0 { 1.0 } else { 2.0 };
+        for c in 0..dim {
+            let (l, cs) = kind(c);
+            // Mean over the period of g × basis_r × basis_c, with cos 0 = 1 for the constant.
+            let mean = match (rs, cs) {
+                (false, false) => {
+                    if r == 0 || c == 0 {
+                        gc(k + l)
+                    } else {
+                        0.5 * (gc(k - l) + gc(k + l))
+                    }
+                }
+                (false, true) => {
+                    if r == 0 {
+                        gs(l)
+                    } else {
+                        0.5 * (gs(l + k) + gs(l - k))
+                    }
+                }
+                (true, false) => {
+                    if c == 0 {
+                        gs(k)
+                    } else {
+                        0.5 * (gs(k + l) + gs(k - l))
+                    }
+                }
+                (true, true) => 0.5 * (gc(k - l) - gc(k + l)),
+            };
+            jac[(row + r, col + c)] += w * mean;
+        }
+    }
+}

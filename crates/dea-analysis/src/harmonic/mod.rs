@@ -37,7 +37,8 @@ use crate::forcing::SineForcing;
 mod balance;
 mod workspace;
 
-pub(crate) use balance::{Terms, balance, jacobian};
+pub(crate) use balance::{Terms, balance, jacobian, project};
+pub(crate) use workspace::Basis;
 pub use workspace::HarmonicWorkspace;
 pub(crate) use workspace::default_samples;
 
@@ -300,12 +301,10 @@ pub(crate) fn orbit_of(
         .stiffness(a.reference_position(), 0.0)
         .map_or(f64::MIN_POSITIVE, f64::abs)
         .max(f64::MIN_POSITIVE);
-    // The residual on a grid eight times finer, and the extremes of D: every local extreme of
-    // that grid, polished by Newton's method on Ḋ(τ) = 0 with the series' exact derivatives.
+    // The residual on a grid eight times finer.
     #[allow(clippy::cast_precision_loss)]
     let nfine = (8 * n) as f64;
     let mut rmax = 0.0_f64;
-    let mut ds = Vec::with_capacity(8 * n);
     for j in 0..8 * n {
         let [d, v, acc] = ws.fine.state(&c, omega, j);
         #[allow(clippy::cast_precision_loss)]
@@ -314,34 +313,8 @@ pub(crate) fn orbit_of(
             evals += 1;
             rmax = rmax.max((m * acc + zeta * v + s.restoring_force(drive.voltage(tau))).abs());
         }
-        ds.push(d);
     }
-    #[allow(clippy::cast_precision_loss)]
-    let polish = |j: usize| -> f64 {
-        let mut tau = period * j as f64 / nfine;
-        for _ in 0..8 {
-            let [_, v, acc] = series_at(&c, omega, tau);
-            if acc == 0.0 {
-                break;
-            }
-            let step = v / acc;
-            // Stay within one fine-grid interval of the sample.
-            tau -= step.clamp(-period / nfine, period / nfine);
-        }
-        series_at(&c, omega, tau)[0]
-    };
-    // Not only the largest sample: a response with two nearly equal peaks a period (a small
-    // bias) can hide the higher one between samples.
-    let (mut max, mut min) = (f64::MIN, f64::MAX);
-    for j in 0..8 * n {
-        let (p, d, q) = (ds[(j + 8 * n - 1) % (8 * n)], ds[j], ds[(j + 1) % (8 * n)]);
-        if d >= p && d >= q {
-            max = max.max(polish(j).max(d));
-        }
-        if d <= p && d <= q {
-            min = min.min(polish(j).min(d));
-        }
-    }
+    let (max, min) = series_extremes(ws, &c, period);
     let k_mean = a
         .stiffness(
             c[0].clamp(a.evaluable_travel().0, a.evaluable_travel().1),
@@ -365,6 +338,44 @@ pub(crate) fn orbit_of(
         force_evaluations: evals,
         coefficients: c,
     }
+}
+
+/// The largest and smallest D of the series `c` over its period (s): every local extreme of the
+/// workspace's fine grid, polished by Newton's method on Ḋ(τ) = 0 with the series' exact
+/// derivatives.
+pub(crate) fn series_extremes(ws: &HarmonicWorkspace, c: &[f64], period: f64) -> (f64, f64) {
+    let omega = TAU / period;
+    let nf = ws.fine.n;
+    let ds: Vec<f64> = (0..nf).map(|j| ws.fine.state(c, omega, j)[0]).collect();
+    #[allow(clippy::cast_precision_loss)]
+    let nfine = nf as f64;
+    #[allow(clippy::cast_precision_loss)]
+    let polish = |j: usize| -> f64 {
+        let mut tau = period * j as f64 / nfine;
+        for _ in 0..8 {
+            let [_, v, acc] = series_at(c, omega, tau);
+            if acc == 0.0 {
+                break;
+            }
+            let step = v / acc;
+            // Stay within one fine-grid interval of the sample.
+            tau -= step.clamp(-period / nfine, period / nfine);
+        }
+        series_at(c, omega, tau)[0]
+    };
+    // Not only the largest sample: a response with two nearly equal peaks a period (a small
+    // bias) can hide the higher one between samples.
+    let (mut max, mut min) = (f64::MIN, f64::MAX);
+    for j in 0..nf {
+        let (p, d, q) = (ds[(j + nf - 1) % nf], ds[j], ds[(j + 1) % nf]);
+        if d >= p && d >= q {
+            max = max.max(polish(j).max(d));
+        }
+        if d <= p && d <= q {
+            min = min.min(polish(j).min(d));
+        }
+    }
+    (max, min)
 }
 
 /// Half the peak-to-peak of the series `c` over the workspace's N samples, in m: the amplitude

@@ -11,15 +11,15 @@ use crate::error::AnalysisError;
 
 /// The basis cos(kωτ_j), sin(kωτ_j) for k = 1..H on N equally spaced samples of a period,
 /// row-major by j: the same for every period, since ωτ_j = 2πj/N.
-pub(super) struct Basis {
-    pub(super) h: usize,
-    pub(super) n: usize,
-    pub(super) cos: Vec<f64>,
-    pub(super) sin: Vec<f64>,
+pub(crate) struct Basis {
+    pub(crate) h: usize,
+    pub(crate) n: usize,
+    pub(crate) cos: Vec<f64>,
+    pub(crate) sin: Vec<f64>,
 }
 
 impl Basis {
-    pub(super) fn new(h: usize, n: usize) -> Self {
+    pub(crate) fn new(h: usize, n: usize) -> Self {
         let mut cos = Vec::with_capacity(n * h);
         let mut sin = Vec::with_capacity(n * h);
         for j in 0..n {
@@ -34,7 +34,7 @@ impl Basis {
     }
 
     /// (D, Ḋ, D̈) of the series with coefficients `c` at sample j, for ω = `omega`.
-    pub(super) fn state(&self, c: &[f64], omega: f64, j: usize) -> [f64; 3] {
+    pub(crate) fn state(&self, c: &[f64], omega: f64, j: usize) -> [f64; 3] {
         let (mut d, mut v, mut a) = (c[0], 0.0, 0.0);
         for k in 1..=self.h {
             #[allow(clippy::cast_precision_loss)]
@@ -53,10 +53,10 @@ impl Basis {
 /// (N samples) and on the error-estimate grid (8N), the FFT plan and buffers. Build it once
 /// with [`HarmonicWorkspace::new`] and pass it to [`super::harmonic_balance_in`] for every orbit.
 pub struct HarmonicWorkspace {
-    pub(super) coarse: Basis,
-    pub(super) fine: Basis,
-    pub(super) fft: std::sync::Arc<dyn Fft<f64>>,
-    pub(super) buf: Vec<Complex<f64>>,
+    pub(crate) coarse: Basis,
+    pub(crate) fine: Basis,
+    pub(crate) fft: std::sync::Arc<dyn Fft<f64>>,
+    pub(crate) buf: Vec<Complex<f64>>,
     pub(super) residual: Vec<f64>,
     pub(super) stiffness: Vec<f64>,
 }

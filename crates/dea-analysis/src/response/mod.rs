@@ -95,6 +95,18 @@ pub enum SteadyMethod {
     Tolerance(f64),
 }
 
+impl SteadyMethod {
+    /// `shooting`, `harmonic-balance-H` or `tolerance`, as outputs name the method.
+    #[must_use]
+    pub fn label(&self) -> String {
+        match self {
+            Self::Shooting => "shooting".into(),
+            Self::HarmonicBalance(h) => format!("harmonic-balance-{h}"),
+            Self::Tolerance(_) => "tolerance".into(),
+        }
+    }
+}
+
 /// Options of a frequency response.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]

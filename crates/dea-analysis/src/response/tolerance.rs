@@ -48,10 +48,10 @@ use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
 pub const STEADY_TOLERANCE_FLOOR: f64 = 1e-10;
 
 /// The smallest rtol of the shooting fallback.
-const SHOOTING_RTOL_FLOOR: f64 = 1e-13;
+pub(crate) const SHOOTING_RTOL_FLOOR: f64 = 1e-13;
 
 /// The numbers of harmonics tried, in order.
-const LADDER: [usize; 11] = [1, 2, 4, 6, 8, 12, 16, 24, 32, 48, 64];
+pub(crate) const LADDER: [usize; 11] = [1, 2, 4, 6, 8, 12, 16, 24, 32, 48, 64];
 
 /// Newton's tolerance in harmonic balance and shooting, as a fraction of L0, is kept between
 /// these: the lower one is about a hundred round-offs of the force balance.
@@ -316,7 +316,7 @@ impl ToleranceSolver {
 }
 
 /// Newton's tolerance (a fraction of L0) for a relative target on an orbit of `amplitude`.
-fn newton_tolerance(tolerance: f64, amplitude: Option<f64>, l0: f64) -> f64 {
+pub(crate) fn newton_tolerance(tolerance: f64, amplitude: Option<f64>, l0: f64) -> f64 {
     amplitude.map_or(NEWTON_TOLERANCE.1, |a| {
         (1e-3 * tolerance * a / l0).clamp(NEWTON_TOLERANCE.0, NEWTON_TOLERANCE.1)
     })
@@ -324,13 +324,13 @@ fn newton_tolerance(tolerance: f64, amplitude: Option<f64>, l0: f64) -> f64 {
 
 /// The relative error in an amplitude that the round-off of D itself makes: a few units in the
 /// last place of the mean position, over the amplitude. An estimate is never below it.
-fn round_off(mean: f64, amplitude: f64) -> f64 {
+pub(crate) fn round_off(mean: f64, amplitude: f64) -> f64 {
     4.0 * f64::EPSILON * mean.abs() / amplitude.max(f64::MIN_POSITIVE)
 }
 
 /// The larger relative difference of amplitude and mean between two answers, relative to the
 /// second.
-fn relative_difference(a: (f64, f64), b: (f64, f64)) -> f64 {
+pub(crate) fn relative_difference(a: (f64, f64), b: (f64, f64)) -> f64 {
     let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(f64::MIN_POSITIVE);
     rel(a.0, b.0).max(rel(a.1, b.1))
 }
@@ -338,7 +338,7 @@ fn relative_difference(a: (f64, f64), b: (f64, f64)) -> f64 {
 /// The larger of the bound Σₖ |Δcₖ| on the change of D − a0 over the cycle (which bounds the
 /// change of the amplitude) relative to `amplitude`, and the relative change of the mean a0,
 /// between two series (the shorter padded with zeros).
-fn coefficient_difference(a: &[f64], b: &[f64], amplitude: f64) -> f64 {
+pub(crate) fn coefficient_difference(a: &[f64], b: &[f64], amplitude: f64) -> f64 {
     let at = |c: &[f64], i: usize| c.get(i).copied().unwrap_or(0.0);
     let harmonics = (a.len().max(b.len()) - 1) / 2;
     let change: f64 = (1..=harmonics)
@@ -355,7 +355,7 @@ fn coefficient_difference(a: &[f64], b: &[f64], amplitude: f64) -> f64 {
 }
 
 /// Fourier coefficients [a0, a1, b1, …] cut or padded with zeros to `h` harmonics.
-fn resized(c: &[f64], h: usize) -> Vec<f64> {
+pub(crate) fn resized(c: &[f64], h: usize) -> Vec<f64> {
     let mut out = vec![0.0; 2 * h + 1];
     let n = out.len().min(c.len());
     out[..n].copy_from_slice(&c[..n]);

@@ -13,12 +13,20 @@
 //!   damping ratio −Re λ/|λ|), and real modes, the branches' relaxations.
 //! - **Dynamic stiffness** K*(iω): what the branches add to the stiffness and the damping at
 //!   a frequency of the motion.
-//! - **Periodic orbits** by shooting with the internal states, their Floquet multipliers, and
-//!   frequency responses ([`viscous_orbit`], [`viscous_response`]).
+//! - **Periodic orbits** by shooting with the internal states ([`viscous_orbit`]) and by
+//!   harmonic balance with them ([`viscous_harmonic_balance`]), with their Floquet
+//!   multipliers, and frequency responses ([`viscous_response`]).
 
+mod harmonic;
 mod orbit;
+mod steady;
 
-pub use orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit, viscous_response};
+pub use harmonic::{
+    ViscousHarmonicOptions, ViscousHarmonicOrbit, viscous_harmonic_balance,
+    viscous_harmonic_balance_in,
+};
+pub use orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit};
+pub use steady::{ViscousResponseOptions, viscous_response};
 
 use std::f64::consts::TAU;
 

@@ -19,10 +19,12 @@ use faer::Mat;
 use faer::linalg::solvers::Solve;
 use serde::{Deserialize, Serialize};
 
+use super::harmonic::ViscousHarmonicOrbit;
 use crate::AnalysisError;
 use crate::extremes::sampled_extremes;
 use crate::failure::{FailureOptions, check_below_failure};
-use crate::forcing::{SineDrive, SineForcing};
+use crate::forcing::SineForcing;
+use crate::response::SteadyAccuracy;
 use crate::statics::{EquilibriumOptions, equilibrium};
 
 /// Options of viscous shooting.
@@ -75,6 +77,30 @@ pub struct ViscousOrbit {
     pub iterations: usize,
     /// The cost.
     pub stats: RunStats,
+    /// How the orbit met a requested tolerance: the method chosen and the error estimate.
+    /// Absent for the other methods; in JSON its fields (`tolerance`, `chosen`,
+    /// `error_estimate`) sit beside the orbit's.
+    #[serde(flatten)]
+    pub accuracy: Option<SteadyAccuracy>,
+}
+
+impl ViscousOrbit {
+    /// The orbit of a harmonic-balance solution, with how it met a tolerance when it did.
+    #[must_use]
+    pub fn from_harmonic(o: ViscousHarmonicOrbit, accuracy: Option<SteadyAccuracy>) -> Self {
+        Self {
+            frequency: o.frequency,
+            period: o.period,
+            start: o.start,
+            amplitude: o.amplitude,
+            mean: o.mean,
+            multipliers: o.multipliers,
+            stable: o.stable,
+            iterations: o.iterations,
+            stats: o.stats,
+            accuracy,
+        }
+    }
 }
 
 /// The periodic orbit of `viscous` under `forcing`, by shooting from `guess` ((D, Ḋ, z) at
@@ -122,14 +148,7 @@ pub fn viscous_orbit(
             map.jacobian[r_][c] - if r_ == c { 1.0 } else { 0.0 }
         });
         if residual <= options.tolerance {
-            let monodromy = Mat::<f64>::from_fn(n, n, |r_, c| map.jacobian[r_][c]);
-            let mut moduli: Vec<f64> = monodromy
-                .eigenvalues()
-                .map_err(|_| AnalysisError::ViscousEigenvalues { size: n })?
-                .iter()
-                .map(|c| c.re.hypot(c.im))
-                .collect();
-            moduli.sort_by(|p, q| q.total_cmp(p));
+            let moduli = monodromy_moduli(&map.jacobian)?;
             let (amplitude, mean, cost) = sample(viscous, &drive, &x, period, options)?;
             stats = stats + cost;
             return Ok(ViscousOrbit {
@@ -142,6 +161,7 @@ pub fn viscous_orbit(
                 mean,
                 iterations: it,
                 stats,
+                accuracy: None,
             });
         }
         let rhs = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
@@ -166,6 +186,20 @@ pub fn viscous_orbit(
         iterations: options.max_iterations,
         residual,
     })
+}
+
+/// The moduli of the eigenvalues of a monodromy matrix (rows), largest first.
+pub(super) fn monodromy_moduli(jacobian: &[Vec<f64>]) -> Result<Vec<f64>, AnalysisError> {
+    let n = jacobian.len();
+    let monodromy = Mat::<f64>::from_fn(n, n, |r, c| jacobian[r][c]);
+    let mut moduli: Vec<f64> = monodromy
+        .eigenvalues()
+        .map_err(|_| AnalysisError::ViscousEigenvalues { size: n })?
+        .iter()
+        .map(|c| c.re.hypot(c.im))
+        .collect();
+    moduli.sort_by(|p, q| q.total_cmp(p));
+    Ok(moduli)
 }
 
 /// Amplitude and mean of the orbit from `x` over one period.
@@ -201,26 +235,4 @@ fn sample(
     #[allow(clippy::cast_precision_loss)]
     let mean = t.position[..k].iter().sum::<f64>() / k as f64;
     Ok((0.5 * (hi - lo), mean, t.stats))
-}
-
-/// The frequency response of `viscous` under `drive` at `frequencies` (Hz), each orbit
-/// started from the previous one's (the relaxed guess for the first and after a failure);
-/// each frequency's orbit, or why there is none.
-pub fn viscous_response(
-    viscous: &ViscousModel,
-    drive: &SineDrive,
-    frequencies: &[f64],
-    options: &ViscousShootingOptions,
-) -> Vec<(f64, Result<ViscousOrbit, AnalysisError>)> {
-    let mut last: Option<Vec<f64>> = None;
-    frequencies
-        .iter()
-        .map(|&f| {
-            let r = drive
-                .at(f)
-                .and_then(|forcing| viscous_orbit(viscous, &forcing, last.as_deref(), options));
-            last = r.as_ref().ok().map(|o| o.start.clone());
-            (f, r)
-        })
-        .collect()
 }

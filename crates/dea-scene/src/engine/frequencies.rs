@@ -1,5 +1,6 @@
 //! Drive frequencies of a study: in Hz, or relative to the small-signal natural frequency at
-//! the study's bias; checked (finite, positive, increasing, at most `MAX_CELLS`).
+//! the study's bias (of the vibration mode for a viscoelastic film); checked (finite,
+//! positive, increasing, at most `MAX_CELLS`).
 
 use super::MAX_CELLS;
 use crate::SceneError;
@@ -33,7 +34,7 @@ pub(crate) fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPla
         Frequencies::Relative { natural, factors } => {
             dea_numerics::check::positive("frequencies.natural", *natural)
                 .map_err(|e| SceneError::invalid(e.name, e.value, e.requirement))?;
-            scene.oscillator("frequencies relative to the natural frequency need the mass")?;
+            scene.mass("frequencies relative to the natural frequency need the mass")?;
             FrequencyPlan::Relative {
                 natural: *natural,
                 factors: checked(factors, "frequencies.factors")?,

@@ -1,17 +1,18 @@
 //! The studies of a viscoelastic film: `creep`, `modes`, `dynamic-stiffness`, and a
-//! `frequency-response` of a scene with branches (by shooting with the internal states),
+//! `frequency-response` of a scene with branches (harmonic balance or shooting with the internal
+//! states, or to a tolerance),
 //! planned and checked before any work, each run by `dea_analysis::viscous`.
 
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::viscous::{
-    Creep, DynamicStiffness, ViscousModes, ViscousOrbit, ViscousShootingOptions, creep,
+    Creep, DynamicStiffness, ViscousModes, ViscousOrbit, ViscousResponseOptions, creep,
     dynamic_stiffness, instantaneous_failure, viscous_modes, viscous_response,
 };
 use dea_dynamics::{SolverOptions, ViscousModel};
 use rayon::prelude::*;
 
-use super::dynamics::{amplitude, bias, invalid, with_drive};
+use super::dynamics::{amplitude, bias, invalid, steady_method, with_drive};
 use super::frequencies::{FrequencyPlan, frequencies};
 use super::{Answer, MAX_CELLS, Outcome, PointError};
 use crate::SceneError;
@@ -40,8 +41,8 @@ pub(crate) enum ViscousPlan {
     Response {
         model: Box<ViscousModel>,
         drive: SineDrive,
-        frequencies: Vec<f64>,
-        options: ViscousShootingOptions,
+        frequencies: FrequencyPlan,
+        options: ViscousResponseOptions,
     },
 }
 
@@ -68,8 +69,10 @@ pub enum ViscousOutcome {
         /// Each frequency's stiffness.
         points: Vec<DynamicStiffness>,
     },
-    /// A frequency response by shooting: each drive frequency (Hz) with its orbit.
+    /// A frequency response: each drive frequency (Hz) with its orbit.
     Response {
+        /// The steady-state method.
+        method: dea_analysis::response::SteadyMethod,
         /// Φdc, in V.
         bias: f64,
         /// Φac, in V.
@@ -150,24 +153,10 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Option<Result<ViscousPlan
             method,
             harmonics,
         } if scene.is_viscous() => (|| {
-            if method.is_some() || harmonics.is_some() || scene.tolerance()?.is_some() {
-                return Err(SceneError::invalid(
-                    "method",
-                    "given",
-                    "absent for a viscoelastic film: its response is by shooting with the internal states (no harmonics, no tolerance yet)",
-                ));
-            }
             let s = with_drive(
                 scene,
                 [("bias", *b), ("amplitude", *a), ("frequency", None)],
             )?;
-            let FrequencyPlan::Hz(frequencies) = frequencies(&s, f)? else {
-                return Err(SceneError::invalid(
-                    "frequencies",
-                    "relative to the natural frequency",
-                    "in Hz for a viscoelastic film",
-                ));
-            };
             Ok(ViscousPlan::Response {
                 model: Box::new(s.viscous_model()?),
                 drive: SineDrive::new(
@@ -175,11 +164,12 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Option<Result<ViscousPlan
                     amplitude(&s, "a frequency response needs Phi_ac")?,
                 )
                 .map_err(invalid)?,
-                frequencies,
-                options: ViscousShootingOptions {
-                    solver: s.viscous_solver()?,
-                    ..ViscousShootingOptions::default()
-                },
+                frequencies: frequencies(&s, f)?,
+                options: s.viscous_response_options(steady_method(
+                    *method,
+                    *harmonics,
+                    s.tolerance()?,
+                )?)?,
             })
         })(),
         _ => return None,
@@ -191,9 +181,11 @@ impl ViscousPlan {
         match self {
             Self::Creep { .. } => 1,
             Self::Modes { biases, .. } => biases.len(),
-            Self::Stiffness { frequencies, .. } | Self::Response { frequencies, .. } => {
-                frequencies.len()
-            }
+            Self::Stiffness { frequencies, .. } => frequencies.len(),
+            Self::Response { frequencies, .. } => match frequencies {
+                FrequencyPlan::Hz(f) => f.len(),
+                FrequencyPlan::Relative { factors, .. } => factors.len(),
+            },
         }
     }
 
@@ -236,15 +228,33 @@ impl ViscousPlan {
                 frequencies,
                 options,
             } => ViscousOutcome::Response {
+                method: options.method,
                 bias: drive.bias(),
                 amplitude: drive.amplitude(),
-                points: viscous_response(model, drive, frequencies, options)
-                    .into_iter()
-                    .map(|(f, o)| (f, o.map_err(PointError::from)))
-                    .collect(),
+                points: viscous_response(
+                    model,
+                    drive,
+                    &grid(frequencies, model, drive.bias())?,
+                    options,
+                )
+                .into_iter()
+                .map(|(f, o)| (f, o.map_err(PointError::from)))
+                .collect(),
             },
         };
         tick(self.size());
         Ok(Outcome::Viscous(outcome))
     }
+}
+
+/// The grid of a frequency plan for a viscous `model` at `bias`: relative frequencies are
+/// multiples of the natural frequency of its vibration mode at the relaxed equilibrium.
+fn grid(plan: &FrequencyPlan, model: &ViscousModel, bias: f64) -> Answer<Vec<f64>> {
+    Ok(match plan {
+        FrequencyPlan::Hz(f) => f.clone(),
+        FrequencyPlan::Relative { natural, factors } => {
+            let centre = natural * viscous_modes(model, bias)?.frequency;
+            factors.iter().map(|k| centre * k).collect()
+        }
+    })
 }

@@ -155,10 +155,10 @@ impl Problem<'_> {
                 let v = s.viscous_model().map_err(|e| e.to_string())?;
                 let drive = SineDrive::new(*bias, *amplitude).map_err(|e| e.to_string())?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
-                let options = dea_analysis::viscous::ViscousShootingOptions {
-                    solver: s.viscous_solver().map_err(|e| e.to_string())?,
-                    ..Default::default()
-                };
+                // The default method, as the elastic fit's: harmonic balance with 8 harmonics.
+                let options = s
+                    .viscous_response_options(ResponseOptions::default().method)
+                    .map_err(|e| e.to_string())?;
                 dea_analysis::viscous::viscous_response(&v, &drive, &f, &options)
                     .into_iter()
                     .map(|(f, o)| {

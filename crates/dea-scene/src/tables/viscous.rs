@@ -64,17 +64,21 @@ pub(super) fn tables(name: &str, outcome: &ViscousOutcome) -> Vec<Table> {
             vec![t]
         }
         ViscousOutcome::Response { points, .. } => {
-            let mut t = Table::new(
-                name,
-                &[
-                    "frequency",
-                    "amplitude",
-                    "mean",
-                    "stable",
-                    "largest_multiplier",
-                    "status",
-                ],
-            );
+            let accurate = points
+                .iter()
+                .any(|(_, o)| o.as_ref().is_ok_and(|o| o.accuracy.is_some()));
+            let mut header = vec![
+                "frequency",
+                "amplitude",
+                "mean",
+                "stable",
+                "largest_multiplier",
+            ];
+            if accurate {
+                header.extend(["error_estimate", "method"]);
+            }
+            header.push("status");
+            let mut t = Table::new(name, &header);
             for (f, o) in points {
                 let mut row = vec![number(*f)];
                 row.extend(cells(o, 4, |o| {
@@ -88,6 +92,12 @@ pub(super) fn tables(name: &str, outcome: &ViscousOutcome) -> Vec<Table> {
                             .unwrap_or_default(),
                     ]
                 }));
+                if accurate {
+                    row.extend(cells(o, 2, |o| match o.accuracy {
+                        Some(a) => vec![number(a.error_estimate), a.chosen.label()],
+                        None => vec![String::new(); 2],
+                    }));
+                }
                 row.push(status(o));
                 t.rows.push(row);
             }

@@ -1,0 +1,337 @@
+//! Periodic orbits of viscous actuators by harmonic balance with the internal states.
+//!
+//! Every state is a truncated Fourier series of H harmonics of ω = 2π/T: the block's D and
+//! each internal state z_i (4 a branch). Two kinds of residual are evaluated at the N samples
+//! of the period and driven to zero in their first 2H + 1 Fourier coefficients:
+//!
+//! ```text
+//! force:  M D̈ + ζ Ḋ + R(D, Φ) + B(D, z)          (N)
+//! flow:   τβ (ż_i − r_i(D, z))                    (dimensionless, i in branch β)
+//! ```
+//!
+//! The flow residual is scaled by its branch's relaxation time, so that its mean is about the
+//! error of z's mean (∂r/∂z is of order 1/τβ) whatever τβ. Newton's method with a dense LU
+//! (faer) on all (1 + 4 nβ)(2H + 1) coefficients; the Jacobian is exact: each block is the
+//! projection of one time-domain derivative (∂R/∂D + ∂B/∂D, ∂B/∂z_i, τβ ∂r_i/∂D, τβ ∂r_i/∂z_j
+//! within the film's pair) onto the basis, plus the linear parts, diagonal per harmonic. A
+//! slow branch (τβ ≫ T) makes its flow rows nearly those of ż alone, whose mean row is
+//! τβ ∂r/∂z: of order one, so the mean of z stays determined.
+//!
+//! **Error estimate.** On the workspace's grid eight times finer, the force residual plus the
+//! force that the flow residual's z error makes (|∂B/∂z_i| |flow residual_i|, the z error
+//! taken as the scaled residual itself), over the equilibrium spring's stiffness at the mean
+//! (the branches only stiffen the film, so this over-estimates): an estimate of the error in
+//! D, in m ([`ViscousHarmonicOrbit::error_estimate`]).
+//!
+//! **Stability.** Harmonic balance gives no multipliers of its own: one variational
+//! integration over the period from the orbit's start ([`dea_dynamics::viscous_flow_map`],
+//! the options' `stability_solver`) gives the monodromy matrix and its eigenvalues.
+
+mod balance;
+
+use std::f64::consts::TAU;
+
+use dea_dynamics::{RunStats, SolverOptions, ViscousModel, viscous_flow_map};
+use dea_numerics::{ParameterError, check};
+use faer::Mat;
+use serde::{Deserialize, Serialize};
+
+use super::orbit::monodromy_moduli;
+use crate::AnalysisError;
+use crate::forcing::SineForcing;
+use crate::harmonic::{HarmonicWorkspace, series_extremes};
+use crate::statics::{EquilibriumOptions, equilibrium};
+use balance::{Samples, balance_of, coefficients_of, solve_by_pairs};
+
+/// Options of viscous harmonic balance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ViscousHarmonicOptions {
+    /// H, the number of harmonics of every state (1 to 256).
+    pub harmonics: usize,
+    /// Newton stops when the largest force coefficient of the residual is below this fraction
+    /// of k0 L0 and the largest flow coefficient below it (dimensionless).
+    pub tolerance: f64,
+    /// Newton iterations allowed.
+    pub max_iterations: usize,
+    /// The solver of the one variational integration that gives the Floquet multipliers. The
+    /// default, rtol 1e-8 and atol 1e-14, decides stability whenever no multiplier's modulus
+    /// is within about 1e-7 of 1 (a branch of τβ = 61 s at 25 Hz has 1 − 7e-4).
+    pub stability_solver: SolverOptions,
+}
+
+impl Default for ViscousHarmonicOptions {
+    fn default() -> Self {
+        Self {
+            harmonics: 8,
+            tolerance: 1e-12,
+            max_iterations: 40,
+            stability_solver: SolverOptions {
+                rtol: 1e-8,
+                atol: 1e-14,
+                ..SolverOptions::default()
+            },
+        }
+    }
+}
+
+impl ViscousHarmonicOptions {
+    /// Checks every option: 1 to 256 harmonics, a positive tolerance, at least one iteration,
+    /// the stability solver.
+    pub fn validate(&self) -> Result<(), AnalysisError> {
+        check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
+        check::positive("tolerance", self.tolerance)?;
+        check::at_least_one("max_iterations", self.max_iterations)?;
+        self.stability_solver.validate()?;
+        Ok(())
+    }
+}
+
+/// A periodic orbit of a viscous actuator by harmonic balance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViscousHarmonicOrbit {
+    /// The drive frequency, in Hz.
+    pub frequency: f64,
+    /// The orbit's period, 1/f or 1/(2f) without bias, in s.
+    pub period: f64,
+    /// The Fourier coefficients [a0, a1, b1, …, aH, bH] of D (m), then of each internal state
+    /// z_i in the order of [`dea_dynamics::ViscousModel`]'s state: blocks of 2H + 1.
+    pub coefficients: Vec<f64>,
+    /// Half the peak-to-peak of D, in m.
+    pub amplitude: f64,
+    /// The mean of D (a0), in m.
+    pub mean: f64,
+    /// The largest D over the period, in m.
+    pub max: f64,
+    /// The smallest D over the period, in m.
+    pub min: f64,
+    /// The state (D, Ḋ, z) at τ = 0.
+    pub start: Vec<f64>,
+    /// The moduli of the Floquet multipliers, largest first.
+    pub multipliers: Vec<f64>,
+    /// Whether every multiplier lies inside the unit circle.
+    pub stable: bool,
+    /// The largest force residual on the fine grid, in N.
+    pub residual_force: f64,
+    /// An estimate of the error in D, in m (module docs).
+    pub error_estimate: f64,
+    /// Newton iterations taken.
+    pub iterations: usize,
+    /// Evaluations of the force balance with the branches.
+    pub force_evaluations: u64,
+    /// The cost of the stability integration.
+    pub stats: RunStats,
+}
+
+impl ViscousHarmonicOrbit {
+    /// H, the number of harmonics.
+    #[must_use]
+    pub fn harmonics(&self) -> usize {
+        (self.coefficients.len() / (self.start.len() - 1) - 1) / 2
+    }
+}
+
+/// The harmonic-balance orbit of `viscous` under `forcing`, from `guess` (the coefficients of
+/// every state, as [`ViscousHarmonicOrbit::coefficients`]; by default the relaxed equilibrium
+/// under the root-mean-square voltage with the branches relaxed there). Builds a workspace
+/// for the call; [`viscous_harmonic_balance_in`] reuses one.
+///
+/// # Example
+/// ```
+/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::viscous::{ViscousHarmonicOptions, viscous_harmonic_balance};
+/// use dea_dynamics::{Model, ViscousModel};
+/// use dea_material::viscous::vhb_4910_branches;
+/// let v = ViscousModel::new(Model::paper(), vhb_4910_branches().to_vec())?;
+/// let o = viscous_harmonic_balance(&v, &SineForcing::new(0.0, 2e3, 30.0)?, None, &ViscousHarmonicOptions::default())?;
+/// assert!(o.stable && o.error_estimate < 1e-6 * o.amplitude);
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
+pub fn viscous_harmonic_balance(
+    viscous: &ViscousModel,
+    forcing: &SineForcing,
+    guess: Option<&[f64]>,
+    options: &ViscousHarmonicOptions,
+) -> Result<ViscousHarmonicOrbit, AnalysisError> {
+    let mut ws = HarmonicWorkspace::new(options.harmonics)?;
+    viscous_harmonic_balance_in(&mut ws, viscous, forcing, guess, options)
+}
+
+/// [`viscous_harmonic_balance`] in a workspace built for `options.harmonics`.
+pub fn viscous_harmonic_balance_in(
+    ws: &mut HarmonicWorkspace,
+    viscous: &ViscousModel,
+    forcing: &SineForcing,
+    guess: Option<&[f64]>,
+    options: &ViscousHarmonicOptions,
+) -> Result<ViscousHarmonicOrbit, AnalysisError> {
+    let (c, iterations, evaluations) = converge(ws, viscous, forcing, guess, options)?;
+    orbit_of(ws, viscous, forcing, c, iterations, evaluations, options)
+}
+
+/// Newton's method: the converged coefficients, the iterations and the force evaluations.
+pub(super) fn converge(
+    ws: &mut HarmonicWorkspace,
+    viscous: &ViscousModel,
+    forcing: &SineForcing,
+    guess: Option<&[f64]>,
+    options: &ViscousHarmonicOptions,
+) -> Result<(Vec<f64>, usize, u64), AnalysisError> {
+    options.validate()?;
+    if ws.harmonics() != options.harmonics {
+        return Err(ParameterError::count(
+            "harmonics",
+            options.harmonics,
+            "equal to the workspace's number of harmonics",
+        )
+        .into());
+    }
+    let frequency = forcing.frequency();
+    let p = balance_of(viscous, forcing)?;
+    let a = viscous.model().actuator();
+    let nz = viscous.internal_states();
+    let dim = 2 * options.harmonics + 1;
+    let size = (1 + nz) * dim;
+    let mut c = match guess {
+        Some(g) if g.len() == size => g.to_vec(),
+        Some(g) => {
+            return Err(ParameterError::count(
+                "guess",
+                g.len(),
+                "(1 + 4 branches)(2H + 1) Fourier coefficients, H the options' harmonics",
+            )
+            .into());
+        }
+        None => {
+            let rms = forcing.drive().rms_voltage();
+            let d = equilibrium(a, rms, &EquilibriumOptions::default())?.position;
+            let mut c = vec![0.0; size];
+            c[0] = d;
+            for (i, zi) in viscous.relaxed_at(d)?.into_iter().enumerate() {
+                c[(1 + i) * dim] = zi;
+            }
+            c
+        }
+    };
+    let l0 = a.geometry().support_length();
+    let k0 = a
+        .stiffness(a.reference_position(), 0.0)?
+        .abs()
+        .max(f64::MIN_POSITIVE);
+    let mut samples = Samples::new(nz, ws.coarse.n);
+    let mut res = vec![0.0; size];
+    let (mut iterations, mut evaluations) = (0, 0_u64);
+    let leaves = |e: dea_dynamics::DynamicsError| AnalysisError::OrbitLeavesTravel {
+        frequency,
+        cause: Box::new(e.into()),
+    };
+    loop {
+        p.evaluate(&ws.coarse, &c, &mut samples).map_err(leaves)?;
+        evaluations += ws.coarse.n as u64;
+        coefficients_of(ws, &samples.residual, &mut res);
+        // The force rows relative to k0 L0, the flow rows as they are.
+        let worst = res[..dim]
+            .iter()
+            .fold(0.0_f64, |w, x| w.max(x.abs() / (k0 * l0)))
+            .max(res[dim..].iter().fold(0.0_f64, |w, x| w.max(x.abs())));
+        if worst <= options.tolerance {
+            return Ok((c, iterations, evaluations));
+        }
+        iterations += 1;
+        let not_converged = AnalysisError::NoPeriodicOrbit {
+            frequency,
+            iterations,
+            residual: worst,
+        };
+        if iterations > options.max_iterations || !worst.is_finite() {
+            return Err(not_converged);
+        }
+        let jac = p.jacobian(ws, &samples);
+        let rhs = Mat::<f64>::from_fn(size, 1, |i, _| -res[i]);
+        let delta = solve_by_pairs(&jac, &rhs, dim);
+        let step = (0..dim).fold(0.0_f64, |s, i| s.max(delta[(i, 0)].abs()));
+        if (0..size).any(|i| !delta[(i, 0)].is_finite()) {
+            return Err(not_converged);
+        }
+        // Damp steps that move D by more than a tenth of the support length.
+        let scale = if step > 0.1 * l0 {
+            0.1 * l0 / step
+        } else {
+            1.0
+        };
+        for (i, ci) in c.iter_mut().enumerate() {
+            *ci += scale * delta[(i, 0)];
+        }
+    }
+}
+
+/// The orbit of converged coefficients: extremes, error estimate, start and multipliers.
+pub(super) fn orbit_of(
+    ws: &HarmonicWorkspace,
+    viscous: &ViscousModel,
+    forcing: &SineForcing,
+    c: Vec<f64>,
+    iterations: usize,
+    evaluations: u64,
+    options: &ViscousHarmonicOptions,
+) -> Result<ViscousHarmonicOrbit, AnalysisError> {
+    let p = balance_of(viscous, forcing)?;
+    let (frequency, period) = (forcing.frequency(), forcing.period());
+    let a = viscous.model().actuator();
+    let nz = viscous.internal_states();
+    let dim = 2 * ws.harmonics() + 1;
+    // The residuals on the fine grid; where a sample cannot be evaluated the orbit leaves
+    // the travel between the coarse samples.
+    let mut fine = Samples::new(nz, ws.fine.n);
+    p.evaluate(&ws.fine, &c, &mut fine)
+        .map_err(|e| AnalysisError::OrbitLeavesTravel {
+            frequency,
+            cause: Box::new(e.into()),
+        })?;
+    let (max, min) = series_extremes(ws, &c[..dim], period);
+    let (lo, hi) = a.evaluable_travel();
+    let k_mean = a
+        .stiffness(c[0].clamp(lo, hi), forcing.bias())
+        .map_or(f64::MIN_POSITIVE, f64::abs)
+        .max(f64::MIN_POSITIVE);
+    let mut residual_force = 0.0_f64;
+    let mut error = 0.0_f64;
+    for j in 0..ws.fine.n {
+        let force = fine.residual[0][j].abs();
+        let from_flow: f64 = (0..nz)
+            .map(|i| (fine.force_z[i][j] * fine.residual[1 + i][j]).abs())
+            .sum();
+        residual_force = residual_force.max(force);
+        error = error.max((force + from_flow) / k_mean);
+    }
+    let omega = TAU / period;
+    let [d0, v0, _] = ws.coarse.state(&c[..dim], omega, 0);
+    let mut start = vec![d0, v0];
+    start.extend((0..nz).map(|i| ws.coarse.state(&c[(1 + i) * dim..(2 + i) * dim], omega, 0)[0]));
+    let map = viscous_flow_map(
+        viscous,
+        &p.drive,
+        0.0,
+        &start,
+        period,
+        &options.stability_solver,
+    )?;
+    let multipliers = monodromy_moduli(&map.jacobian)?;
+    Ok(ViscousHarmonicOrbit {
+        frequency,
+        period,
+        amplitude: 0.5 * (max - min),
+        mean: c[0],
+        max,
+        min,
+        start,
+        stable: multipliers.first().is_some_and(|m| *m < 1.0),
+        multipliers,
+        residual_force,
+        error_estimate: error,
+        iterations,
+        force_evaluations: evaluations + ws.fine.n as u64,
+        stats: map.stats,
+        coefficients: c,
+    })
+}
