@@ -173,7 +173,7 @@ fn transient_growth() -> R<Growth> {
         points.push((periods, t));
     }
     Ok(Growth {
-        analysis: "transient (Tsit45, rtol 1e-8; 24.1 Hz, 20 samples a period)",
+        analysis: "transient (DOP853, rtol 1e-8; 24.1 Hz, 20 samples a period)",
         work: "periods",
         points,
         speedup: None,

@@ -86,6 +86,7 @@ fn task_t1() -> R<(Vec<Row>, String)> {
     let reference = run(Method::Tsit45, 1e-14)?;
     let check_a = run(Method::Tsit45, 1e-13)?;
     let check_b = run(Method::Bdf, 1e-12)?;
+    let check_c = run(Method::Dop853, 1e-13)?;
     let dev = |a: &[f64], b: &[f64]| {
         a.iter()
             .zip(b)
@@ -94,6 +95,7 @@ fn task_t1() -> R<(Vec<Row>, String)> {
     };
     let ref_err = dev(&reference.position, &check_a.position);
     let cross = dev(&reference.position, &check_b.position);
+    let cross_rk8 = dev(&reference.position, &check_c.position);
     let mut rows = Vec::new();
     for method in Method::ALL {
         for e in 3..=12 {
@@ -117,7 +119,7 @@ fn task_t1() -> R<(Vec<Row>, String)> {
         }
     }
     let note = format!(
-        "Reference: Tsit45 at rtol 1e-14. Its error is estimated by its largest deviation from Tsit45 at rtol 1e-13, {ref_err:.1e} m, and it agrees with BDF at rtol 1e-12 to {cross:.1e} m; the smallest error in the table is {:.1e} m.",
+        "Reference: Tsit45 at rtol 1e-14. Its error is estimated by its largest deviation from Tsit45 at rtol 1e-13, {ref_err:.1e} m, and it agrees with BDF at rtol 1e-12 to {cross:.1e} m and with DOP853 (this crate's own code, not diffsol's) at rtol 1e-13 to {cross_rk8:.1e} m; the smallest error in the table is {:.1e} m.",
         rows.iter().map(|r| r.error).fold(f64::INFINITY, f64::min)
     );
     Ok((rows, note))

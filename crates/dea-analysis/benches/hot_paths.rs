@@ -17,7 +17,7 @@ use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::statics::static_curve;
 use dea_dynamics::{
-    Actuator, Damping, Drive, Model, Sampling, SimulationOptions, SolverOptions, simulate,
+    Actuator, Damping, Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, simulate,
 };
 use dea_geometry::Geometry;
 use dea_material::Material;
@@ -51,29 +51,34 @@ fn statics(c: &mut Criterion) {
 fn dynamics(c: &mut Criterion) {
     let model = Model::paper();
     let drive = Drive::sine(0.0, 2e3, 24.1);
-    let opts = SimulationOptions {
-        solver: SolverOptions {
-            rtol: 1e-8,
-            atol: 1e-14,
-            ..SolverOptions::default()
-        },
-        ..SimulationOptions::default()
+    let sampling = Sampling::Rate {
+        rate: 1e3,
+        duration: 2.0,
     };
-    // Target ≤ 5 ms.
-    c.bench_function("Fig. 6 transient, 2 s at 1 kHz, Tsit45 rtol 1e-8", |b| {
-        b.iter(|| {
-            simulate(
-                &model,
-                &drive,
-                &Sampling::Rate {
-                    rate: 1e3,
-                    duration: 2.0,
-                },
-                &opts,
-            )
-            .unwrap()
-        })
-    });
+    // Target ≤ 5 ms, by the default method; Tsit45 beside it for the comparison.
+    for (name, method) in [
+        (
+            "Fig. 6 transient, 2 s at 1 kHz, DOP853 rtol 1e-8",
+            Method::Dop853,
+        ),
+        (
+            "Fig. 6 transient, 2 s at 1 kHz, Tsit45 rtol 1e-8",
+            Method::Tsit45,
+        ),
+    ] {
+        let opts = SimulationOptions {
+            solver: SolverOptions {
+                method,
+                rtol: 1e-8,
+                atol: 1e-14,
+                ..SolverOptions::default()
+            },
+            ..SimulationOptions::default()
+        };
+        c.bench_function(name, |b| {
+            b.iter(|| simulate(&model, &drive, &sampling, &opts).unwrap())
+        });
+    }
     let m12 = model.with_damping(Damping::paper_eq12()).unwrap();
     let res = SineForcing::new(0.0, 2e3, 23.59).unwrap();
     // Target ≤ 1 ms, at 1e-6 relative error (see the T2 table for the settings' errors).

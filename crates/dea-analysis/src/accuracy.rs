@@ -15,7 +15,7 @@
 //! of the target itself: such a target is refused, naming the floor.
 
 use dea_dynamics::{
-    Drive, Model, Sampling, SimulationOptions, SolverOptions, Trajectory, simulate,
+    Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, Trajectory, simulate,
 };
 use dea_numerics::{ParameterError, check};
 use serde::{Deserialize, Serialize};
@@ -47,7 +47,10 @@ pub struct TransientAccuracy {
 
 /// A transient of `model` under `drive`, sampled by `sampling`, with D within `tolerance` (m)
 /// of the exact solution; `options` give the method, the initial state and the events (their
-/// tolerances are replaced). Errors for a target that is not finite and positive or below
+/// tolerances are replaced). The explicit methods run as Tsit45: its estimate is the one
+/// verified over 2 × 10⁴ random cases, where DOP853's (the default method's) fell 3.6 times
+/// below the true error in one case of 10⁴ and its answers came to 0.94 of the target
+/// (docs/numerics.md); the method used is in the returned settings. Errors for a target that is not finite and positive or below
 /// [`TOLERANCE_FLOOR`] × L0, and when six rounds do not meet it.
 ///
 /// # Example
@@ -77,8 +80,13 @@ pub fn simulate_to_tolerance(
         }
         .into());
     }
+    let method = match options.solver.method {
+        Method::Dop853 => Method::Tsit45,
+        m => m,
+    };
     let at = |scale: f64| SimulationOptions {
         solver: SolverOptions {
+            method,
             rtol: 0.5 * tolerance / l0 * scale,
             atol: 0.5 * tolerance * scale,
             ..options.solver

@@ -7,7 +7,8 @@
 //! a step that meets a limit is halved (so the branch is followed, not jumped) and retried from
 //! the last orbit inside every limit, until a step no longer than `EnvelopeOptions::tolerance`
 //! of the static failure voltage still meets it: that locates the limit to the tolerance. A Newton that no longer
-//! converges from an orbit a tolerance away is the branch turning back in Φac: a `fold`.
+//! converges from an orbit a tolerance away is the branch turning back in Φac: a `fold`,
+//! unless that orbit is within one step's reach of a frame, which is then the limit.
 
 use dea_dynamics::Model;
 use dea_numerics::check;
@@ -124,6 +125,24 @@ fn judge(o: &PeriodicOrbit) -> Option<Limit> {
     }
 }
 
+/// A frame within reach of the last good orbit (`good`, at Φac = `phi`) over one final step
+/// (`step`, V): where shooting stops converging that close to a frame, the frame is what ends
+/// the branch (near contact the period map loses its smoothness, and whether Newton fails
+/// before a converged orbit crosses the frame turns on the integrator's last digits; at
+/// 22.5 Hz the paper's design stops 3.2 µm below the frame either way). The reach is twice the
+/// change of the stroke over the step, the stroke taken as growing in proportion to Φac.
+fn frame_in_reach(good: &PeriodicOrbit, phi: f64, step: f64) -> Option<Limit> {
+    let reach = 2.0 * (good.max - good.min) * step / phi;
+    let m = &good.margins;
+    if m.upper_frame.value <= reach {
+        Some(Limit::UpperFrame)
+    } else if m.lower_frame.value <= reach {
+        Some(Limit::LowerFrame)
+    } else {
+        None
+    }
+}
+
 /// The limit an error stands for, at a Φac a step past the last good orbit.
 fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
     use crate::reasons::{FailureKind, SteadyFailure};
@@ -233,6 +252,9 @@ fn envelope_at(
             }
             // Halve the step until the limit is bracketed within a tolerance or the branch is
             // followed past whatever stopped the longer step.
+            Err(Limit::Fold) if step <= tol => {
+                break frame_in_reach(&good, good_phi, step).unwrap_or(Limit::Fold);
+            }
             Err(l) if step <= tol => break l,
             Err(_) => step *= 0.5,
         }

@@ -244,3 +244,26 @@ fn the_lyapunov_exponent_of_a_periodic_orbit_is_the_log_of_its_multiplier_over_t
         );
     }
 }
+
+/// At 22.5 Hz the paper's design (ζ = 0.181 N s/m) strokes to within a few micrometres of the
+/// upper frame at its envelope limit, where shooting one step further stops converging: the
+/// limit is the frame, not a fold, whichever explicit method integrates the orbits, and the
+/// two methods put it at the same Φac.
+#[test]
+fn an_envelope_that_ends_grazing_a_frame_names_the_frame() {
+    use dea_analysis::envelope::{EnvelopeOptions, Limit, envelope};
+    use dea_dynamics::Method;
+    let mut limits = Vec::new();
+    for method in [Method::Dop853, Method::Tsit45] {
+        let mut options = EnvelopeOptions::default();
+        options.shooting.solver.method = method;
+        let p = envelope(&Model::paper(), 0.0, &[22.5], &options).unwrap()[0]
+            .clone()
+            .unwrap();
+        assert_eq!(p.limit, Limit::UpperFrame, "{method:?}: {p:?}");
+        assert!(p.margins.upper_frame.value < 1e-3 * 0.028, "{p:?}");
+        limits.push(p.amplitude_limit);
+    }
+    let tol = EnvelopeOptions::default().tolerance * 12.51e3;
+    assert!((limits[0] - limits[1]).abs() <= tol, "{limits:?}");
+}

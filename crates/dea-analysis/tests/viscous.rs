@@ -72,8 +72,10 @@ proptest! {
         let run = simulate_viscous(&v, &drive, &sampling, &opts, None).unwrap();
         let d0 = a.reference_position();
         let stroke = elastic.position.iter().map(|d| (d - d0).abs()).fold(0.0, f64::max);
+        // With a floor at D's round-off, for strokes of picometres.
+        let floor = 4.0 * f64::EPSILON * a.geometry().support_length();
         for (p, q) in run.trajectory.position.iter().zip(&elastic.position) {
-            prop_assert!((p - q).abs() <= 1e-4 * stroke, "{p} against {q}, stroke {stroke}");
+            prop_assert!((p - q).abs() <= 1e-4 * stroke + floor, "{p} against {q}, stroke {stroke}");
         }
     }
 
@@ -86,6 +88,10 @@ proptest! {
         let inst = instantaneous_equilibrium(v.film(), phi).unwrap();
         let relaxed = equilibrium(&a, phi, &EquilibriumOptions::default()).unwrap().position;
         let d0 = a.reference_position();
+        // A stroke within a few units of D's round-off cannot order the three positions.
+        if relaxed - d0 < 1e-9 * a.geometry().support_length() {
+            return Ok(());
+        }
         prop_assert!(inst > d0 && inst < relaxed, "the frozen film strokes less: {d0} {inst} {relaxed}");
         let run = simulate_viscous(
             &v,
@@ -96,7 +102,9 @@ proptest! {
         )
         .unwrap();
         let end = run.trajectory.position[1];
-        prop_assert!((end - inst).abs() <= 1e-5 * (relaxed - d0), "{end} against {inst}");
+        // With a floor at D's round-off: a thin film at a small voltage strokes by picometres.
+        let floor = 4.0 * f64::EPSILON * a.geometry().support_length();
+        prop_assert!((end - inst).abs() <= 1e-5 * (relaxed - d0) + floor, "{end} against {inst}");
         // The modes: the frozen stiffness, by a central difference of the frozen force.
         let zero = vec![0.0; 4];
         let h = 1e-7 * a.geometry().support_length();

@@ -100,6 +100,6 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
     });
     Ok(Output {
         json,
-        csv: Some(branch_table("branch", &branch).csv()),
+        csv: Some(branch_table("branch", &branch).csv().into()),
     })
 }

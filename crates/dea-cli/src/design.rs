@@ -67,7 +67,7 @@ pub fn fit(
     );
     Ok(Output {
         json,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 

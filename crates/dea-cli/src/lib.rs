@@ -26,7 +26,7 @@ use std::path::Path;
 pub use args::{Cli, Command, MethodArg, ObjectiveArg, ParameterArg, parse_range, response_method};
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
-pub use output::{Output, write_atomically};
+pub use output::{Csv, Output, write_atomically};
 
 use args::finite_arg;
 
@@ -244,6 +244,7 @@ pub fn main_with(cli: &Cli) -> u8 {
     let result = run(&cli.command).and_then(|out| {
         let text = if cli.csv {
             out.csv
+                .map(Csv::text)
                 .ok_or_else(|| CliError::Input("this subcommand has no CSV form".into()))?
         } else {
             let mut s = serde_json::to_string_pretty(&out.json)

@@ -11,7 +11,31 @@ pub struct Output {
     /// The JSON document.
     pub json: serde_json::Value,
     /// The CSV table, where the output is a table.
-    pub csv: Option<String>,
+    pub csv: Option<Csv>,
+}
+
+/// A CSV table, formatted only if it is printed: a long record's table costs more to format
+/// than its JSON (`dea simulate` of the Fig. 6 transient spent a tenth of its process on a CSV
+/// that JSON output never showed).
+pub struct Csv(Box<dyn FnOnce() -> String + Send>);
+
+impl Csv {
+    /// A table that `format` writes when it is asked for.
+    pub fn deferred(format: impl FnOnce() -> String + Send + 'static) -> Self {
+        Self(Box::new(format))
+    }
+
+    /// The text.
+    #[must_use]
+    pub fn text(self) -> String {
+        (self.0)()
+    }
+}
+
+impl From<String> for Csv {
+    fn from(text: String) -> Self {
+        Self::deferred(move || text)
+    }
 }
 
 pub(crate) fn to_json(v: &impl Serialize) -> Result<serde_json::Value, CliError> {

@@ -16,7 +16,7 @@ use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
-use crate::output::{EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
+use crate::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use crate::{CliError, Output, Scene};
 
 /// `dea equilibrium`: the static equilibrium at `voltage` (V).
@@ -26,7 +26,7 @@ pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, CliError> {
     let csv = csv_table(EQUILIBRIUM_HEADER, std::iter::once(equilibrium_row(&e)));
     Ok(Output {
         json: to_json(&e)?,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -42,7 +42,7 @@ pub fn static_curve(scene: &Scene, voltages: &[f64]) -> Result<Output, CliError>
     let csv = csv_table(EQUILIBRIUM_HEADER, points.iter().map(equilibrium_row));
     Ok(Output {
         json: serde_json::json!({ "points": to_json(&points)? }),
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -81,7 +81,7 @@ pub fn failure(scene: &Scene) -> Result<Output, CliError> {
     );
     Ok(Output {
         json,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -99,7 +99,7 @@ pub fn natural_frequency(scene: &Scene, bias: f64) -> Result<Output, CliError> {
     );
     Ok(Output {
         json: to_json(&n)?,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -192,7 +192,7 @@ pub fn response(
     });
     Ok(Output {
         json,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -231,10 +231,7 @@ pub fn envelope(scene: &Scene, frequencies: &[f64], bias: f64) -> Result<Output,
     }
     Ok(Output {
         json: serde_json::json!({ "bias": bias, "points": points }),
-        csv: Some(csv_table(
-            "frequency,amplitude_limit,limit,stroke",
-            rows.into_iter(),
-        )),
+        csv: Some(csv_table("frequency,amplitude_limit,limit,stroke", rows.into_iter()).into()),
     })
 }
 
@@ -281,10 +278,13 @@ pub fn bifurcation(
     }
     Ok(Output {
         json: serde_json::json!({ "frequency": frequency, "bias": bias, "points": json }),
-        csv: Some(csv_table(
-            "amplitude,displacement,velocity,lyapunov,period",
-            rows.into_iter(),
-        )),
+        csv: Some(
+            csv_table(
+                "amplitude,displacement,velocity,lyapunov,period",
+                rows.into_iter(),
+            )
+            .into(),
+        ),
     })
 }
 
@@ -318,20 +318,23 @@ pub fn sweep(
         "samples": r.response.time.len(),
         "stats": to_json(&r.response.stats)?,
     });
-    let csv = csv_table(
-        "time,displacement,drive_frequency",
-        r.response
-            .time
-            .iter()
-            .zip(&r.response.position)
-            .map(|(&t, &d)| {
-                vec![
-                    t.to_string(),
-                    (d - d0).to_string(),
-                    sweep.frequency_at(t).to_string(),
-                ]
-            }),
-    );
+    let response = r.response;
+    let csv = Csv::deferred(move || {
+        csv_table(
+            "time,displacement,drive_frequency",
+            response
+                .time
+                .iter()
+                .zip(&response.position)
+                .map(|(&t, &d)| {
+                    vec![
+                        t.to_string(),
+                        (d - d0).to_string(),
+                        sweep.frequency_at(t).to_string(),
+                    ]
+                }),
+        )
+    });
     Ok(Output {
         json,
         csv: Some(csv),
@@ -382,19 +385,21 @@ pub fn simulate(
     }
     let d0 = model.actuator().reference_position();
     let disp: Vec<f64> = run.position.iter().map(|d| d - d0).collect();
-    let csv = csv_table(
-        "time,displacement,velocity",
-        run.time
-            .iter()
-            .zip(&disp)
-            .zip(&run.velocity)
-            .map(|((t, d), v)| vec![t.to_string(), d.to_string(), v.to_string()]),
-    );
     let mut json = serde_json::json!({
-        "time": run.time,
-        "displacement": disp,
-        "velocity": run.velocity,
+        "time": &run.time,
+        "displacement": &disp,
+        "velocity": &run.velocity,
         "stats": to_json(&run.stats)?,
+    });
+    let (time, velocity) = (run.time, run.velocity);
+    let csv = Csv::deferred(move || {
+        csv_table(
+            "time,displacement,velocity",
+            time.iter()
+                .zip(&disp)
+                .zip(&velocity)
+                .map(|((t, d), v)| vec![t.to_string(), d.to_string(), v.to_string()]),
+        )
     });
     if let Some(a) = accuracy {
         json["accuracy"] = serde_json::json!({

@@ -40,7 +40,7 @@ pub fn creep(
     );
     Ok(Output {
         json,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -61,7 +61,7 @@ pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
     );
     Ok(Output {
         json: to_json(&m)?,
-        csv: Some(csv),
+        csv: Some(csv.into()),
     })
 }
 
@@ -149,6 +149,6 @@ pub fn response(
         json: serde_json::json!({
             "points": json, "resonance": resonance, "method": method.label(),
         }),
-        csv: Some(csv_table(header, rows.into_iter())),
+        csv: Some(csv_table(header, rows.into_iter()).into()),
     })
 }

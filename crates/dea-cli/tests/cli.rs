@@ -330,7 +330,7 @@ fn hostile_scenes() {
         ),
         (
             "bad method",
-            with("method = \"tsit45\"", "method = \"euler\"").into_bytes(),
+            with("method = \"dop853\"", "method = \"euler\"").into_bytes(),
             "method",
         ),
     ];

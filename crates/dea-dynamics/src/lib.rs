@@ -9,11 +9,12 @@
 //! - [`drive`]: voltage drives Φ(t) (constant, sine with bias, linear sweep, any function) and
 //!   damping laws (constant, ζ(f) polynomial such as Eq. 12).
 //! - [`model`]: the [`Model`], an actuator with its block mass and damping law.
-//! - [`options`]: the ODE method the user chooses (Tsit45, BDF, ESDIRK34, TR-BDF2), its
-//!   tolerances, and which events stop a run.
+//! - [`options`]: the ODE method the user chooses (Tsit45, DOP853, BDF, ESDIRK34, TR-BDF2),
+//!   its tolerances, and which events stop a run.
 //! - [`ode`]: the equation of motion (Eq. 7, Eq. 11) on diffsol: [`simulate`] and the flow map
 //!   with its Jacobian for shooting ([`flow_map`]); the right-hand sides live in a private
-//!   `system` module.
+//!   `system` module, and the explicit 8(5,3) pair, which diffsol does not offer, in a private
+//!   `rk8` module.
 //! - [`trajectory`]: sample times, the sampled trajectory and the run's cost.
 //! - [`events`]: failure of the film or a block that reaches a frame, as root functions.
 //! - [`fit`]: the least-squares polynomial fit of ζ against f behind Eq. 12.
@@ -51,6 +52,7 @@ pub mod fit;
 pub mod model;
 pub mod ode;
 pub mod options;
+mod rk8;
 #[cfg(feature = "proptest")]
 pub mod strategies;
 mod system;

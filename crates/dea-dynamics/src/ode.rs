@@ -28,7 +28,9 @@ use diffsol::{
 use serde::{Deserialize, Serialize};
 
 use crate::events::ROOTS;
+use crate::rk8;
 use crate::system::{ForceField, System, Variational};
+use crate::trajectory::Sampler;
 use crate::{
     Drive, DynamicsError, Event, Events, Method, Model, RunStats, Sampling, SimulationOptions,
     SolverOptions, Trajectory,
@@ -204,9 +206,6 @@ pub(crate) fn check_run(
     Ok(())
 }
 
-/// A sampler: called after each step with the time reached and an interpolant valid up to it.
-pub(crate) type Sampler<'s, const N: usize> = dyn FnMut(f64, &mut dyn FnMut(f64) -> [f64; N]) + 's;
-
 /// Builds the diffsol problem for `sys`, integrates from (t0, x0) to t_end with the chosen
 /// method, and hands each step to `sampler`. Returns the event that stopped the run, if any.
 pub(crate) fn run<S: System, const N: usize>(
@@ -221,6 +220,9 @@ pub(crate) fn run<S: System, const N: usize>(
     let events = options.events;
     let so = options.solver;
     let field = sys.field();
+    if so.method == Method::Dop853 {
+        return run_rk8(sys, options, x0, t0, t_end, sampler);
+    }
     let build = OdeBuilder::<Mat>::new()
         .t0(t0)
         .rtol(so.rtol)
@@ -265,6 +267,7 @@ pub(crate) fn run<S: System, const N: usize>(
                 .map_err(|e| solver_error(so.method, t0, &e))?;
             step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
+        Method::Dop853 => unreachable!("integrated by run_rk8 above"),
     };
     if let Some(e) = field.failure.take() {
         return Err(e);
@@ -320,11 +323,8 @@ where
     if t_end <= t0 {
         return Ok((None, stats(&solver)));
     }
-    // An event may already hold at the start.
-    let mut g = [0.0; ROOTS.len()];
-    sys.roots(&x0, t0, events, &mut g);
-    if let Some(i) = g.iter().position(|&v| v <= 0.0) {
-        return Ok((Some(event(field, i, t0, x0[0], x0[1])), stats(&solver)));
+    if let Some(ev) = event_at_start(sys, events, t0, &x0) {
+        return Ok((Some(ev), stats(&solver)));
     }
     solver
         .set_stop_time(t_end)
@@ -360,6 +360,97 @@ where
                 return Ok((Some(ev), stats(&solver)));
             }
         }
+    }
+}
+
+/// An event that already holds at the start of a run.
+fn event_at_start<S: System>(sys: &S, events: Events, t0: f64, x0: &[f64]) -> Option<Event> {
+    let mut g = [0.0; ROOTS.len()];
+    sys.roots(x0, t0, events, &mut g);
+    g.iter()
+        .position(|&v| v <= 0.0)
+        .map(|i| event(sys.field(), i, t0, x0[0], x0[1]))
+}
+
+/// A [`System`] as the explicit 8(5,3) pair sees it.
+struct Explicit<'s, S> {
+    sys: &'s S,
+    events: Events,
+}
+
+impl<S: System, const N: usize> rk8::Ode<N> for Explicit<'_, S> {
+    #[inline]
+    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
+        self.sys.rhs(x, t, dx);
+    }
+    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
+        let mut all = [1.0; ROOTS.len()];
+        self.sys.roots(x, t, self.events, &mut all);
+        g.copy_from_slice(&all[..g.len()]);
+    }
+    fn failed(&self) -> bool {
+        self.sys.field().has_failed()
+    }
+}
+
+/// [`run`] by the explicit 8(5,3) pair of [`crate::rk8`]: the same sampler protocol, events
+/// and statistics as the diffsol path.
+fn run_rk8<S: System, const N: usize>(
+    sys: &S,
+    options: &SimulationOptions,
+    x0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(Option<Event>, RunStats), DynamicsError> {
+    let field = sys.field();
+    let events = options.events;
+    let so = options.solver;
+    let stats = |c: rk8::Counts| RunStats {
+        steps: c.accepted,
+        rejected_steps: c.rejected,
+        force_evaluations: field.evaluations.get(),
+        ..RunStats::default()
+    };
+    sampler(t0, &mut |_| x0);
+    if t_end <= t0 {
+        return Ok((None, stats(rk8::Counts::default())));
+    }
+    if let Some(ev) = event_at_start(sys, events, t0, &x0) {
+        return Ok((Some(ev), stats(rk8::Counts::default())));
+    }
+    let settings = rk8::Settings {
+        rtol: so.rtol,
+        atol: so.atol,
+        max_steps: so.max_steps,
+        roots: if events.frames || events.failure {
+            ROOTS.len()
+        } else {
+            0
+        },
+    };
+    let ode = Explicit { sys, events };
+    let (end, counts) = rk8::integrate(&ode, &settings, x0, t0, t_end, sampler).map_err(|e| {
+        DynamicsError::Solver {
+            solver: so.method.name(),
+            time: e.time,
+            message: e.message,
+        }
+    })?;
+    if let Some(e) = field.failure.take() {
+        return Err(e);
+    }
+    match end {
+        rk8::End::Reached => Ok((None, stats(counts))),
+        rk8::End::Root { time, index, state } => Ok((
+            Some(event(field, index, time, state[0], state[1])),
+            stats(counts),
+        )),
+        rk8::End::Failed { time } => Err(DynamicsError::Solver {
+            solver: so.method.name(),
+            time,
+            message: "the right-hand side failed".into(),
+        }),
     }
 }
 

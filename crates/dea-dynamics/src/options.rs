@@ -9,11 +9,15 @@ use crate::DynamicsError;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
-    /// Tsitouras 5(4), explicit. The default: the actuator's ODE is not stiff at the paper's
-    /// damping, and an explicit method needs no Jacobian or linear solve (see
-    /// docs/performance.md for the measured trade).
-    #[default]
+    /// Tsitouras 5(4), explicit (diffsol's); cheaper than DOP853 at loose tolerances.
     Tsit45,
+    /// Dormand–Prince 8(5,3) with its seventh-order dense output, explicit, written in this
+    /// crate (diffsol's explicit solver takes at most 8 stages). The default: the actuator's
+    /// ODE is not stiff at the paper's damping, an explicit method needs no Jacobian or linear
+    /// solve, and at the default rtol 1e-8 this pair takes a sixth of Tsit45's steps and a
+    /// third of its force evaluations (docs/performance.md has the measured trade).
+    #[default]
+    Dop853,
     /// Variable-order BDF (NDF), implicit, for stiff cases (large ζ/M).
     Bdf,
     /// ESDIRK3(4), implicit, L-stable.
@@ -25,8 +29,9 @@ pub enum Method {
 
 impl Method {
     /// Every method, in a fixed order.
-    pub const ALL: [Method; 4] = [
+    pub const ALL: [Method; 5] = [
         Method::Tsit45,
+        Method::Dop853,
         Method::Bdf,
         Method::Esdirk34,
         Method::TrBdf2,
@@ -37,6 +42,7 @@ impl Method {
     pub fn name(self) -> &'static str {
         match self {
             Method::Tsit45 => "tsit45",
+            Method::Dop853 => "dop853",
             Method::Bdf => "bdf",
             Method::Esdirk34 => "esdirk34",
             Method::TrBdf2 => "tr-bdf2",
@@ -61,7 +67,7 @@ pub struct SolverOptions {
 impl Default for SolverOptions {
     fn default() -> Self {
         Self {
-            method: Method::Tsit45,
+            method: Method::Dop853,
             rtol: 1e-8,
             atol: 1e-12,
             max_steps: 20_000_000,

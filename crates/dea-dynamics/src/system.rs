@@ -45,6 +45,14 @@ impl<'a> ForceField<'a> {
         self.failure.set(Some(first));
     }
 
+    /// True once a failure has been kept.
+    pub(crate) fn has_failed(&self) -> bool {
+        let kept = self.failure.take();
+        let failed = kept.is_some();
+        self.failure.set(kept);
+        failed
+    }
+
     /// (R, ∂R/∂D) at (D, t), in N and N/m.
     pub(crate) fn force(&self, position: f64, time: f64) -> (f64, f64) {
         let phi = self.drive.voltage(time);

@@ -96,3 +96,7 @@ pub struct Trajectory {
     /// The run's cost.
     pub stats: RunStats,
 }
+
+/// A sampler, as the integrators call it: after each step, with the time reached and an
+/// interpolant valid over the step up to it.
+pub(crate) type Sampler<'s, const N: usize> = dyn FnMut(f64, &mut dyn FnMut(f64) -> [f64; N]) + 's;

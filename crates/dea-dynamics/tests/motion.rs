@@ -538,27 +538,30 @@ fn bad_input_is_a_named_error() {
 /// A step cap that is reached is an error that says so and when, never a truncated result.
 #[test]
 fn step_cap_is_an_error() {
-    let mut o = SimulationOptions::default();
-    o.solver.max_steps = 100;
-    match simulate(
-        &Model::paper(),
-        &Drive::sine(0.0, 2e3, 24.1),
-        &Sampling::Rate {
-            rate: 1e3,
-            duration: 2.0,
-        },
-        &o,
-    ) {
-        Err(DynamicsError::Solver {
-            solver,
-            time,
-            message,
-        }) => {
-            assert_eq!(solver, "tsit45");
-            assert!(time > 0.0 && time < 2.0, "{time}");
-            assert!(!message.is_empty());
+    for method in Method::ALL {
+        let mut o = SimulationOptions::default();
+        o.solver.method = method;
+        o.solver.max_steps = 100;
+        match simulate(
+            &Model::paper(),
+            &Drive::sine(0.0, 2e3, 24.1),
+            &Sampling::Rate {
+                rate: 1e3,
+                duration: 2.0,
+            },
+            &o,
+        ) {
+            Err(DynamicsError::Solver {
+                solver,
+                time,
+                message,
+            }) => {
+                assert_eq!(solver, method.name());
+                assert!(time > 0.0 && time < 2.0, "{method:?}: {time}");
+                assert!(!message.is_empty());
+            }
+            other => panic!("{method:?}: expected a solver error, got {other:?}"),
         }
-        other => panic!("expected a solver error, got {other:?}"),
     }
 }
 
@@ -581,4 +584,45 @@ fn geometry_of_an_unequal_design_integrates() {
     )
     .unwrap();
     assert!(run.event.is_none() && run.position.iter().all(|d| d.is_finite()));
+}
+
+/// A long hold after a DC step: once the vibration has decayed, an explicit method's step grows
+/// to the edge of its stability region, where it must not let the error run past the
+/// tolerance. Over 100 s at 3 kV (some 2400 periods, the last 2000 at rest) each explicit
+/// method at rtol 1e-8 stays within 1e-7 of the stroke of a run at rtol 1e-13. (DOP853 with
+/// the plain controller, β = 0, was 4e-7 of the stroke off here; Tsit45 is 1e-8.)
+#[test]
+fn a_long_hold_keeps_its_tolerance() {
+    let model = Model::paper();
+    let drive = Drive::Constant { voltage: 3e3 };
+    let sampling = Sampling::Rate {
+        rate: 100.0,
+        duration: 100.0,
+    };
+    let reference = simulate(
+        &model,
+        &drive,
+        &sampling,
+        &options(Method::Dop853, 1e-13, 1e-17),
+    )
+    .unwrap();
+    let d0 = model.actuator().reference_position();
+    let stroke = reference
+        .position
+        .iter()
+        .map(|d| (d - d0).abs())
+        .fold(0.0, f64::max);
+    for method in [Method::Dop853, Method::Tsit45] {
+        let run = simulate(&model, &drive, &sampling, &options(method, 1e-8, 1e-12)).unwrap();
+        let worst = run
+            .position
+            .iter()
+            .zip(&reference.position)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= 1e-7 * stroke,
+            "{method:?}: {worst:e} m off, stroke {stroke:e} m"
+        );
+    }
 }

@@ -125,8 +125,9 @@ impl Scene {
 
     /// The solver of a viscous analysis: the scene's `[solver]`, with its method chosen where
     /// the scene names none, by the branches' stiffness: BDF where the fastest branch relaxes
-    /// in under a thousandth of the natural period (where Tsit45's stability limit, not its
-    /// accuracy, sets the step), Tsit45 otherwise (docs/performance.md, "Viscous films").
+    /// in under a thousandth of the natural period (where an explicit method's stability limit,
+    /// not its accuracy, sets the step), the default explicit method otherwise
+    /// (docs/performance.md, "Viscous films").
     pub fn viscous_solver(&self) -> Result<dea_dynamics::SolverOptions, SceneError> {
         let mut o = self.solver()?;
         if self.solver.and_then(|t| t.method).is_none() {

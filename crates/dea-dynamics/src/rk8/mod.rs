@@ -1,0 +1,609 @@
+//! Dormand and Prince's explicit Runge–Kutta pair of order 8(5,3), written for this crate's
+//! small fixed-size systems (two states for an elastic film, up to 26 with viscous branches).
+//!
+//! diffsol's explicit solver takes a Butcher tableau of at most 8 stages, and this pair has
+//! 12 (16 with its dense output), so the method is written here: Hairer's step-size control
+//! (the error of order 5 blended with the order-3 estimate, safety 0.9, the step changed by a
+//! factor between 1/3 and 6, stabilised with β = 0.08, see [`BETA`]), the seventh-order dense
+//! output built only in the steps where a sample or an event asks for it, and events located
+//! on that interpolant by the Illinois method. On the Fig. 6 transient at rtol 10⁻⁸ it takes a
+//! quarter of Tsit45's steps and about half its force evaluations for an error 8 times smaller,
+//! and it has none of diffsol's per-step work (see docs/performance.md).
+//!
+//! The method is tested on problems with closed forms (a harmonic oscillator: the order of the
+//! step and of the dense output, the event time) before the actuator's tests run it.
+
+mod tableau;
+
+use tableau::{A, B, BHH, C, D, E5, STAGES, STEP_STAGES};
+
+use crate::trajectory::Sampler;
+
+/// A system that the pair integrates: x′ = f(t, x), with root functions that stop a run where
+/// one of them reaches zero from above.
+pub(crate) trait Ode<const N: usize> {
+    /// f(t, x).
+    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
+    /// The root functions at (t, x), `g.len()` of them, each positive while the run may go on.
+    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]);
+    /// True once a derivative could not be evaluated: the run stops after the step.
+    fn failed(&self) -> bool;
+}
+
+/// The pair's settings.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Settings {
+    pub(crate) rtol: f64,
+    pub(crate) atol: f64,
+    /// The largest number of steps, accepted and rejected.
+    pub(crate) max_steps: usize,
+    /// How many of [`Ode::roots`] to watch (at most [`MAX_ROOTS`]); 0 watches none.
+    pub(crate) roots: usize,
+}
+
+/// The most root functions one run watches.
+pub(crate) const MAX_ROOTS: usize = 8;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum End<const N: usize> {
+    /// It reached t_end.
+    Reached,
+    /// Root function `index` reached zero at `time`, in the state `state`.
+    Root {
+        time: f64,
+        index: usize,
+        state: [f64; N],
+    },
+    /// A derivative failed ([`Ode::failed`]) in the step that ended at `time`.
+    Failed { time: f64 },
+}
+
+/// The cost of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct Counts {
+    pub(crate) accepted: usize,
+    pub(crate) rejected: usize,
+}
+
+/// Why a run could not go on.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepError {
+    pub(crate) time: f64,
+    pub(crate) message: String,
+}
+
+const SAFETY: f64 = 0.9;
+/// The weight of the last accepted step's error in the next step (Hairer's stabilised, or PI,
+/// control; 0 is the plain controller). Without it, in long runs whose vibration has decayed
+/// the step hunts at the edge of the stability region and the error estimate (pooled over
+/// the states) lets through steps far above the tolerance: measured at rtol 1e-8 against a
+/// reference at 1e-13, a 100 s DC step of the paper's design was 8.2e-11 m off at β = 0,
+/// 2.0e-10 at 0.04 and 4.2e-12 at 0.08 (Tsit45: 2.3e-12), and the VHB 4910 creep
+/// 1.2e-9, 7.4e-11 and 8.4e-12 m (Tsit45: 4.2e-11). See docs/performance.md.
+const BETA: f64 = 0.08;
+/// The step grows by at most 1/FAC_MIN = 6 and shrinks by at most 1/FAC_MAX ≈ 1/3 a step.
+const FAC_MIN: f64 = 1.0 / 6.0;
+const FAC_MAX: f64 = 1.0 / 0.333;
+
+/// One accepted step: its start, its length, its stages, and the dense output once built.
+struct Step<const N: usize> {
+    t: f64,
+    h: f64,
+    y: [f64; N],
+    y_new: [f64; N],
+    k: [[f64; N]; STAGES],
+    dense: Option<[[f64; N]; 8]>,
+}
+
+impl<const N: usize> Step<N> {
+    /// The state at `tau` in [t, t + h]; the end itself exactly.
+    fn at(&mut self, ode: &impl Ode<N>, tau: f64) -> [f64; N] {
+        if tau >= self.t + self.h {
+            return self.y_new;
+        }
+        if tau <= self.t {
+            return self.y;
+        }
+        let c = match self.dense {
+            Some(c) => c,
+            None => {
+                let c = self.build_dense(ode);
+                self.dense = Some(c);
+                c
+            }
+        };
+        let s = (tau - self.t) / self.h;
+        let s1 = 1.0 - s;
+        std::array::from_fn(|i| {
+            let par = c[4][i] + s * (c[5][i] + s1 * (c[6][i] + s * c[7][i]));
+            c[0][i] + s * (c[1][i] + s1 * (c[2][i] + s * (c[3][i] + s1 * par)))
+        })
+    }
+
+    /// The three extra stages and the interpolant's eight coefficients (Hairer's CONTD8).
+    // One index runs over the states of several arrays at once.
+    #[allow(clippy::needless_range_loop)]
+    fn build_dense(&mut self, ode: &impl Ode<N>) -> [[f64; N]; 8] {
+        for i in STEP_STAGES + 1..STAGES {
+            let x = combine(&self.y, self.h, &A[i], &self.k, i);
+            ode.derivative(self.t + C[i] * self.h, &x, &mut self.k[i]);
+        }
+        let h = self.h;
+        let mut c = [[0.0; N]; 8];
+        for n in 0..N {
+            let diff = self.y_new[n] - self.y[n];
+            let bspl = h * self.k[0][n] - diff;
+            c[0][n] = self.y[n];
+            c[1][n] = diff;
+            c[2][n] = bspl;
+            c[3][n] = diff - h * self.k[STEP_STAGES][n] - bspl;
+            for (r, row) in D.iter().enumerate() {
+                let mut s = 0.0;
+                for (j, &d) in row.iter().enumerate() {
+                    if d != 0.0 {
+                        s += d * self.k[j][n];
+                    }
+                }
+                c[4 + r][n] = h * s;
+            }
+        }
+        c
+    }
+}
+
+/// y + h Σ_{j < upto} a_j k_j.
+#[inline]
+fn combine<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    a: &[f64; STAGES],
+    k: &[[f64; N]; STAGES],
+    upto: usize,
+) -> [f64; N] {
+    let mut x = *y;
+    for n in 0..N {
+        let mut s = 0.0;
+        for j in 0..upto {
+            if a[j] != 0.0 {
+                s += a[j] * k[j][n];
+            }
+        }
+        x[n] += h * s;
+    }
+    x
+}
+
+/// The sum of squares of `v` scaled by `sk` (atol + rtol max(|y|, |y_new|) for an error).
+fn scaled_squares<const N: usize>(v: &[f64; N], sk: &[f64; N]) -> f64 {
+    v.iter().zip(sk).map(|(a, s)| (a / s) * (a / s)).sum()
+}
+
+/// The error measure of a step, per unit h (Hairer's): the sums of squares over the states of
+/// the fifth-order estimate, E₅, and of the third-order one, E₃, each state scaled by its
+/// tolerance, blended as E₅ / √(N (E₅ + 0.01 E₃)).
+fn blended_error<const N: usize>(err5: &[f64; N], err3: &[f64; N], sk: &[f64; N]) -> f64 {
+    #[allow(clippy::cast_precision_loss)]
+    let n = N as f64;
+    let e5 = scaled_squares(err5, sk);
+    let e3 = scaled_squares(err3, sk);
+    let deno = e5 + 0.01 * e3;
+    if deno > 0.0 {
+        e5 / (n * deno).sqrt()
+    } else {
+        0.0
+    }
+}
+
+/// The first step: Hairer's estimate from the first two derivatives, for an order-8 method.
+fn initial_step<const N: usize>(
+    ode: &impl Ode<N>,
+    t0: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    settings: &Settings,
+    h_max: f64,
+) -> f64 {
+    let sk: [f64; N] = std::array::from_fn(|i| settings.atol + settings.rtol * y0[i].abs());
+    let dnf = scaled_squares(f0, &sk);
+    let dny = scaled_squares(y0, &sk);
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1: [f64; N] = std::array::from_fn(|i| y0[i] + h * f0[i]);
+    let mut f1 = [0.0; N];
+    ode.derivative(t0 + h, &y1, &mut f1);
+    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let der2 = scaled_squares(&diff, &sk).sqrt() / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / 8.0)
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
+/// with the time reached and the interpolant over the step, as the diffsol path does. Stops
+/// at the first root of the watched root functions (located to a few units of round-off in
+/// t) or when a derivative fails.
+pub(crate) fn integrate<const N: usize>(
+    ode: &impl Ode<N>,
+    settings: &Settings,
+    y0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(End<N>, Counts), StepError> {
+    debug_assert!(settings.roots <= MAX_ROOTS);
+    let nr = settings.roots;
+    let mut counts = Counts::default();
+    let h_max = t_end - t0;
+    let mut f0 = [0.0; N];
+    ode.derivative(t0, &y0, &mut f0);
+    let mut h = initial_step(ode, t0, &y0, &f0, settings, h_max);
+    if ode.failed() {
+        return Ok((End::Failed { time: t0 }, counts));
+    }
+    let mut g_old = [1.0; MAX_ROOTS];
+    ode.roots(t0, &y0, &mut g_old[..nr]);
+    let mut step = Step {
+        t: t0,
+        h: 0.0,
+        y: y0,
+        y_new: y0,
+        k: [[0.0; N]; STAGES],
+        dense: None,
+    };
+    step.k[0] = f0;
+    let mut rejected_last = false;
+    let mut fac_old: f64 = 1e-4;
+    loop {
+        if counts.accepted + counts.rejected >= settings.max_steps {
+            return Err(StepError {
+                time: step.t,
+                message: format!("more than max_steps = {} steps", settings.max_steps),
+            });
+        }
+        let t = step.t;
+        if 0.1 * h.abs() <= t.abs() * f64::EPSILON {
+            return Err(StepError {
+                time: t,
+                message: format!("step size {h:e} s too small"),
+            });
+        }
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            h = t_end - t;
+        }
+        for i in 1..STEP_STAGES {
+            let x = combine(&step.y, h, &A[i], &step.k, i);
+            ode.derivative(t + C[i] * h, &x, &mut step.k[i]);
+        }
+        let mut y_new = step.y;
+        let mut err5 = [0.0; N];
+        let mut err3 = [0.0; N];
+        for n in 0..N {
+            let (mut b, mut e) = (0.0, 0.0);
+            for j in 0..STEP_STAGES {
+                b += B[j] * step.k[j][n];
+                e += E5[j] * step.k[j][n];
+            }
+            y_new[n] += h * b;
+            err5[n] = e;
+            err3[n] = b - BHH[0] * step.k[0][n] - BHH[1] * step.k[8][n] - BHH[2] * step.k[11][n];
+        }
+        let sk: [f64; N] = std::array::from_fn(|i| {
+            settings.atol + settings.rtol * step.y[i].abs().max(y_new[i].abs())
+        });
+        let err = h.abs() * blended_error(&err5, &err3, &sk);
+        if ode.failed() {
+            return Ok((End::Failed { time: t + h }, counts));
+        }
+        let fac11 = err.powf(1.0 / 8.0 - 0.2 * BETA);
+        if err <= 1.0 {
+            // Accepted.
+            counts.accepted += 1;
+            let mut f_new = [0.0; N];
+            ode.derivative(t + h, &y_new, &mut f_new);
+            step.k[STEP_STAGES] = f_new;
+            step.h = h;
+            step.y_new = y_new;
+            step.dense = None;
+            if ode.failed() {
+                return Ok((End::Failed { time: t + h }, counts));
+            }
+            let t_new = if last { t_end } else { t + h };
+            let mut g_new = [1.0; MAX_ROOTS];
+            ode.roots(t_new, &y_new, &mut g_new[..nr]);
+            if let Some((time, index)) = first_root(ode, &mut step, &g_old[..nr], &g_new[..nr]) {
+                sampler(time, &mut |tau| step.at(ode, tau));
+                let state = step.at(ode, time);
+                return Ok((End::Root { time, index, state }, counts));
+            }
+            sampler(t_new, &mut |tau| step.at(ode, tau));
+            if last {
+                return Ok((End::Reached, counts));
+            }
+            // The next step starts here, its first stage this step's last.
+            step.t = t_new;
+            step.y = y_new;
+            step.k[0] = f_new;
+            g_old = g_new;
+            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(FAC_MIN, FAC_MAX);
+            fac_old = err.max(1e-4);
+            let mut h_new = (h / fac).min(h_max);
+            if rejected_last {
+                h_new = h_new.min(h);
+            }
+            rejected_last = false;
+            h = h_new;
+        } else {
+            counts.rejected += 1;
+            rejected_last = true;
+            // A NaN error (a derivative that was not finite) shrinks the step by the most.
+            let shrink = if fac11.is_nan() {
+                FAC_MAX
+            } else {
+                FAC_MAX.min(fac11 / SAFETY)
+            };
+            h /= shrink;
+        }
+    }
+}
+
+/// The earliest root in the step of the root functions that went from positive (`g_old`) to
+/// zero or below (`g_new`), located on the step's interpolant.
+fn first_root<const N: usize>(
+    ode: &impl Ode<N>,
+    step: &mut Step<N>,
+    g_old: &[f64],
+    g_new: &[f64],
+) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for (index, (&a, &b)) in g_old.iter().zip(g_new).enumerate() {
+        if !(a > 0.0 && b <= 0.0) {
+            continue;
+        }
+        let time = locate(ode, step, index, g_old.len(), a, b);
+        if best.is_none_or(|(t, _)| time < t) {
+            best = Some((time, index));
+        }
+    }
+    best
+}
+
+/// The time in the step at which root function `index` reaches zero, by the Illinois method
+/// on the interpolant: the bracket [lo, hi] with g(lo) > 0 ≥ g(hi) shrinks until it is a few
+/// units of round-off wide; the upper end (where the function has reached zero) is returned.
+fn locate<const N: usize>(
+    ode: &impl Ode<N>,
+    step: &mut Step<N>,
+    index: usize,
+    count: usize,
+    g_lo: f64,
+    g_hi: f64,
+) -> f64 {
+    let (mut lo, mut hi) = (step.t, step.t + step.h);
+    let (mut f_lo, mut f_hi) = (g_lo, g_hi);
+    let width = 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(step.h);
+    let mut side = 0i8;
+    let mut g = [1.0; MAX_ROOTS];
+    for _ in 0..200 {
+        if hi - lo <= width || f_hi == 0.0 {
+            break;
+        }
+        let mut m = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+        if !(m > lo && m < hi) {
+            m = 0.5 * (lo + hi);
+        }
+        let x = step.at(ode, m);
+        ode.roots(m, &x, &mut g[..count]);
+        let fm = g[index];
+        if fm > 0.0 {
+            lo = m;
+            f_lo = fm;
+            if side == 1 {
+                f_hi *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = m;
+            f_hi = fm;
+            if side == -1 {
+                f_lo *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    hi
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::cell::Cell;
+
+    /// x″ = −ω² x from x = 1 at rest: x = cos ωt. The root function x + 1/2 first reaches
+    /// zero at t = (2π/3)/ω.
+    struct Oscillator {
+        omega: f64,
+        calls: Cell<u64>,
+    }
+
+    impl Ode<2> for Oscillator {
+        fn derivative(&self, _t: f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+            self.calls.set(self.calls.get() + 1);
+            dx[0] = x[1];
+            dx[1] = -self.omega * self.omega * x[0];
+        }
+        fn roots(&self, _t: f64, x: &[f64; 2], g: &mut [f64]) {
+            if let Some(g0) = g.first_mut() {
+                *g0 = x[0] + 0.5;
+            }
+        }
+        fn failed(&self) -> bool {
+            false
+        }
+    }
+
+    fn settings(rtol: f64, roots: usize) -> Settings {
+        Settings {
+            rtol,
+            atol: rtol,
+            max_steps: 1_000_000,
+            roots,
+        }
+    }
+
+    /// The largest error over samples at 1000 times in [0, t_end], and the accepted steps.
+    fn run(omega: f64, rtol: f64, t_end: f64) -> (f64, usize) {
+        let ode = Oscillator {
+            omega,
+            calls: Cell::new(0),
+        };
+        let times: Vec<f64> = (0..=1000).map(|i| t_end * f64::from(i) / 1000.0).collect();
+        let mut next = 0;
+        let mut worst: f64 = 0.0;
+        let (end, counts) = integrate(
+            &ode,
+            &settings(rtol, 0),
+            [1.0, 0.0],
+            0.0,
+            t_end,
+            &mut |upto, interp| {
+                while next < times.len() && times[next] <= upto {
+                    let t = times[next];
+                    let x = interp(t);
+                    worst = worst
+                        .max((x[0] - (omega * t).cos()).abs())
+                        .max((x[1] + omega * (omega * t).sin()).abs() / omega);
+                    next += 1;
+                }
+            },
+        )
+        .unwrap();
+        assert_eq!(end, End::Reached);
+        assert_eq!(next, times.len());
+        (worst, counts.accepted)
+    }
+
+    /// The samples (from the dense output between steps) follow the closed form to about the
+    /// tolerance, and the error falls as the tolerance does.
+    #[test]
+    fn follows_the_closed_form() {
+        let mut previous = f64::INFINITY;
+        for rtol in [1e-5, 1e-8, 1e-11] {
+            let (err, steps) = run(2.0 * std::f64::consts::PI, rtol, 10.0);
+            assert!(
+                err < 200.0 * rtol,
+                "rtol {rtol}: error {err:e} in {steps} steps"
+            );
+            assert!(err < previous);
+            previous = err;
+        }
+    }
+
+    /// Steps of fixed length (tolerance out of play): the method is of order 8 and its dense
+    /// output of order 7, so halving h divides one step's end error by at least 2⁹ and the
+    /// mid-step error by at least 2⁸ (local errors; on this linear problem the stability
+    /// polynomial happens to match one more term, 2¹⁰).
+    #[test]
+    fn the_orders_are_eight_and_seven() {
+        let ode = Oscillator {
+            omega: 1.0,
+            calls: Cell::new(0),
+        };
+        let errors = |h: f64| -> (f64, f64) {
+            let mut step = Step {
+                t: 0.0,
+                h,
+                y: [1.0, 0.0],
+                y_new: [0.0; 2],
+                k: [[0.0; 2]; STAGES],
+                dense: None,
+            };
+            ode.derivative(0.0, &step.y, &mut step.k[0]);
+            for i in 1..STEP_STAGES {
+                let x = combine(&step.y, h, &A[i], &step.k, i);
+                ode.derivative(C[i] * h, &x, &mut step.k[i]);
+            }
+            let y: [f64; 2] = std::array::from_fn(|n| {
+                step.y[n] + h * (0..STEP_STAGES).map(|j| B[j] * step.k[j][n]).sum::<f64>()
+            });
+            step.y_new = y;
+            ode.derivative(h, &y, &mut step.k[STEP_STAGES]);
+            let mid = step.at(&ode, 0.3 * h);
+            ((y[0] - h.cos()).abs(), (mid[0] - (0.3 * h).cos()).abs())
+        };
+        let (e1, m1) = errors(1.0);
+        let (e2, m2) = errors(0.5);
+        let end_ratio = e1 / e2;
+        let mid_ratio = m1 / m2;
+        assert!(
+            end_ratio > 2f64.powf(8.7),
+            "end: {e1:e} / {e2:e} = {end_ratio}"
+        );
+        assert!(
+            mid_ratio > 2f64.powf(7.7),
+            "mid-step: {m1:e} / {m2:e} = {mid_ratio}"
+        );
+    }
+
+    /// At a tight tolerance the pair takes few steps on a smooth problem: 10 periods at 10⁻¹⁰
+    /// in fewer than 40 steps a period.
+    #[test]
+    fn takes_long_steps() {
+        let (_, steps) = run(2.0 * std::f64::consts::PI, 1e-10, 10.0);
+        assert!(steps < 400, "{steps} steps");
+    }
+
+    /// The root x = −1/2 of cos ωt is found at (2π/3)/ω, the run stops there, and the last
+    /// sample is the state at the root.
+    // The last sample is the root's own time and state, not a value near them.
+    #[allow(clippy::float_cmp)]
+    #[test]
+    fn locates_a_root() {
+        let omega = 3.0;
+        let ode = Oscillator {
+            omega,
+            calls: Cell::new(0),
+        };
+        let mut last = (0.0, [0.0; 2]);
+        let (end, _) = integrate(
+            &ode,
+            &settings(1e-10, 1),
+            [1.0, 0.0],
+            0.0,
+            5.0,
+            &mut |upto, interp| last = (upto, interp(upto)),
+        )
+        .unwrap();
+        let want = 2.0 * std::f64::consts::PI / 3.0 / omega;
+        let End::Root { time, index, state } = end else {
+            panic!("no root: {end:?}");
+        };
+        assert_eq!(index, 0);
+        assert!((time - want).abs() < 1e-9, "{time} against {want}");
+        assert_eq!(last.0, time);
+        assert_eq!(last.1, state);
+        assert!((state[0] + 0.5).abs() < 1e-9);
+    }
+
+    /// The step cap is an error that names it.
+    #[test]
+    fn the_step_cap_is_an_error() {
+        let ode = Oscillator {
+            omega: 100.0,
+            calls: Cell::new(0),
+        };
+        let mut s = settings(1e-10, 0);
+        s.max_steps = 10;
+        let e = integrate(&ode, &s, [1.0, 0.0], 0.0, 10.0, &mut |_, _| {}).unwrap_err();
+        assert!(e.message.contains("max_steps = 10"), "{}", e.message);
+    }
+}
