@@ -1,4 +1,4 @@
-//! The equation of motion (Eq. 7, Eq. 11) integrated with diffsol.
+//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or diffsol.
 //!
 //! With the state x = (D, Ḋ), the restoring force R = M G of [`crate::actuator`], a damping law
 //! ζ and a drive Φ(t),
@@ -10,13 +10,13 @@
 //! ```
 //!
 //! The run stops, and says so, when the block reaches a frame (D = 0 or D = L0) or when the
-//! active film reaches loss of tension (Eq. 9) or electrical breakdown (Eq. 10); these are root
-//! functions that diffsol locates between steps. Beyond the admissible travel (which only trial
-//! stages of a step that crosses a frame can reach) the force is continued linearly from the
-//! nearest admissible position; no sample is ever taken there, because the run stops at the
-//! crossing.
+//! active film reaches loss of tension (Eq. 9) or electrical breakdown (Eq. 10); these are
+//! root functions that the integrator locates between steps. Beyond the admissible travel
+//! (which only trial stages of a step that crosses a frame can reach) the force is continued
+//! linearly from the nearest admissible position; no sample is ever taken there, because the
+//! run stops at the crossing.
 //!
-//! Samples come from diffsol's dense output between steps, so the sample rate does not limit
+//! Samples come from the integrator's dense output between steps, so the sample rate does not limit
 //! the step size; the step cap is raised to [`SolverOptions::max_steps`] so that long runs
 //! complete. The cost of every run is returned in [`RunStats`].
 
@@ -206,8 +206,9 @@ pub(crate) fn check_run(
     Ok(())
 }
 
-/// Builds the diffsol problem for `sys`, integrates from (t0, x0) to t_end with the chosen
-/// method, and hands each step to `sampler`. Returns the event that stopped the run, if any.
+/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 by [`run_rk8`], the
+/// others by building the diffsol problem) and hands each step to `sampler`. Returns the event
+/// that stopped the run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
     options: &SimulationOptions,
