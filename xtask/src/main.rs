@@ -313,3 +313,14 @@ fn compare(table: &Table, path: &Path) -> Vec<String> {
     problems.truncate(20);
     problems
 }
+
+#[cfg(test)]
+mod tests {
+    /// `cargo xtask reproduce-figures --check` as a test of the suite (`cargo test
+    /// --workspace`): the same function, from the test build, so that CI needs no second build
+    /// of the workspace with xtask's own features (7 min 43 s of a CI run before this test).
+    #[test]
+    fn the_figures_match_the_committed_data() {
+        assert_eq!(super::reproduce(true), Ok(()));
+    }
+}

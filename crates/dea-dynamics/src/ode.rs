@@ -392,6 +392,20 @@ impl<S: System, const N: usize> rk8::Ode<N> for Explicit<'_, S> {
     fn failed(&self) -> bool {
         self.sys.field().has_failed()
     }
+    /// The columns J e_c, for the stability cap. A Jacobian that fails at a state whose force
+    /// was evaluated leaves the step uncapped: its error is not the run's, and is dropped.
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+        let field = self.sys.field();
+        if field.has_failed() {
+            return false;
+        }
+        for (c, column) in j.iter_mut().enumerate() {
+            let mut e = [0.0; N];
+            e[c] = 1.0;
+            self.sys.jacobian(x, t, &e, column);
+        }
+        field.failure.take().is_none()
+    }
 }
 
 /// [`run`] by the explicit 8(5,3) pair of [`crate::rk8`]: the same sampler protocol, events
@@ -411,6 +425,7 @@ fn run_rk8<S: System, const N: usize>(
         steps: c.accepted,
         rejected_steps: c.rejected,
         force_evaluations: field.evaluations.get(),
+        jacobian_evaluations: field.jacobians.get(),
         ..RunStats::default()
     };
     sampler(t0, &mut |_| x0);

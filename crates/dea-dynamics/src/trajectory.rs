@@ -59,7 +59,7 @@ pub struct RunStats {
     pub rejected_steps: usize,
     /// Evaluations of the force balance for the right-hand side (each gives R and ∂R/∂D).
     pub force_evaluations: u64,
-    /// Jacobian–vector products (implicit methods only).
+    /// Jacobian–vector products: an implicit method's, or DOP853's for its stability cap.
     pub jacobian_evaluations: u64,
     /// Newton iterations (implicit methods only).
     pub newton_iterations: usize,

@@ -589,8 +589,9 @@ fn geometry_of_an_unequal_design_integrates() {
 /// A long hold after a DC step: once the vibration has decayed, an explicit method's step grows
 /// to the edge of its stability region, where it must not let the error run past the
 /// tolerance. Over 100 s at 3 kV (some 2400 periods, the last 2000 at rest) each explicit
-/// method at rtol 1e-8 stays within 1e-7 of the stroke of a run at rtol 1e-13. (DOP853 with
-/// the plain controller, β = 0, was 4e-7 of the stroke off here; Tsit45 is 1e-8.)
+/// method at rtol 1e-8 stays within 1e-7 of the stroke of a run at rtol 1e-13. (DOP853 is
+/// 1.1e-8 of the stroke off, 2.2e-12 m, with its step held inside the stability region by the
+/// Jacobian; without that it hunts at the region's edge and was 4e-7 off. Tsit45 is 1e-8.)
 #[test]
 fn a_long_hold_keeps_its_tolerance() {
     let model = Model::paper();

@@ -4,15 +4,18 @@
 //! diffsol's explicit solver takes a Butcher tableau of at most 8 stages, and this pair has
 //! 12 (16 with its dense output), so the method is written here: Hairer's step-size control
 //! (the error of order 5 blended with the order-3 estimate, safety 0.9, the step changed by a
-//! factor between 1/3 and 6, stabilised with β = 0.08, see [`BETA`]), the seventh-order dense
-//! output built only in the steps where a sample or an event asks for it, and events located
-//! on that interpolant by the Illinois method. On the Fig. 6 transient at rtol 10⁻⁸ it takes a
-//! quarter of Tsit45's steps and about half its force evaluations for an error 8 times smaller,
-//! and it has none of diffsol's per-step work (see docs/performance.md).
+//! factor between 1/3 and 6), the step held inside the stability region by the Jacobian's
+//! spectral radius ([`stability`]), the seventh-order dense output built only in the steps
+//! where a sample or an event asks for it, and events located on that interpolant by the
+//! Illinois method. On the Fig. 6 transient at rtol 10⁻⁸ it takes a third of Tsit45's force
+//! evaluations (for 1.7e-11 m against 6.8e-12 m; for the same error Tsit45 needs some 2.5
+//! times as many), and it has none of diffsol's per-step work (see docs/performance.md).
 //!
-//! The method is tested on problems with closed forms (a harmonic oscillator: the order of the
-//! step and of the dense output, the event time) before the actuator's tests run it.
+//! The method is tested on problems with closed forms (harmonic oscillators: the order of the
+//! step and of the dense output, the event time, a hold at rest) before the actuator's tests
+//! run it.
 
+mod stability;
 mod tableau;
 
 use tableau::{A, B, BHH, C, D, E5, STAGES, STEP_STAGES};
@@ -28,6 +31,13 @@ pub(crate) trait Ode<const N: usize> {
     fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]);
     /// True once a derivative could not be evaluated: the run stops after the step.
     fn failed(&self) -> bool;
+    /// Fills `j` with the columns of ∂f/∂x at (t, x), `j[c]` = ∂f/∂x_c, and returns true; or
+    /// returns false where the system has no Jacobian (its step is then not capped for
+    /// stability).
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+        let _ = (t, x, j);
+        false
+    }
 }
 
 /// The pair's settings.
@@ -74,14 +84,6 @@ pub(crate) struct StepError {
 }
 
 const SAFETY: f64 = 0.9;
-/// The weight of the last accepted step's error in the next step (Hairer's stabilised, or PI,
-/// control; 0 is the plain controller). Without it, in long runs whose vibration has decayed
-/// the step hunts at the edge of the stability region and the error estimate (pooled over
-/// the states) lets through steps far above the tolerance: measured at rtol 1e-8 against a
-/// reference at 1e-13, a 100 s DC step of the paper's design was 8.2e-11 m off at β = 0,
-/// 2.0e-10 at 0.04 and 4.2e-12 at 0.08 (Tsit45: 2.3e-12), and the VHB 4910 creep
-/// 1.2e-9, 7.4e-11 and 8.4e-12 m (Tsit45: 4.2e-11). See docs/performance.md.
-const BETA: f64 = 0.08;
 /// The step grows by at most 1/FAC_MIN = 6 and shrinks by at most 1/FAC_MAX ≈ 1/3 a step.
 const FAC_MIN: f64 = 1.0 / 6.0;
 const FAC_MAX: f64 = 1.0 / 0.333;
@@ -261,7 +263,7 @@ pub(crate) fn integrate<const N: usize>(
     };
     step.k[0] = f0;
     let mut rejected_last = false;
-    let mut fac_old: f64 = 1e-4;
+    let mut cap = stability::Cap::new();
     loop {
         if counts.accepted + counts.rejected >= settings.max_steps {
             return Err(StepError {
@@ -304,7 +306,7 @@ pub(crate) fn integrate<const N: usize>(
         if ode.failed() {
             return Ok((End::Failed { time: t + h }, counts));
         }
-        let fac11 = err.powf(1.0 / 8.0 - 0.2 * BETA);
+        let fac11 = err.powf(1.0 / 8.0);
         if err <= 1.0 {
             // Accepted.
             counts.accepted += 1;
@@ -334,14 +336,13 @@ pub(crate) fn integrate<const N: usize>(
             step.y = y_new;
             step.k[0] = f_new;
             g_old = g_new;
-            let fac = (fac11 / fac_old.powf(BETA) / SAFETY).clamp(FAC_MIN, FAC_MAX);
-            fac_old = err.max(1e-4);
+            let fac = (fac11 / SAFETY).clamp(FAC_MIN, FAC_MAX);
             let mut h_new = (h / fac).min(h_max);
             if rejected_last {
                 h_new = h_new.min(h);
             }
+            h = cap.limit(h_new, rejected_last, |j| ode.jacobian(t_new, &y_new, j));
             rejected_last = false;
-            h = h_new;
         } else {
             counts.rejected += 1;
             rejected_last = true;

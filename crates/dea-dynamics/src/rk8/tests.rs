@@ -182,3 +182,78 @@ fn the_step_cap_is_an_error() {
     let e = integrate(&ode, &s, [1.0, 0.0], 0.0, 10.0, &mut |_, _| {}).unwrap_err();
     assert!(e.message.contains("max_steps = 10"), "{}", e.message);
 }
+
+/// x″ = −ω² x − 2γ x′, with or without its Jacobian.
+struct Damped {
+    omega: f64,
+    gamma: f64,
+    with_jacobian: bool,
+}
+
+impl Ode<2> for Damped {
+    fn derivative(&self, _t: f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+        dx[0] = x[1];
+        dx[1] = -self.omega * self.omega * x[0] - 2.0 * self.gamma * x[1];
+    }
+    fn roots(&self, _t: f64, _x: &[f64; 2], _g: &mut [f64]) {}
+    fn failed(&self) -> bool {
+        false
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]; 2]) -> bool {
+        *j = [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.gamma]];
+        self.with_jacobian
+    }
+}
+
+/// The largest error against the closed form at 10 samples a second from t = 80 (where the
+/// oscillation has decayed below 10⁻¹⁷), and the rejected steps before and after t = 80, of
+/// a damped oscillation from x = 1 at rest held to t = 200 at rtol 1e-8, atol 1e-12.
+fn hold(with_jacobian: bool) -> (f64, usize, usize) {
+    let (omega, gamma) = (2.0 * std::f64::consts::PI * 10.0, 0.5);
+    let ode = Damped {
+        omega,
+        gamma,
+        with_jacobian,
+    };
+    let wd = (omega * omega - gamma * gamma).sqrt();
+    let exact = |t: f64| (-gamma * t).exp() * ((wd * t).cos() + gamma / wd * (wd * t).sin());
+    let s = Settings {
+        rtol: 1e-8,
+        atol: 1e-12,
+        max_steps: 10_000_000,
+        roots: 0,
+    };
+    let run = |t_end: f64, worst: &mut f64| {
+        let mut next = 800_u32;
+        let (end, counts) = integrate(&ode, &s, [1.0, 0.0], 0.0, t_end, &mut |upto, interp| {
+            while f64::from(next) * 0.1 <= upto {
+                let t = f64::from(next) * 0.1;
+                *worst = worst.max((interp(t)[0] - exact(t)).abs());
+                next += 1;
+            }
+        })
+        .unwrap();
+        assert_eq!(end, End::Reached);
+        counts.rejected
+    };
+    let mut worst = 0.0;
+    let before = run(80.0, &mut 0.0);
+    let all = run(200.0, &mut worst);
+    (worst, before, all - before)
+}
+
+/// Held at rest, the step is kept inside the stability region by the Jacobian: the hold takes
+/// no rejected step and stays within the absolute tolerance. Without the Jacobian the step
+/// hunts at the region's edge (measured: 401 of some 1400 steps rejected) and the error
+/// passes 20 atol.
+#[test]
+fn a_hold_at_rest_stays_inside_the_stability_region() {
+    let (worst, _, rejected) = hold(true);
+    assert!(worst <= 1e-12, "{worst:e} off");
+    assert_eq!(rejected, 0);
+    let (worst, _, rejected) = hold(false);
+    assert!(
+        worst > 1e-12 && rejected > 100,
+        "{worst:e}, {rejected} rejected"
+    );
+}

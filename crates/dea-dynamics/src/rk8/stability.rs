@@ -1,0 +1,191 @@
+//! The step held inside the pair's region of absolute stability.
+//!
+//! Where the solution has settled (a hold after its vibration has decayed, the slow creep of a
+//! viscous film) the error estimate alone lets the step grow until h λ leaves the stability
+//! region for the Jacobian's largest eigenvalue λ; there the step hunts, rejected about one
+//! time in three, and the pooled error estimate lets errors through far above the tolerance
+//! (a 100 s hold of the paper's design at 3 kV: 8.2e-11 m off at rtol 1e-8, against 2e-12 for
+//! Tsit45). The pair's region reaches at least [`RADIUS`] along every ray of the left
+//! half-plane (5.96 on the imaginary axis, 6.39 on the negative real axis: tested below), so a
+//! step with h ρ ≤ 0.9 [`RADIUS`], ρ the Jacobian's spectral radius, is stable for every
+//! eigenvalue with Re λ ≤ 0. ρ is worked out from the Jacobian where the step comes near that
+//! cap or a step was rejected, at most every [`REFRESH`] accepted steps: where accuracy sets
+//! the step (a forced vibration, a sweep) it costs one Jacobian in the whole run.
+
+/// The smallest radius at which the pair's stability function |R(z)| first exceeds one, over
+/// the rays z = r e^{iθ}, π/2 ≤ θ ≤ π (to within 0.005, below the true 5.96).
+pub(crate) const RADIUS: f64 = 5.9;
+/// The fraction of [`RADIUS`] that a step may use.
+const SAFETY: f64 = 0.9;
+/// The fewest accepted steps between two refreshes of ρ.
+const REFRESH: usize = 16;
+
+/// The largest |λ| over the eigenvalues of the matrix whose columns are `j`, or None where an
+/// entry is not finite.
+pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
+    if !j.iter().flatten().all(|x| x.is_finite()) {
+        return None;
+    }
+    if N == 2 {
+        // λ² − tr λ + det = 0.
+        let (a, b, c, d) = (j[0][0], j[1][0], j[0][1], j[1][1]);
+        let half = 0.5 * (a + d);
+        let det = a * d - b * c;
+        let disc = half * half - det;
+        return Some(if disc < 0.0 {
+            det.sqrt()
+        } else {
+            half.abs() + disc.sqrt()
+        });
+    }
+    let m = nalgebra::DMatrix::from_fn(N, N, |r, c| j[c][r]);
+    m.complex_eigenvalues()
+        .iter()
+        .map(|l| l.norm())
+        .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
+}
+
+/// The cap on the step from the last ρ, and when to work it out again.
+pub(crate) struct Cap {
+    rho: Option<f64>,
+    since: usize,
+    available: bool,
+}
+
+impl Cap {
+    pub(crate) fn new() -> Self {
+        Cap {
+            rho: None,
+            since: 0,
+            available: true,
+        }
+    }
+
+    /// The step to take after an accepted one that proposes `h` (> 0) at (t, x); `rejected`
+    /// says whether a step was rejected since the last accepted one. `jacobian` fills the
+    /// columns of ∂f/∂x and returns false where the system has none.
+    pub(crate) fn limit<const N: usize>(
+        &mut self,
+        h: f64,
+        rejected: bool,
+        jacobian: impl FnOnce(&mut [[f64; N]; N]) -> bool,
+    ) -> f64 {
+        self.since += 1;
+        let near = self
+            .rho
+            .is_none_or(|rho| rejected || h * rho > 0.5 * RADIUS);
+        if self.available && near && (self.rho.is_none() || self.since >= REFRESH) {
+            let mut j = [[0.0; N]; N];
+            self.available = jacobian(&mut j);
+            if self.available {
+                // A Jacobian that is not finite keeps the last ρ.
+                if let Some(rho) = spectral_radius(&j) {
+                    self.rho = Some(rho);
+                }
+                self.since = 0;
+            }
+        }
+        match self.rho {
+            Some(rho) if rho > 0.0 => h.min(SAFETY * RADIUS / rho),
+            _ => h,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::tableau::{A, B, STEP_STAGES};
+    use super::*;
+
+    /// |R(z)| of the pair's step for y′ = λ y, z = h λ = (re, im).
+    fn amplification(re: f64, im: f64) -> f64 {
+        let mul = |(a, b): (f64, f64), (c, d): (f64, f64)| (a * c - b * d, a * d + b * c);
+        let z = (re, im);
+        let mut y = [(0.0, 0.0); STEP_STAGES];
+        let mut sum = (0.0, 0.0);
+        for i in 0..STEP_STAGES {
+            let mut s = (0.0, 0.0);
+            for j in 0..i {
+                s = (s.0 + A[i][j] * y[j].0, s.1 + A[i][j] * y[j].1);
+            }
+            let zs = mul(z, s);
+            y[i] = (1.0 + zs.0, zs.1);
+            sum = (sum.0 + B[i] * y[i].0, sum.1 + B[i] * y[i].1);
+        }
+        let r = mul(z, sum);
+        (1.0 + r.0).hypot(r.1)
+    }
+
+    #[test]
+    fn the_region_holds_the_left_half_disc_of_the_radius() {
+        for a in 0..=360 {
+            let theta = std::f64::consts::FRAC_PI_2 * (1.0 + f64::from(a) / 360.0);
+            for r in 1..=590 {
+                let r = RADIUS * f64::from(r) / 590.0;
+                let g = amplification(r * theta.cos(), r * theta.sin());
+                assert!(g <= 1.0 + 1e-12, "|R| = {g} at r = {r}, θ = {theta}");
+            }
+        }
+        // And the radius is near the edge: the imaginary axis leaves the region by 6.0.
+        assert!(amplification(0.0, 6.0) > 1.0);
+        assert!(amplification(-6.5, 0.0) > 1.0);
+    }
+
+    #[test]
+    fn the_spectral_radius_of_known_matrices() {
+        // x″ = −ω² x − 2γ x′: λ = −γ ± i√(ω² − γ²), |λ| = ω.
+        let (w, g) = (150.0, 6.0);
+        let j = [[0.0, -w * w], [1.0, -2.0 * g]];
+        assert!((spectral_radius(&j).unwrap() / w - 1.0).abs() < 1e-14);
+        // Overdamped: λ = −γ ± √(γ² − ω²), the larger |λ| is γ + √(γ² − ω²).
+        let (w, g) = (3.0, 5.0);
+        let j = [[0.0, -w * w], [1.0, -2.0 * g]];
+        assert!((spectral_radius(&j).unwrap() - 9.0).abs() < 1e-12);
+        // A rotation block beside a fast decay, by the general path.
+        let mut j = [[0.0; 4]; 4];
+        j[0][1] = -2.0;
+        j[1][0] = 2.0;
+        j[2][2] = -40.0;
+        j[3][3] = -0.5;
+        j[3][2] = 7.0;
+        assert!((spectral_radius(&j).unwrap() - 40.0).abs() < 1e-10);
+        j[1][1] = f64::NAN;
+        assert_eq!(spectral_radius(&j), None);
+    }
+
+    // Below the cap the proposed step passes unchanged, bit for bit.
+    #[allow(clippy::float_cmp)]
+    #[test]
+    fn the_cap_works_rho_out_only_near_it() {
+        let mut cap = Cap::new();
+        let calls = std::cell::Cell::new(0);
+        let jac = |j: &mut [[f64; 2]; 2]| {
+            calls.set(calls.get() + 1);
+            *j = [[0.0, -1e4], [1.0, 0.0]]; // ρ = 100
+            true
+        };
+        // The first accepted step works ρ out; far below the cap, no more.
+        assert_eq!(cap.limit(1e-4, false, jac), 1e-4);
+        for _ in 0..100 {
+            assert_eq!(cap.limit(1e-4, false, jac), 1e-4);
+        }
+        assert_eq!(calls.get(), 1);
+        // A proposal above the cap is cut to it; near it, ρ is refreshed every REFRESH steps.
+        let limit = SAFETY * RADIUS / 100.0;
+        for _ in 0..(3 * REFRESH) {
+            assert!((cap.limit(1.0, false, jac) - limit).abs() < 1e-15);
+        }
+        assert_eq!(calls.get(), 4);
+        // A system without a Jacobian is never capped, and never asked again.
+        let mut none = Cap::new();
+        let mut asked = 0;
+        for _ in 0..50 {
+            let h = none.limit::<2>(1.0, true, |_| {
+                asked += 1;
+                false
+            });
+            assert_eq!(h, 1.0);
+        }
+        assert_eq!(asked, 1);
+    }
+}
