@@ -250,69 +250,89 @@ impl ToleranceSolver {
     ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
         let l0 = model.actuator().geometry().support_length();
         let base = ShootingOptions::default();
-        let amplitude = hint.unwrap_or(1e-3 * l0);
-        let newton = newton_tolerance(self.tolerance, Some(amplitude), l0);
-        let frequency = forcing.frequency();
-        let settings = |scale: f64| {
-            let rtol = (0.1 * self.tolerance * scale).min(1e-4);
-            ShootingOptions {
-                solver: SolverOptions {
-                    rtol,
-                    atol: rtol * amplitude,
-                    ..base.solver
-                },
-                tolerance: newton,
-                ..base
-            }
-        };
         let mut stats = dea_dynamics::RunStats::default();
-        let r = refine(
+        let (mut orbit, accuracy) = shoot_to_tolerance(
             self.tolerance,
-            |scale| {
-                let s = settings(scale);
-                // Tighter than this the integration's round-off is the error.
-                if s.solver.rtol < SHOOTING_RTOL_FLOOR {
-                    return Err(AnalysisError::SteadyToleranceNotMet {
-                        frequency,
-                        tolerance: self.tolerance,
-                        reason: format!(
-                            "shooting would need rtol {} below its floor {SHOOTING_RTOL_FLOOR}",
-                            s.solver.rtol
-                        ),
-                    });
-                }
+            forcing.frequency(),
+            l0,
+            hint,
+            |rtol, atol, newton| {
+                let s = ShootingOptions {
+                    solver: SolverOptions {
+                        rtol,
+                        atol,
+                        ..base.solver
+                    },
+                    tolerance: newton,
+                    ..base
+                };
                 let o = periodic_orbit(model, forcing, start, &s)?;
                 stats = stats + o.stats;
                 Ok(o)
             },
-            |a, b| {
-                Ok(
-                    relative_difference((a.amplitude, a.mean), (b.amplitude, b.mean))
-                        .max(round_off(b.mean, b.amplitude))
-                        .max(newton * l0 / b.amplitude.max(f64::MIN_POSITIVE)),
-                )
-            },
+            |o| (o.amplitude, o.mean),
         )?;
-        if r.estimate > self.tolerance {
-            return Err(AnalysisError::SteadyToleranceNotMet {
-                frequency,
-                tolerance: self.tolerance,
-                reason: format!("the last error estimate is {}", r.estimate),
-            });
-        }
-        let solver = settings(r.scale).solver;
-        let mut orbit = r.answer;
         orbit.stats = stats;
-        let accuracy = SteadyAccuracy {
-            tolerance: self.tolerance,
-            chosen: ChosenMethod::Shooting {
-                rtol: solver.rtol,
-                atol: solver.atol,
-            },
-            error_estimate: r.estimate,
-        };
         Ok((Found::Shooting(orbit), accuracy))
     }
+}
+
+/// Shooting to a relative `tolerance` on an orbit's amplitude and mean, for elastic and
+/// viscous films alike: pairs of runs, `shoot(rtol, atol, newton)` each (Newton's tolerance a
+/// fraction of L0), tightened until they agree (`measure` gives an orbit's amplitude and
+/// mean, in m). The settings are scaled from the amplitude `hint` (1e-3 L0 without one).
+/// Returns the orbit with the settings chosen and its error estimate.
+pub(crate) fn shoot_to_tolerance<O>(
+    tolerance: f64,
+    frequency: f64,
+    l0: f64,
+    hint: Option<f64>,
+    mut shoot: impl FnMut(f64, f64, f64) -> Result<O, AnalysisError>,
+    measure: impl Fn(&O) -> (f64, f64),
+) -> Result<(O, SteadyAccuracy), AnalysisError> {
+    let amplitude = hint.unwrap_or(1e-3 * l0);
+    let newton = newton_tolerance(tolerance, Some(amplitude), l0);
+    let tolerances = |scale: f64| {
+        let rtol = (0.1 * tolerance * scale).min(1e-4);
+        (rtol, rtol * amplitude)
+    };
+    let r = refine(
+        tolerance,
+        |scale| {
+            let (rtol, atol) = tolerances(scale);
+            // Tighter than this the integration's round-off is the error.
+            if rtol < SHOOTING_RTOL_FLOOR {
+                return Err(AnalysisError::SteadyToleranceNotMet {
+                    frequency,
+                    tolerance,
+                    reason: format!(
+                        "shooting would need rtol {rtol} below its floor {SHOOTING_RTOL_FLOOR}"
+                    ),
+                });
+            }
+            shoot(rtol, atol, newton)
+        },
+        |a, b| {
+            let ((a_amp, a_mean), (b_amp, b_mean)) = (measure(a), measure(b));
+            Ok(relative_difference((a_amp, a_mean), (b_amp, b_mean))
+                .max(round_off(b_mean, b_amp))
+                .max(newton * l0 / b_amp.max(f64::MIN_POSITIVE)))
+        },
+    )?;
+    if r.estimate > tolerance {
+        return Err(AnalysisError::SteadyToleranceNotMet {
+            frequency,
+            tolerance,
+            reason: format!("the last error estimate is {}", r.estimate),
+        });
+    }
+    let (rtol, atol) = tolerances(r.scale);
+    let accuracy = SteadyAccuracy {
+        tolerance,
+        chosen: ChosenMethod::Shooting { rtol, atol },
+        error_estimate: r.estimate,
+    };
+    Ok((r.answer, accuracy))
 }
 
 /// Newton's tolerance (a fraction of L0) for a relative target on an orbit of `amplitude`.

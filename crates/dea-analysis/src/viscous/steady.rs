@@ -18,13 +18,12 @@ use serde::{Deserialize, Serialize};
 use super::harmonic::{ViscousHarmonicOptions, converge, orbit_of};
 use super::orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit};
 use crate::AnalysisError;
-use crate::accuracy::refine;
 use crate::forcing::{SineDrive, SineForcing};
 use crate::harmonic::{HarmonicWorkspace, default_samples, sampled_amplitude};
 use crate::response::SteadyMethod;
 use crate::response::tolerance::{
-    ChosenMethod, LADDER, SHOOTING_RTOL_FLOOR, SteadyAccuracy, check_tolerance,
-    coefficient_difference, newton_tolerance, relative_difference, resized, round_off,
+    ChosenMethod, LADDER, SteadyAccuracy, check_tolerance, coefficient_difference,
+    newton_tolerance, resized, round_off, shoot_to_tolerance,
 };
 
 /// Options of a viscous frequency response.
@@ -321,62 +320,26 @@ impl<'v> Solver<'v> {
     ) -> Result<ViscousOrbit, AnalysisError> {
         let l0 = self.viscous.model().actuator().geometry().support_length();
         let base = self.options.shooting;
-        let amplitude = hint.unwrap_or(1e-3 * l0);
-        let newton = newton_tolerance(tolerance, Some(amplitude), l0);
-        let frequency = forcing.frequency();
-        let settings = |scale: f64| {
-            let rtol = (0.1 * tolerance * scale).min(1e-4);
-            ViscousShootingOptions {
-                solver: SolverOptions {
-                    rtol,
-                    atol: rtol * amplitude,
-                    ..base.solver
-                },
-                tolerance: newton,
-                ..base
-            }
-        };
-        let r = refine(
+        let (mut orbit, accuracy) = shoot_to_tolerance(
             tolerance,
-            |scale| {
-                let s = settings(scale);
-                if s.solver.rtol < SHOOTING_RTOL_FLOOR {
-                    return Err(AnalysisError::SteadyToleranceNotMet {
-                        frequency,
-                        tolerance,
-                        reason: format!(
-                            "shooting would need rtol {} below its floor {SHOOTING_RTOL_FLOOR}",
-                            s.solver.rtol
-                        ),
-                    });
-                }
+            forcing.frequency(),
+            l0,
+            hint,
+            |rtol, atol, newton| {
+                let s = ViscousShootingOptions {
+                    solver: SolverOptions {
+                        rtol,
+                        atol,
+                        ..base.solver
+                    },
+                    tolerance: newton,
+                    ..base
+                };
                 self.shoot(forcing, &s)
             },
-            |a, b| {
-                Ok(
-                    relative_difference((a.amplitude, a.mean), (b.amplitude, b.mean))
-                        .max(round_off(b.mean, b.amplitude))
-                        .max(newton * l0 / b.amplitude.max(f64::MIN_POSITIVE)),
-                )
-            },
+            |o| (o.amplitude, o.mean),
         )?;
-        if r.estimate > tolerance {
-            return Err(AnalysisError::SteadyToleranceNotMet {
-                frequency,
-                tolerance,
-                reason: format!("the last error estimate is {}", r.estimate),
-            });
-        }
-        let solver = settings(r.scale).solver;
-        let mut orbit = r.answer;
-        orbit.accuracy = Some(SteadyAccuracy {
-            tolerance,
-            chosen: ChosenMethod::Shooting {
-                rtol: solver.rtol,
-                atol: solver.atol,
-            },
-            error_estimate: r.estimate,
-        });
+        orbit.accuracy = Some(accuracy);
         Ok(orbit)
     }
 }
