@@ -47,10 +47,11 @@ pub struct TransientAccuracy {
 
 /// A transient of `model` under `drive`, sampled by `sampling`, with D within `tolerance` (m)
 /// of the exact solution; `options` give the method, the initial state and the events (their
-/// tolerances are replaced). The explicit methods run as Tsit45: its estimate is the one
-/// verified over 2 × 10⁴ random cases, where DOP853's (the default method's) fell 3.6 times
-/// below the true error in one case of 10⁴ and its answers came to 0.94 of the target
-/// (docs/numerics.md); the method used is in the returned settings. Errors for a target that is not finite and positive or below
+/// tolerances are replaced). DOP853 (and the switch, whose stretches include DOP853's) run
+/// as Tsit45: its estimate is the one verified over 2 × 10⁴ random cases, where DOP853's
+/// (the default method's) fell 3.6 times below the true error in one case of 10⁴ and its
+/// answers came to 0.94 of the target (docs/numerics.md); the method used is in the returned
+/// settings. Errors for a target that is not finite and positive or below
 /// [`TOLERANCE_FLOOR`] × L0, and when six rounds do not meet it.
 ///
 /// # Example
@@ -81,7 +82,7 @@ pub fn simulate_to_tolerance(
         .into());
     }
     let method = match options.solver.method {
-        Method::Dop853 => Method::Tsit45,
+        Method::Dop853 | Method::Auto => Method::Tsit45,
         m => m,
     };
     let at = |scale: f64| SimulationOptions {

@@ -45,6 +45,7 @@
 //!   actuators (and extreme ones); enables the same feature of dea-material and dea-geometry.
 
 pub mod actuator;
+mod bdf;
 pub mod drive;
 mod error;
 pub mod events;
@@ -53,8 +54,10 @@ pub mod model;
 pub mod ode;
 pub mod options;
 mod rk8;
+mod stepper;
 #[cfg(feature = "proptest")]
 pub mod strategies;
+mod switch;
 mod system;
 pub mod trajectory;
 pub mod viscous;

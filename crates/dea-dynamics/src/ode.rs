@@ -1,4 +1,5 @@
-//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or diffsol.
+//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or BDF
+//! (`bdf`), or by diffsol.
 //!
 //! With the state x = (D, Ḋ), the restoring force R = M G of [`crate::actuator`], a damping law
 //! ζ and a drive Φ(t),
@@ -28,13 +29,14 @@ use diffsol::{
 use serde::{Deserialize, Serialize};
 
 use crate::events::ROOTS;
-use crate::rk8;
+use crate::stepper::{Counts, End, Settings};
 use crate::system::{ForceField, System, Variational};
 use crate::trajectory::Sampler;
 use crate::{
     Drive, DynamicsError, Event, Events, Method, Model, RunStats, Sampling, SimulationOptions,
     SolverOptions, Trajectory,
 };
+use crate::{bdf, rk8, switch};
 
 type Mat = NalgebraMat<f64>;
 type Lu = NalgebraLU<f64>;
@@ -206,8 +208,8 @@ pub(crate) fn check_run(
     Ok(())
 }
 
-/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 by [`run_rk8`], the
-/// others by building the diffsol problem) and hands each step to `sampler`. Returns the event
+/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853, BDF and their
+/// switch by the crate's own integrators in [`run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
 /// that stopped the run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
@@ -221,8 +223,8 @@ pub(crate) fn run<S: System, const N: usize>(
     let events = options.events;
     let so = options.solver;
     let field = sys.field();
-    if so.method == Method::Dop853 {
-        return run_rk8(sys, options, x0, t0, t_end, sampler);
+    if matches!(so.method, Method::Dop853 | Method::Bdf | Method::Auto) {
+        return run_own(sys, options, x0, t0, t_end, sampler);
     }
     let build = OdeBuilder::<Mat>::new()
         .t0(t0)
@@ -250,12 +252,6 @@ pub(crate) fn run<S: System, const N: usize>(
                 .map_err(|e| solver_error(so.method, t0, &e))?;
             step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
-        Method::Bdf => {
-            let s = problem
-                .bdf::<Lu>()
-                .map_err(|e| solver_error(so.method, t0, &e))?;
-            step_through(s, &problem, so.method, sys, events, t_end, sampler)
-        }
         Method::Esdirk34 => {
             let s = problem
                 .esdirk34::<Lu>()
@@ -268,7 +264,9 @@ pub(crate) fn run<S: System, const N: usize>(
                 .map_err(|e| solver_error(so.method, t0, &e))?;
             step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
-        Method::Dop853 => unreachable!("integrated by run_rk8 above"),
+        Method::Dop853 | Method::Bdf | Method::Auto => {
+            unreachable!("integrated by run_own above")
+        }
     };
     if let Some(e) = field.failure.take() {
         return Err(e);
@@ -373,13 +371,13 @@ fn event_at_start<S: System>(sys: &S, events: Events, t0: f64, x0: &[f64]) -> Op
         .map(|i| event(sys.field(), i, t0, x0[0], x0[1]))
 }
 
-/// A [`System`] as the explicit 8(5,3) pair sees it.
-struct Explicit<'s, S> {
+/// A [`System`] as the crate's own integrators see it.
+struct Own<'s, S> {
     sys: &'s S,
     events: Events,
 }
 
-impl<S: System, const N: usize> rk8::Ode<N> for Explicit<'_, S> {
+impl<S: System, const N: usize> crate::stepper::Ode<N> for Own<'_, S> {
     #[inline]
     fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
         self.sys.rhs(x, t, dx);
@@ -392,8 +390,9 @@ impl<S: System, const N: usize> rk8::Ode<N> for Explicit<'_, S> {
     fn failed(&self) -> bool {
         self.sys.field().has_failed()
     }
-    /// The columns J e_c, for the stability cap. A Jacobian that fails at a state whose force
-    /// was evaluated leaves the step uncapped: its error is not the run's, and is dropped.
+    /// The columns J e_c, for DOP853's stability cap and BDF's Newton iteration. A Jacobian
+    /// that fails at a state whose force was evaluated is reported as none: its error is not
+    /// the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
     fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
         let field = self.sys.field();
         if field.has_failed() {
@@ -408,9 +407,9 @@ impl<S: System, const N: usize> rk8::Ode<N> for Explicit<'_, S> {
     }
 }
 
-/// [`run`] by the explicit 8(5,3) pair of [`crate::rk8`]: the same sampler protocol, events
-/// and statistics as the diffsol path.
-fn run_rk8<S: System, const N: usize>(
+/// [`run`] by the crate's own DOP853 ([`crate::rk8`]) or BDF ([`crate::bdf`]): the same
+/// sampler protocol, events and statistics as the diffsol path.
+fn run_own<S: System, const N: usize>(
     sys: &S,
     options: &SimulationOptions,
     x0: [f64; N],
@@ -421,21 +420,22 @@ fn run_rk8<S: System, const N: usize>(
     let field = sys.field();
     let events = options.events;
     let so = options.solver;
-    let stats = |c: rk8::Counts| RunStats {
+    let stats = |c: Counts| RunStats {
         steps: c.accepted,
         rejected_steps: c.rejected,
         force_evaluations: field.evaluations.get(),
         jacobian_evaluations: field.jacobians.get(),
-        ..RunStats::default()
+        newton_iterations: c.newton_iterations,
+        factorisations: c.factorisations,
     };
     sampler(t0, &mut |_| x0);
     if t_end <= t0 {
-        return Ok((None, stats(rk8::Counts::default())));
+        return Ok((None, stats(Counts::default())));
     }
     if let Some(ev) = event_at_start(sys, events, t0, &x0) {
-        return Ok((Some(ev), stats(rk8::Counts::default())));
+        return Ok((Some(ev), stats(Counts::default())));
     }
-    let settings = rk8::Settings {
+    let settings = Settings {
         rtol: so.rtol,
         atol: so.atol,
         max_steps: so.max_steps,
@@ -444,29 +444,36 @@ fn run_rk8<S: System, const N: usize>(
         } else {
             0
         },
+        pause_after: usize::MAX,
     };
-    let ode = Explicit { sys, events };
-    let (end, counts) = rk8::integrate(&ode, &settings, x0, t0, t_end, sampler).map_err(|e| {
-        DynamicsError::Solver {
-            solver: so.method.name(),
-            time: e.time,
-            message: e.message,
-        }
+    let ode = Own { sys, events };
+    let result = match so.method {
+        Method::Bdf => bdf::integrate(&ode, &settings, x0, t0, t_end, sampler),
+        Method::Auto => switch::integrate(&ode, &settings, x0, t0, t_end, sampler),
+        _ => rk8::integrate(&ode, &settings, x0, t0, t_end, sampler),
+    };
+    let (end, counts) = result.map_err(|e| DynamicsError::Solver {
+        solver: so.method.name(),
+        time: e.time,
+        message: e.message,
     })?;
     if let Some(e) = field.failure.take() {
         return Err(e);
     }
     match end {
-        rk8::End::Reached => Ok((None, stats(counts))),
-        rk8::End::Root { time, index, state } => Ok((
+        End::Reached => Ok((None, stats(counts))),
+        End::Root { time, index, state } => Ok((
             Some(event(field, index, time, state[0], state[1])),
             stats(counts),
         )),
-        rk8::End::Failed { time } => Err(DynamicsError::Solver {
+        End::Failed { time } => Err(DynamicsError::Solver {
             solver: so.method.name(),
             time,
             message: "the right-hand side failed".into(),
         }),
+        End::Paused { .. } => {
+            unreachable!("a run of `run_own` does not pause (pause_after is MAX)")
+        }
     }
 }
 

@@ -18,8 +18,13 @@ pub enum Method {
     /// third of its force evaluations (docs/performance.md has the measured trade).
     #[default]
     Dop853,
-    /// Variable-order BDF (NDF), implicit, for stiff cases (large ζ/M).
+    /// Variable-order BDF (the NDFs of orders 1 to 5), implicit, written in this crate for
+    /// small systems: for stiff cases (large ζ/M, fast viscous branches).
     Bdf,
+    /// DOP853 and BDF by turns, each stretch of the run by whichever has lately cost less
+    /// (measured on the run): for runs that are stiff in parts, such as a sweep under a damping
+    /// law that overdamps the film at some frequencies (Eq. 12 at both ends of Fig. 7c).
+    Auto,
     /// ESDIRK3(4), implicit, L-stable.
     Esdirk34,
     /// TR-BDF2, implicit, L-stable, second order.
@@ -29,10 +34,11 @@ pub enum Method {
 
 impl Method {
     /// Every method, in a fixed order.
-    pub const ALL: [Method; 5] = [
+    pub const ALL: [Method; 6] = [
         Method::Tsit45,
         Method::Dop853,
         Method::Bdf,
+        Method::Auto,
         Method::Esdirk34,
         Method::TrBdf2,
     ];
@@ -44,6 +50,7 @@ impl Method {
             Method::Tsit45 => "tsit45",
             Method::Dop853 => "dop853",
             Method::Bdf => "bdf",
+            Method::Auto => "auto",
             Method::Esdirk34 => "esdirk34",
             Method::TrBdf2 => "tr-bdf2",
         }

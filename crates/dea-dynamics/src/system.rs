@@ -24,6 +24,9 @@ pub(crate) struct ForceField<'a> {
     pub(crate) evaluations: Cell<u64>,
     pub(crate) jacobians: Cell<u64>,
     pub(crate) failure: Cell<Option<DynamicsError>>,
+    /// The last (t, Φ(t)): BDF's Newton iterations and the root functions after a step ask
+    /// for Φ at one t several times, and a swept sine's sine is a tenth of a force evaluation.
+    voltage_at: Cell<(f64, f64)>,
 }
 
 impl<'a> ForceField<'a> {
@@ -36,7 +39,19 @@ impl<'a> ForceField<'a> {
             evaluations: Cell::new(0),
             jacobians: Cell::new(0),
             failure: Cell::new(None),
+            voltage_at: Cell::new((f64::NAN, f64::NAN)),
         }
+    }
+
+    /// Φ(t), bit for bit the drive's, remembered for the last t.
+    pub(crate) fn voltage(&self, time: f64) -> f64 {
+        let (t, phi) = self.voltage_at.get();
+        if t.to_bits() == time.to_bits() {
+            return phi;
+        }
+        let phi = self.drive.voltage(time);
+        self.voltage_at.set((time, phi));
+        phi
     }
 
     pub(crate) fn fail(&self, e: DynamicsError) {
@@ -55,7 +70,7 @@ impl<'a> ForceField<'a> {
 
     /// (R, ∂R/∂D) at (D, t), in N and N/m.
     pub(crate) fn force(&self, position: f64, time: f64) -> (f64, f64) {
-        let phi = self.drive.voltage(time);
+        let phi = self.voltage(time);
         if !phi.is_finite() {
             self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
             return (0.0, 0.0);
@@ -85,7 +100,7 @@ impl<'a> ForceField<'a> {
         if !(self.inner.0..=self.inner.1).contains(&position) {
             return self.force(position, time).0;
         }
-        let phi = self.drive.voltage(time);
+        let phi = self.voltage(time);
         if !phi.is_finite() {
             self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
             return 0.0;
@@ -118,11 +133,7 @@ impl<'a> ForceField<'a> {
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
     pub(crate) fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         let d = self.origin + x[0];
-        let phi = if events.failure {
-            self.drive.voltage(t)
-        } else {
-            0.0
-        };
+        let phi = if events.failure { self.voltage(t) } else { 0.0 };
         root_values(
             self.model.actuator(),
             events,

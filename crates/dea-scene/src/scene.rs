@@ -21,7 +21,7 @@
 //! coefficient = 0.181             # N s/m
 //! polynomial = [68.1729, -5.7839, 0.1229]   # zeta(f) = c0 + c1 f + c2 f^2, f in Hz
 //! [solver]                        # optional
-//! method = "dop853"               # "dop853" | "tsit45" | "bdf" | "esdirk34" | "tr-bdf2"
+//! method = "dop853"               # "dop853" | "tsit45" | "bdf" | "auto" | "esdirk34" | "tr-bdf2"
 //! rtol = 1e-8
 //! atol = 1e-12
 //! max_steps = 20000000

@@ -15,73 +15,14 @@
 //! step and of the dense output, the event time, a hold at rest) before the actuator's tests
 //! run it.
 
-mod stability;
+pub(crate) mod stability;
 mod tableau;
 
 use tableau::{A, B, BHH, C, D, E5, STAGES, STEP_STAGES};
 
+pub(crate) use crate::stepper::{Counts, End, Ode, Settings, StepError};
+use crate::stepper::{MAX_ROOTS, first_root, initial_step, scaled_squares};
 use crate::trajectory::Sampler;
-
-/// A system that the pair integrates: x′ = f(t, x), with root functions that stop a run where
-/// one of them reaches zero from above.
-pub(crate) trait Ode<const N: usize> {
-    /// f(t, x).
-    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
-    /// The root functions at (t, x), `g.len()` of them, each positive while the run may go on.
-    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]);
-    /// True once a derivative could not be evaluated: the run stops after the step.
-    fn failed(&self) -> bool;
-    /// Fills `j` with the columns of ∂f/∂x at (t, x), `j[c]` = ∂f/∂x_c, and returns true; or
-    /// returns false where the system has no Jacobian (its step is then not capped for
-    /// stability).
-    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
-        let _ = (t, x, j);
-        false
-    }
-}
-
-/// The pair's settings.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Settings {
-    pub(crate) rtol: f64,
-    pub(crate) atol: f64,
-    /// The largest number of steps, accepted and rejected.
-    pub(crate) max_steps: usize,
-    /// How many of [`Ode::roots`] to watch (at most [`MAX_ROOTS`]); 0 watches none.
-    pub(crate) roots: usize,
-}
-
-/// The most root functions one run watches.
-pub(crate) const MAX_ROOTS: usize = 8;
-
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum End<const N: usize> {
-    /// It reached t_end.
-    Reached,
-    /// Root function `index` reached zero at `time`, in the state `state`.
-    Root {
-        time: f64,
-        index: usize,
-        state: [f64; N],
-    },
-    /// A derivative failed ([`Ode::failed`]) in the step that ended at `time`.
-    Failed { time: f64 },
-}
-
-/// The cost of a run.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub(crate) struct Counts {
-    pub(crate) accepted: usize,
-    pub(crate) rejected: usize,
-}
-
-/// Why a run could not go on.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct StepError {
-    pub(crate) time: f64,
-    pub(crate) message: String,
-}
 
 const SAFETY: f64 = 0.9;
 /// The step grows by at most 1/FAC_MIN = 6 and shrinks by at most 1/FAC_MAX ≈ 1/3 a step.
@@ -176,11 +117,6 @@ fn combine<const N: usize>(
     x
 }
 
-/// The sum of squares of `v` scaled by `sk` (atol + rtol max(|y|, |y_new|) for an error).
-fn scaled_squares<const N: usize>(v: &[f64; N], sk: &[f64; N]) -> f64 {
-    v.iter().zip(sk).map(|(a, s)| (a / s) * (a / s)).sum()
-}
-
 /// The error measure of a step, per unit h (Hairer's): the sums of squares over the states of
 /// the fifth-order estimate, E₅, and of the third-order one, E₃, each state scaled by its
 /// tolerance, blended as E₅ / √(N (E₅ + 0.01 E₃)).
@@ -195,38 +131,6 @@ fn blended_error<const N: usize>(err5: &[f64; N], err3: &[f64; N], sk: &[f64; N]
     } else {
         0.0
     }
-}
-
-/// The first step: Hairer's estimate from the first two derivatives, for an order-8 method.
-fn initial_step<const N: usize>(
-    ode: &impl Ode<N>,
-    t0: f64,
-    y0: &[f64; N],
-    f0: &[f64; N],
-    settings: &Settings,
-    h_max: f64,
-) -> f64 {
-    let sk: [f64; N] = std::array::from_fn(|i| settings.atol + settings.rtol * y0[i].abs());
-    let dnf = scaled_squares(f0, &sk);
-    let dny = scaled_squares(y0, &sk);
-    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
-        1e-6
-    } else {
-        (dny / dnf).sqrt() * 0.01
-    };
-    h = h.min(h_max);
-    let y1: [f64; N] = std::array::from_fn(|i| y0[i] + h * f0[i]);
-    let mut f1 = [0.0; N];
-    ode.derivative(t0 + h, &y1, &mut f1);
-    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
-    let der2 = scaled_squares(&diff, &sk).sqrt() / h;
-    let der12 = der2.max(dnf.sqrt());
-    let h1 = if der12 <= 1e-15 {
-        (h * 1e-3).max(1e-6)
-    } else {
-        (0.01 / der12).powf(1.0 / 8.0)
-    };
-    (100.0 * h).min(h1).min(h_max)
 }
 
 /// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
@@ -247,7 +151,7 @@ pub(crate) fn integrate<const N: usize>(
     let h_max = t_end - t0;
     let mut f0 = [0.0; N];
     ode.derivative(t0, &y0, &mut f0);
-    let mut h = initial_step(ode, t0, &y0, &f0, settings, h_max);
+    let mut h = initial_step(ode, t0, &y0, &f0, settings, h_max, 8);
     if ode.failed() {
         return Ok((End::Failed { time: t0 }, counts));
     }
@@ -265,19 +169,8 @@ pub(crate) fn integrate<const N: usize>(
     let mut rejected_last = false;
     let mut cap = stability::Cap::new();
     loop {
-        if counts.accepted + counts.rejected >= settings.max_steps {
-            return Err(StepError {
-                time: step.t,
-                message: format!("more than max_steps = {} steps", settings.max_steps),
-            });
-        }
         let t = step.t;
-        if 0.1 * h.abs() <= t.abs() * f64::EPSILON {
-            return Err(StepError {
-                time: t,
-                message: format!("step size {h:e} s too small"),
-            });
-        }
+        StepError::check(&counts, settings, t, h)?;
         let last = t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;
@@ -322,7 +215,10 @@ pub(crate) fn integrate<const N: usize>(
             let t_new = if last { t_end } else { t + h };
             let mut g_new = [1.0; MAX_ROOTS];
             ode.roots(t_new, &y_new, &mut g_new[..nr]);
-            if let Some((time, index)) = first_root(ode, &mut step, &g_old[..nr], &g_new[..nr]) {
+            let span = (step.t, step.h);
+            let mut at = |tau| step.at(ode, tau);
+            if let Some((time, index)) = first_root(ode, &mut at, span, &g_old[..nr], &g_new[..nr])
+            {
                 sampler(time, &mut |tau| step.at(ode, tau));
                 let state = step.at(ode, time);
                 return Ok((End::Root { time, index, state }, counts));
@@ -330,6 +226,15 @@ pub(crate) fn integrate<const N: usize>(
             sampler(t_new, &mut |tau| step.at(ode, tau));
             if last {
                 return Ok((End::Reached, counts));
+            }
+            if counts.accepted >= settings.pause_after {
+                return Ok((
+                    End::Paused {
+                        time: t_new,
+                        state: y_new,
+                    },
+                    counts,
+                ));
             }
             // The next step starts here, its first stage this step's last.
             step.t = t_new;
@@ -355,73 +260,6 @@ pub(crate) fn integrate<const N: usize>(
             h /= shrink;
         }
     }
-}
-
-/// The earliest root in the step of the root functions that went from positive (`g_old`) to
-/// zero or below (`g_new`), located on the step's interpolant.
-fn first_root<const N: usize>(
-    ode: &impl Ode<N>,
-    step: &mut Step<N>,
-    g_old: &[f64],
-    g_new: &[f64],
-) -> Option<(f64, usize)> {
-    let mut best: Option<(f64, usize)> = None;
-    for (index, (&a, &b)) in g_old.iter().zip(g_new).enumerate() {
-        if !(a > 0.0 && b <= 0.0) {
-            continue;
-        }
-        let time = locate(ode, step, index, g_old.len(), a, b);
-        if best.is_none_or(|(t, _)| time < t) {
-            best = Some((time, index));
-        }
-    }
-    best
-}
-
-/// The time in the step at which root function `index` reaches zero, by the Illinois method
-/// on the interpolant: the bracket [lo, hi] with g(lo) > 0 ≥ g(hi) shrinks until it is a few
-/// units of round-off wide; the upper end (where the function has reached zero) is returned.
-fn locate<const N: usize>(
-    ode: &impl Ode<N>,
-    step: &mut Step<N>,
-    index: usize,
-    count: usize,
-    g_lo: f64,
-    g_hi: f64,
-) -> f64 {
-    let (mut lo, mut hi) = (step.t, step.t + step.h);
-    let (mut f_lo, mut f_hi) = (g_lo, g_hi);
-    let width = 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(step.h);
-    let mut side = 0i8;
-    let mut g = [1.0; MAX_ROOTS];
-    for _ in 0..200 {
-        if hi - lo <= width || f_hi == 0.0 {
-            break;
-        }
-        let mut m = hi - f_hi * (hi - lo) / (f_hi - f_lo);
-        if !(m > lo && m < hi) {
-            m = 0.5 * (lo + hi);
-        }
-        let x = step.at(ode, m);
-        ode.roots(m, &x, &mut g[..count]);
-        let fm = g[index];
-        if fm > 0.0 {
-            lo = m;
-            f_lo = fm;
-            if side == 1 {
-                f_hi *= 0.5;
-            }
-            side = 1;
-        } else {
-            hi = m;
-            f_hi = fm;
-            if side == -1 {
-                f_lo *= 0.5;
-            }
-            side = -1;
-        }
-    }
-    hi
 }
 
 #[cfg(test)]

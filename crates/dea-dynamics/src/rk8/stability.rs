@@ -45,6 +45,30 @@ pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> 
         .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
 }
 
+/// The largest |Re λ| over the eigenvalues of the matrix whose columns are `j` (the fastest
+/// decay, the stiffness that an oscillation's imaginary part is not), or None where an entry
+/// is not finite.
+pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
+    if !j.iter().flatten().all(|x| x.is_finite()) {
+        return None;
+    }
+    if N == 2 {
+        let (a, b, c, d) = (j[0][0], j[1][0], j[0][1], j[1][1]);
+        let half = 0.5 * (a + d);
+        let disc = half * half - (a * d - b * c);
+        return Some(if disc < 0.0 {
+            half.abs()
+        } else {
+            half.abs() + disc.sqrt()
+        });
+    }
+    let m = nalgebra::DMatrix::from_fn(N, N, |r, c| j[c][r]);
+    m.complex_eigenvalues()
+        .iter()
+        .map(|l| l.re.abs())
+        .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
+}
+
 /// The cap on the step from the last ρ, and when to work it out again.
 pub(crate) struct Cap {
     rho: Option<f64>,
@@ -114,6 +138,26 @@ mod tests {
         }
         let r = mul(z, sum);
         (1.0 + r.0).hypot(r.1)
+    }
+
+    #[test]
+    fn the_decay_rate_is_the_largest_real_part() {
+        // Columns of [[0, 1], [−k, −c]]: underdamped (c² < 4k) decays at c/2 whatever k;
+        // overdamped at c/2 + √(c²/4 − k).
+        let jac = |k: f64, c: f64| [[0.0, -k], [1.0, -c]];
+        let under = largest_decay_rate(&jac(9e4, 10.0)).unwrap();
+        assert!((under - 5.0).abs() < 1e-12, "{under}");
+        let over = largest_decay_rate(&jac(9e4, 5000.0)).unwrap();
+        let exact = 2500.0 + (2500.0_f64 * 2500.0 - 9e4).sqrt();
+        assert!(
+            (over - exact).abs() < 1e-9 * exact,
+            "{over} against {exact}"
+        );
+        // Beyond two states, by the Schur form: diag(−3, −1 ± 7i) decays at 3 at most.
+        let three = [[-3.0, 0.0, 0.0], [0.0, -1.0, -7.0], [0.0, 7.0, -1.0]];
+        let r = largest_decay_rate(&three).unwrap();
+        assert!((r - 3.0).abs() < 1e-12, "{r}");
+        assert!(largest_decay_rate(&[[f64::NAN, 0.0], [0.0, 1.0]]).is_none());
     }
 
     #[test]

@@ -33,6 +33,7 @@ fn settings(rtol: f64, roots: usize) -> Settings {
         atol: rtol,
         max_steps: 1_000_000,
         roots,
+        pause_after: usize::MAX,
     }
 }
 
@@ -222,6 +223,7 @@ fn hold(with_jacobian: bool) -> (f64, usize, usize) {
         atol: 1e-12,
         max_steps: 10_000_000,
         roots: 0,
+        pause_after: usize::MAX,
     };
     let run = |t_end: f64, worst: &mut f64| {
         let mut next = 800_u32;

@@ -85,7 +85,7 @@ impl<const N: usize> System for ViscousField<'_, '_, N> {
             return;
         };
         let d = (f.origin + x[0]).clamp(f.inner.0, f.inner.1);
-        let phi = f.drive.voltage(t);
+        let phi = f.voltage(t);
         let a = f.model.actuator();
         let (Ok(cone), Some(b), Ok(c)) = (
             a.geometry().active_cone(d),

@@ -1,0 +1,432 @@
+//! Variable-order, variable-step backward differentiation for this crate's small fixed-size
+//! systems: the numerical differentiation formulas (NDF) of orders 1 to 5 of Shampine and
+//! Reichelt's ode15s ("The MATLAB ODE Suite", SIAM J. Sci. Comput. 18, 1997), in backward
+//! differences, with a modified Newton iteration on the system's analytic Jacobian.
+//!
+//! Where Eq. 12's damping makes the film overdamped (ζ/M some 5000 s⁻¹ at both ends of the
+//! Fig. 7c sweep, against ω₀ ≈ 150 s⁻¹) an explicit pair's error is no longer of its order
+//! in h: its stages are accurate to first order only, and h λ of order one carries their
+//! error into the step. There DOP853 takes steps a third of the stability limit, at 14 force
+//! evaluations each, where a multistep formula, with no stages, keeps its order and takes
+//! about one evaluation a step (docs/performance.md has the measured trade).
+//!
+//! The method:
+//! - the step to t + h solves y − c f(t + h, y) = predictor terms for the correction d from
+//!   the predicted y, c = h / α_k, by Newton's method on (I − c J), J the Jacobian reused
+//!   from step to step until the iteration fails to converge;
+//! - the error estimate is the error constant of order k times the correction;
+//! - the step and the order change only after k + 1 steps of one size (the backward
+//!   differences are rescaled for a new step by ode15s's matrix), to the order of k − 1, k,
+//!   k + 1 that allows the longest step;
+//! - the dense output is the interpolating polynomial of the backward differences, of the
+//!   method's order, and events are located on it as in [`crate::rk8`].
+//!
+//! It is tested on problems with closed forms (a stiff Prothero–Robinson equation, a heavily
+//! damped oscillator, a root's time) before the actuator's tests run it.
+
+// One index runs over the states of several arrays at once.
+#![allow(clippy::needless_range_loop)]
+
+mod lu;
+
+use lu::Lu;
+
+use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, first_root, initial_step};
+use crate::trajectory::Sampler;
+
+/// The highest order.
+const MAX_ORDER: usize = 5;
+/// Backward differences kept: orders 0 to k, and two more for the order change.
+const ROWS: usize = MAX_ORDER + 3;
+/// Newton iterations before a step is retried with a new Jacobian, then a shorter step.
+const NEWTON_MAXITER: usize = 4;
+/// The most that one step change shrinks or grows the step by.
+const MIN_FACTOR: f64 = 0.2;
+const MAX_FACTOR: f64 = 10.0;
+/// The NDFs' κ (Shampine and Reichelt, Table 1; κ = 0 gives the BDFs).
+const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
+/// The Newton iteration has converged when its remaining error, estimated from its rate of
+/// convergence, is below this fraction of the tolerance.
+const NEWTON_TOL: f64 = 0.03;
+/// Accepted steps after which the Jacobian is evaluated again (CVODE's default), so that a
+/// Jacobian that drifts with the run (a damping law of the drive frequency in a sweep) keeps
+/// the iteration converging in two or three iterations.
+const JACOBIAN_AGE: usize = 20;
+
+/// The formulas' coefficients, by order: γ_k = Σ_{j≤k} 1/j, α_k = (1 − κ_k) γ_k, and the error
+/// constant κ_k γ_k + 1/(k + 1).
+struct Coefficients {
+    gamma: [f64; MAX_ORDER + 1],
+    alpha: [f64; MAX_ORDER + 1],
+    error: [f64; MAX_ORDER + 1],
+    /// U_k = R(k, 1) of [`change_matrix`], by order k.
+    unit: [Square; MAX_ORDER + 1],
+}
+
+impl Coefficients {
+    fn new() -> Self {
+        let mut gamma = [0.0; MAX_ORDER + 1];
+        for k in 1..=MAX_ORDER {
+            gamma[k] = gamma[k - 1] + 1.0 / order_f64(k);
+        }
+        Coefficients {
+            gamma,
+            alpha: std::array::from_fn(|k| (1.0 - KAPPA[k]) * gamma[k]),
+            error: std::array::from_fn(|k| KAPPA[k] * gamma[k] + 1.0 / order_f64(k + 1)),
+            unit: std::array::from_fn(|k| change_matrix(k, 1.0)),
+        }
+    }
+}
+
+/// A small count as a float.
+fn order_f64(k: usize) -> f64 {
+    // k ≤ ROWS, exact in f64.
+    #[allow(clippy::cast_precision_loss)]
+    let x = k as f64;
+    x
+}
+
+/// The root mean square of `v` scaled by `scale`.
+fn rms<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
+    let s: f64 = v.iter().zip(scale).map(|(a, s)| (a / s) * (a / s)).sum();
+    (s / order_f64(N)).sqrt()
+}
+
+/// atol + rtol |y|, by state.
+fn scale_of<const N: usize>(y: &[f64; N], settings: &Settings) -> [f64; N] {
+    std::array::from_fn(|i| settings.atol + settings.rtol * y[i].abs())
+}
+
+/// A matrix of the backward differences' rescaling, orders 0..=k by 0..=k.
+type Square = [[f64; MAX_ORDER + 1]; MAX_ORDER + 1];
+
+/// ode15s's matrix R(k, ρ): R_ij = Π_{m=1..i} (m − 1 − ρ j) / m, with R_0j = 1.
+fn change_matrix(order: usize, factor: f64) -> Square {
+    let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    r[0][..=order].fill(1.0);
+    for i in 1..=order {
+        let m = order_f64(i);
+        for j in 1..=order {
+            r[i][j] = r[i - 1][j] * (m - 1.0 - factor * order_f64(j)) / m;
+        }
+    }
+    r
+}
+
+/// Rescales the differences `d` of order `order` for a step `factor` times as long: the new
+/// differences are (R(k, ρ) U_k)ᵀ times the old, U_k = R(k, 1) ([`Coefficients::unit`]).
+/// R U runs over the full 6 × 6 matrices (zero beyond the order), whose fixed size the
+/// compiler unrolls.
+fn rescale<const N: usize>(d: &mut [[f64; N]; ROWS], order: usize, factor: f64, unit: &Square) {
+    let r = change_matrix(order, factor);
+    let mut ru = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
+    for i in 0..=MAX_ORDER {
+        for m in 0..=MAX_ORDER {
+            for k in 0..=MAX_ORDER {
+                ru[i][k] += r[i][m] * unit[m][k];
+            }
+        }
+    }
+    let mut new = [[0.0; N]; MAX_ORDER + 1];
+    for i in 0..=order {
+        for k in 0..=MAX_ORDER {
+            for n in 0..N {
+                new[k][n] += ru[i][k] * d[i][n];
+            }
+        }
+    }
+    d[..=order].copy_from_slice(&new[..=order]);
+}
+
+/// The interpolant of the step that ended at `t` with step `h`: the polynomial of degree
+/// `order` through the backward differences `d`.
+fn interpolate<const N: usize>(
+    d: &[[f64; N]; ROWS],
+    order: usize,
+    t: f64,
+    h: f64,
+    tau: f64,
+) -> [f64; N] {
+    let mut y = d[0];
+    let mut p = 1.0;
+    for j in 0..order {
+        p *= (tau - (t - h * order_f64(j))) / (h * order_f64(j + 1));
+        for n in 0..N {
+            y[n] += p * d[j + 1][n];
+        }
+    }
+    y
+}
+
+/// The outcome of the Newton iteration of one step.
+struct Newton<const N: usize> {
+    converged: bool,
+    iterations: usize,
+    /// The correction from the predicted state.
+    d: [f64; N],
+}
+
+/// Solves y − c f(t, y) = y_pred − ψ for y = y_pred + d by modified Newton with the factored
+/// iteration matrix `lu`. Convergence is judged from the rate measured in this step, so a
+/// step iterates at least twice: a rate carried over from earlier steps would let a stale
+/// Jacobian pass its first, too small, correction as converged (where the Jacobian changes
+/// abruptly, the step would then be the predictor's extrapolation; tested in the switch's
+/// tests, whose stiffness jumps).
+fn newton<const N: usize>(
+    ode: &impl Ode<N>,
+    t: f64,
+    y_pred: &[f64; N],
+    psi: &[f64; N],
+    c: f64,
+    lu: &Lu<N>,
+    scale: &[f64; N],
+) -> Newton<N> {
+    let mut d = [0.0; N];
+    let mut y = *y_pred;
+    let mut last_norm: Option<f64> = None;
+    for k in 0..NEWTON_MAXITER {
+        let mut f = [0.0; N];
+        ode.derivative(t, &y, &mut f);
+        if ode.failed() || !f.iter().all(|v| v.is_finite()) {
+            return Newton {
+                converged: false,
+                iterations: k + 1,
+                d,
+            };
+        }
+        let rhs: [f64; N] = std::array::from_fn(|i| c * f[i] - psi[i] - d[i]);
+        let dy = lu.solve(&rhs);
+        let norm = rms(&dy, scale);
+        let rate = last_norm.map(|old| norm / old);
+        if let Some(rate) = rate {
+            let left = i32::try_from(NEWTON_MAXITER - k).unwrap_or(i32::MAX);
+            if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * norm > NEWTON_TOL {
+                return Newton {
+                    converged: false,
+                    iterations: k + 1,
+                    d,
+                };
+            }
+        }
+        for i in 0..N {
+            y[i] += dy[i];
+            d[i] += dy[i];
+        }
+        if norm == 0.0 || rate.is_some_and(|r| r / (1.0 - r) * norm < NEWTON_TOL) {
+            return Newton {
+                converged: true,
+                iterations: k + 1,
+                d,
+            };
+        }
+        last_norm = Some(norm);
+    }
+    Newton {
+        converged: false,
+        iterations: NEWTON_MAXITER,
+        d,
+    }
+}
+
+/// The iteration matrix I − c J from the columns of J.
+fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], c: f64) -> [[f64; N]; N] {
+    std::array::from_fn(|r| {
+        std::array::from_fn(|col| f64::from(u8::from(r == col)) - c * jac[col][r])
+    })
+}
+
+/// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
+/// with the time reached and the interpolant over the step, as [`crate::rk8::integrate`]
+/// does. Stops at the first root of the watched root functions or when a derivative or the
+/// Jacobian fails.
+pub(crate) fn integrate<const N: usize>(
+    ode: &impl Ode<N>,
+    settings: &Settings,
+    y0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(End<N>, Counts), StepError> {
+    debug_assert!(settings.roots <= MAX_ROOTS);
+    let co = Coefficients::new();
+    let nr = settings.roots;
+    let mut counts = Counts::default();
+    let h_max = t_end - t0;
+    let mut f0 = [0.0; N];
+    ode.derivative(t0, &y0, &mut f0);
+    // The first step of the first-order formula, whose local error is O(h²).
+    let mut h = initial_step(ode, t0, &y0, &f0, settings, h_max, 2);
+    let mut jac = [[0.0; N]; N];
+    if ode.failed() || !ode.jacobian(t0, &y0, &mut jac) {
+        return Ok((End::Failed { time: t0 }, counts));
+    }
+    let mut g_old = [1.0; MAX_ROOTS];
+    ode.roots(t0, &y0, &mut g_old[..nr]);
+    let mut d = [[0.0; N]; ROWS];
+    d[0] = y0;
+    d[1] = std::array::from_fn(|i| h * f0[i]);
+    let mut order = 1;
+    let mut equal_steps = 0;
+    let mut t = t0;
+    let mut jac_current = true;
+    let mut jac_age = 0;
+    let mut lu: Option<Lu<N>> = None;
+    loop {
+        StepError::check(&counts, settings, t, h)?;
+        if jac_age >= JACOBIAN_AGE {
+            if !ode.jacobian(t, &d[0], &mut jac) {
+                return Ok((End::Failed { time: t }, counts));
+            }
+            jac_current = true;
+            jac_age = 0;
+            lu = None;
+        }
+        let last = t + 1.01 * h >= t_end;
+        if last {
+            // The last step ends at t_end (a factor of one leaves the differences as they are).
+            let to_end = t_end - t;
+            rescale(&mut d, order, to_end / h, &co.unit[order]);
+            h = to_end;
+            lu = None;
+        }
+        let t_new = if last { t_end } else { t + h };
+        let c = h / co.alpha[order];
+        let y_pred: [f64; N] = std::array::from_fn(|n| (0..=order).map(|j| d[j][n]).sum());
+        let psi: [f64; N] = std::array::from_fn(|n| {
+            (1..=order).map(|j| co.gamma[j] * d[j][n]).sum::<f64>() / co.alpha[order]
+        });
+        let scale_pred = scale_of(&y_pred, settings);
+        let mut solved = None;
+        loop {
+            if lu.is_none() {
+                lu = Lu::factor(&iteration_matrix(&jac, c));
+                counts.factorisations += 1;
+            }
+            if let Some(m) = &lu {
+                let step = newton(ode, t_new, &y_pred, &psi, c, m, &scale_pred);
+                counts.newton_iterations += step.iterations;
+                if step.converged {
+                    solved = Some(step);
+                    break;
+                }
+            }
+            if jac_current || ode.failed() {
+                break;
+            }
+            if !ode.jacobian(t_new, &y_pred, &mut jac) {
+                return Ok((End::Failed { time: t_new }, counts));
+            }
+            jac_current = true;
+            jac_age = 0;
+            lu = None;
+        }
+        if ode.failed() {
+            return Ok((End::Failed { time: t_new }, counts));
+        }
+        let Some(step) = solved else {
+            // Newton did not converge with a fresh Jacobian: halve the step.
+            counts.rejected += 1;
+            rescale(&mut d, order, 0.5, &co.unit[order]);
+            h *= 0.5;
+            equal_steps = 0;
+            lu = None;
+            continue;
+        };
+        let safety = 0.9 * order_f64(2 * NEWTON_MAXITER + 1)
+            / order_f64(2 * NEWTON_MAXITER + step.iterations);
+        let y_new: [f64; N] = std::array::from_fn(|n| y_pred[n] + step.d[n]);
+        let scale = scale_of(&y_new, settings);
+        let err_vec: [f64; N] = std::array::from_fn(|n| co.error[order] * step.d[n]);
+        let err = rms(&err_vec, &scale);
+        if err.is_nan() || err > 1.0 {
+            counts.rejected += 1;
+            let factor = if err.is_nan() {
+                MIN_FACTOR
+            } else {
+                MIN_FACTOR.max(safety * err.powf(-1.0 / order_f64(order + 1)))
+            };
+            rescale(&mut d, order, factor, &co.unit[order]);
+            h *= factor;
+            equal_steps = 0;
+            lu = None;
+            continue;
+        }
+        // Accepted: the differences of the new step.
+        counts.accepted += 1;
+        equal_steps += 1;
+        jac_current = false;
+        jac_age += 1;
+        let t_old = t;
+        t = t_new;
+        for n in 0..N {
+            d[order + 2][n] = step.d[n] - d[order + 1][n];
+            d[order + 1][n] = step.d[n];
+        }
+        for i in (0..=order).rev() {
+            for n in 0..N {
+                d[i][n] += d[i + 1][n];
+            }
+        }
+        let y_end = d[0];
+        let mut g_new = [1.0; MAX_ROOTS];
+        ode.roots(t, &y_end, &mut g_new[..nr]);
+        let mut at = |tau: f64| interpolate(&d, order, t, h, tau);
+        if let Some((time, index)) =
+            first_root(ode, &mut at, (t_old, h), &g_old[..nr], &g_new[..nr])
+        {
+            sampler(time, &mut at);
+            let state = at(time);
+            return Ok((End::Root { time, index, state }, counts));
+        }
+        sampler(t, &mut at);
+        if last {
+            return Ok((End::Reached, counts));
+        }
+        if counts.accepted >= settings.pause_after {
+            return Ok((
+                End::Paused {
+                    time: t,
+                    state: y_end,
+                },
+                counts,
+            ));
+        }
+        g_old = g_new;
+        if equal_steps <= order {
+            continue;
+        }
+        // The order of k − 1, k, k + 1 that allows the longest next step.
+        let norm_at = |k: usize, row: usize| {
+            let v: [f64; N] = std::array::from_fn(|n| co.error[k] * d[row][n]);
+            rms(&v, &scale)
+        };
+        let lower = if order > 1 {
+            norm_at(order - 1, order).powf(-1.0 / order_f64(order))
+        } else {
+            0.0
+        };
+        let same = err.powf(-1.0 / order_f64(order + 1));
+        let higher = if order < MAX_ORDER {
+            norm_at(order + 1, order + 2).powf(-1.0 / order_f64(order + 2))
+        } else {
+            0.0
+        };
+        let best = if lower > same && lower >= higher {
+            order -= 1;
+            lower
+        } else if higher > same && higher > lower {
+            order += 1;
+            higher
+        } else {
+            same
+        };
+        let factor = MAX_FACTOR.min(safety * best).min(h_max / h);
+        rescale(&mut d, order, factor, &co.unit[order]);
+        h *= factor;
+        equal_steps = 0;
+        lu = None;
+    }
+}
+
+#[cfg(test)]
+mod tests;

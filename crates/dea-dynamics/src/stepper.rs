@@ -1,0 +1,201 @@
+//! What the crate's own integrators ([`crate::rk8`], [`crate::bdf`]) share: the system they
+//! integrate, their settings and results, the first step, and events located on a step's
+//! interpolant.
+
+/// A system that the crate's integrators solve: x′ = f(t, x), with root functions that stop a
+/// run where one of them reaches zero from above.
+pub(crate) trait Ode<const N: usize> {
+    /// f(t, x).
+    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
+    /// The root functions at (t, x), `g.len()` of them, each positive while the run may go on.
+    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]);
+    /// True once a derivative could not be evaluated: the run stops after the step.
+    fn failed(&self) -> bool;
+    /// Fills `j` with the columns of ∂f/∂x at (t, x), `j[c]` = ∂f/∂x_c, and returns true; or
+    /// returns false where the system has no Jacobian (DOP853's step is then not capped for
+    /// stability; BDF cannot go on).
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+        let _ = (t, x, j);
+        false
+    }
+}
+
+/// An integrator's settings.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Settings {
+    pub(crate) rtol: f64,
+    pub(crate) atol: f64,
+    /// The largest number of steps, accepted and rejected.
+    pub(crate) max_steps: usize,
+    /// How many of [`Ode::roots`] to watch (at most [`MAX_ROOTS`]); 0 watches none.
+    pub(crate) roots: usize,
+    /// The run pauses ([`End::Paused`]) after this many accepted steps; `usize::MAX` runs
+    /// to the end.
+    pub(crate) pause_after: usize,
+}
+
+/// The most root functions one run watches.
+pub(crate) const MAX_ROOTS: usize = 8;
+
+/// How a run ended.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum End<const N: usize> {
+    /// It reached t_end.
+    Reached,
+    /// Root function `index` reached zero at `time`, in the state `state`.
+    Root {
+        time: f64,
+        index: usize,
+        state: [f64; N],
+    },
+    /// The run took [`Settings::pause_after`] steps and stopped at `time` in `state`, every
+    /// step up to there handed to the sampler.
+    Paused { time: f64, state: [f64; N] },
+    /// A derivative (or BDF's Jacobian) failed in the step that ended at `time`.
+    Failed { time: f64 },
+}
+
+/// The cost of a run.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub(crate) struct Counts {
+    pub(crate) accepted: usize,
+    pub(crate) rejected: usize,
+    /// Newton iterations (BDF).
+    pub(crate) newton_iterations: usize,
+    /// LU factorisations of the iteration matrix (BDF).
+    pub(crate) factorisations: usize,
+}
+
+/// Why a run could not go on.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct StepError {
+    pub(crate) time: f64,
+    pub(crate) message: String,
+}
+
+impl StepError {
+    /// The checks at the top of every step: the step budget, and a step that no longer moves
+    /// t.
+    pub(crate) fn check(counts: &Counts, settings: &Settings, t: f64, h: f64) -> Result<(), Self> {
+        if counts.accepted + counts.rejected >= settings.max_steps {
+            return Err(StepError {
+                time: t,
+                message: format!("more than max_steps = {} steps", settings.max_steps),
+            });
+        }
+        if 0.1 * h.abs() <= t.abs() * f64::EPSILON {
+            return Err(StepError {
+                time: t,
+                message: format!("step size {h:e} s too small"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// The sum of squares of `v` scaled by `sk` (atol + rtol |y| for an error).
+pub(crate) fn scaled_squares<const N: usize>(v: &[f64; N], sk: &[f64; N]) -> f64 {
+    v.iter().zip(sk).map(|(a, s)| (a / s) * (a / s)).sum()
+}
+
+/// The first step of a method of order `order`: Hairer's estimate from the first two
+/// derivatives.
+pub(crate) fn initial_step<const N: usize>(
+    ode: &impl Ode<N>,
+    t0: f64,
+    y0: &[f64; N],
+    f0: &[f64; N],
+    settings: &Settings,
+    h_max: f64,
+    order: i32,
+) -> f64 {
+    let sk: [f64; N] = std::array::from_fn(|i| settings.atol + settings.rtol * y0[i].abs());
+    let dnf = scaled_squares(f0, &sk);
+    let dny = scaled_squares(y0, &sk);
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1: [f64; N] = std::array::from_fn(|i| y0[i] + h * f0[i]);
+    let mut f1 = [0.0; N];
+    ode.derivative(t0 + h, &y1, &mut f1);
+    let diff: [f64; N] = std::array::from_fn(|i| f1[i] - f0[i]);
+    let der2 = scaled_squares(&diff, &sk).sqrt() / h;
+    let der12 = der2.max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        (h * 1e-3).max(1e-6)
+    } else {
+        (0.01 / der12).powf(1.0 / f64::from(order))
+    };
+    (100.0 * h).min(h1).min(h_max)
+}
+
+/// The earliest root in the step [t, t + h] of the root functions that went from positive
+/// (`g_old`) to zero or below (`g_new`), located on the step's interpolant `at`.
+pub(crate) fn first_root<const N: usize>(
+    ode: &impl Ode<N>,
+    at: &mut impl FnMut(f64) -> [f64; N],
+    (t, h): (f64, f64),
+    g_old: &[f64],
+    g_new: &[f64],
+) -> Option<(f64, usize)> {
+    let mut best: Option<(f64, usize)> = None;
+    for (index, (&a, &b)) in g_old.iter().zip(g_new).enumerate() {
+        if !(a > 0.0 && b <= 0.0) {
+            continue;
+        }
+        let time = locate(ode, at, (t, h), index, g_old.len(), (a, b));
+        if best.is_none_or(|(t, _)| time < t) {
+            best = Some((time, index));
+        }
+    }
+    best
+}
+
+/// The time in the step at which root function `index` reaches zero, by the Illinois method
+/// on the interpolant: the bracket [lo, hi] with g(lo) > 0 ≥ g(hi) shrinks until it is a few
+/// units of round-off wide; the upper end (where the function has reached zero) is returned.
+fn locate<const N: usize>(
+    ode: &impl Ode<N>,
+    at: &mut impl FnMut(f64) -> [f64; N],
+    (t, h): (f64, f64),
+    index: usize,
+    count: usize,
+    (g_lo, g_hi): (f64, f64),
+) -> f64 {
+    let (mut lo, mut hi) = (t, t + h);
+    let (mut f_lo, mut f_hi) = (g_lo, g_hi);
+    let width = 4.0 * f64::EPSILON * lo.abs().max(hi.abs()).max(h);
+    let mut side = 0i8;
+    let mut g = [1.0; MAX_ROOTS];
+    for _ in 0..200 {
+        if hi - lo <= width || f_hi == 0.0 {
+            break;
+        }
+        let mut m = hi - f_hi * (hi - lo) / (f_hi - f_lo);
+        if !(m > lo && m < hi) {
+            m = 0.5 * (lo + hi);
+        }
+        let x = at(m);
+        ode.roots(m, &x, &mut g[..count]);
+        let fm = g[index];
+        if fm > 0.0 {
+            lo = m;
+            f_lo = fm;
+            if side == 1 {
+                f_hi *= 0.5;
+            }
+            side = 1;
+        } else {
+            hi = m;
+            f_hi = fm;
+            if side == -1 {
+                f_lo *= 0.5;
+            }
+            side = -1;
+        }
+    }
+    hi
+}
