@@ -72,9 +72,8 @@ proptest! {
         let run = simulate_viscous(&v, &drive, &sampling, &opts, None).unwrap();
         let d0 = a.reference_position();
         let stroke = elastic.position.iter().map(|d| (d - d0).abs()).fold(0.0, f64::max);
-        // With a floor for strokes of picometres: D's round-off, and the runs' absolute
-        // tolerance (each run may be some atol off; 1e-14 m here).
-        let floor = 4.0 * f64::EPSILON * a.geometry().support_length() + 10.0 * opts.solver.atol;
+        // With a floor at D's round-off, for strokes of picometres.
+        let floor = 4.0 * f64::EPSILON * a.geometry().support_length();
         for (p, q) in run.trajectory.position.iter().zip(&elastic.position) {
             prop_assert!((p - q).abs() <= 1e-4 * stroke + floor, "{p} against {q}, stroke {stroke}");
         }

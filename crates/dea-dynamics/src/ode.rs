@@ -1,5 +1,5 @@
-//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or BDF
-//! (`bdf`), or by diffsol.
+//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or its switch
+//! between DOP853 and BDF (`switch`), or by diffsol.
 //!
 //! With the state x = (D, Ḋ), the restoring force R = M G of [`crate::actuator`], a damping law
 //! ζ and a drive Φ(t),
@@ -36,7 +36,7 @@ use crate::{
     Drive, DynamicsError, Event, Events, Method, Model, RunStats, Sampling, SimulationOptions,
     SolverOptions, Trajectory,
 };
-use crate::{bdf, rk8, switch};
+use crate::{rk8, switch};
 
 type Mat = NalgebraMat<f64>;
 type Lu = NalgebraLU<f64>;
@@ -208,8 +208,8 @@ pub(crate) fn check_run(
     Ok(())
 }
 
-/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853, BDF and their
-/// switch by the crate's own integrators in [`run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
+/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 and its switch with
+/// the crate's BDF by the crate's own integrators in [`run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
 /// that stopped the run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
@@ -223,7 +223,7 @@ pub(crate) fn run<S: System, const N: usize>(
     let events = options.events;
     let so = options.solver;
     let field = sys.field();
-    if matches!(so.method, Method::Dop853 | Method::Bdf | Method::Auto) {
+    if matches!(so.method, Method::Dop853 | Method::Auto) {
         return run_own(sys, options, x0, t0, t_end, sampler);
     }
     let build = OdeBuilder::<Mat>::new()
@@ -264,9 +264,13 @@ pub(crate) fn run<S: System, const N: usize>(
                 .map_err(|e| solver_error(so.method, t0, &e))?;
             step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
-        Method::Dop853 | Method::Bdf | Method::Auto => {
-            unreachable!("integrated by run_own above")
+        Method::Bdf => {
+            let s = problem
+                .bdf::<Lu>()
+                .map_err(|e| solver_error(so.method, t0, &e))?;
+            step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
+        Method::Dop853 | Method::Auto => unreachable!("integrated by run_own above"),
     };
     if let Some(e) = field.failure.take() {
         return Err(e);
@@ -390,9 +394,9 @@ impl<S: System, const N: usize> crate::stepper::Ode<N> for Own<'_, S> {
     fn failed(&self) -> bool {
         self.sys.field().has_failed()
     }
-    /// The columns J e_c, for DOP853's stability cap and BDF's Newton iteration. A Jacobian
-    /// that fails at a state whose force was evaluated is reported as none: its error is not
-    /// the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
+    /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton. A
+    /// Jacobian that fails at a state whose force was evaluated is reported as none: its error
+    /// is not the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
     fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
         let field = self.sys.field();
         if field.has_failed() {
@@ -407,8 +411,9 @@ impl<S: System, const N: usize> crate::stepper::Ode<N> for Own<'_, S> {
     }
 }
 
-/// [`run`] by the crate's own DOP853 ([`crate::rk8`]) or BDF ([`crate::bdf`]): the same
-/// sampler protocol, events and statistics as the diffsol path.
+/// [`run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and the crate's
+/// BDF ([`crate::switch`]): the same sampler protocol, events and statistics as the diffsol
+/// path.
 fn run_own<S: System, const N: usize>(
     sys: &S,
     options: &SimulationOptions,
@@ -447,10 +452,10 @@ fn run_own<S: System, const N: usize>(
         pause_after: usize::MAX,
     };
     let ode = Own { sys, events };
-    let result = match so.method {
-        Method::Bdf => bdf::integrate(&ode, &settings, x0, t0, t_end, sampler),
-        Method::Auto => switch::integrate(&ode, &settings, x0, t0, t_end, sampler),
-        _ => rk8::integrate(&ode, &settings, x0, t0, t_end, sampler),
+    let result = if so.method == Method::Auto {
+        switch::integrate(&ode, &settings, x0, t0, t_end, sampler)
+    } else {
+        rk8::integrate(&ode, &settings, x0, t0, t_end, sampler)
     };
     let (end, counts) = result.map_err(|e| DynamicsError::Solver {
         solver: so.method.name(),
@@ -471,9 +476,7 @@ fn run_own<S: System, const N: usize>(
             time,
             message: "the right-hand side failed".into(),
         }),
-        End::Paused { .. } => {
-            unreachable!("a run of `run_own` does not pause (pause_after is MAX)")
-        }
+        End::Paused { .. } => unreachable!("run_own's runs do not pause (pause_after MAX)"),
     }
 }
 

@@ -18,12 +18,13 @@ pub enum Method {
     /// third of its force evaluations (docs/performance.md has the measured trade).
     #[default]
     Dop853,
-    /// Variable-order BDF (the NDFs of orders 1 to 5), implicit, written in this crate for
-    /// small systems: for stiff cases (large ζ/M, fast viscous branches).
+    /// Variable-order BDF (NDF), implicit (diffsol's), for stiff cases (large ζ/M, fast
+    /// viscous branches).
     Bdf,
-    /// DOP853 and BDF by turns, each stretch of the run by whichever has lately cost less
-    /// (measured on the run): for runs that are stiff in parts, such as a sweep under a damping
-    /// law that overdamps the film at some frequencies (Eq. 12 at both ends of Fig. 7c).
+    /// DOP853 and this crate's own variable-order BDF by turns, each stretch of the run by
+    /// whichever has lately cost less (measured on the run), BDF tried only where the run is
+    /// stiff: for runs that are stiff in parts, such as a sweep under a damping law that
+    /// overdamps the film at some frequencies (Eq. 12 at both ends of Fig. 7c).
     Auto,
     /// ESDIRK3(4), implicit, L-stable.
     Esdirk34,

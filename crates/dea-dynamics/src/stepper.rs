@@ -2,6 +2,8 @@
 //! integrate, their settings and results, the first step, and events located on a step's
 //! interpolant.
 
+use crate::trajectory::Sampler;
+
 /// A system that the crate's integrators solve: x′ = f(t, x), with root functions that stop a
 /// run where one of them reaches zero from above.
 pub(crate) trait Ode<const N: usize> {
@@ -132,9 +134,42 @@ pub(crate) fn initial_step<const N: usize>(
     (100.0 * h).min(h1).min(h_max)
 }
 
+/// What follows an accepted step over `span` = (t, h) that ended at `t_new` in `y_new`, with
+/// the interpolant `at` over it: the run ends at the first root in the step (the sampler
+/// handed the step up to the root), or the sampler is handed the whole step and the run ends
+/// if it was the `last` or the pause is due. None: the run goes on.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn after_step<const N: usize>(
+    ode: &impl Ode<N>,
+    at: &mut impl FnMut(f64) -> [f64; N],
+    span: (f64, f64),
+    (t_new, y_new): (f64, [f64; N]),
+    (g_old, g_new): (&[f64], &[f64]),
+    last: bool,
+    paused: bool,
+    sampler: &mut Sampler<'_, N>,
+) -> Option<End<N>> {
+    if let Some((time, index)) = first_root(ode, at, span, g_old, g_new) {
+        sampler(time, at);
+        let state = at(time);
+        return Some(End::Root { time, index, state });
+    }
+    sampler(t_new, at);
+    if last {
+        Some(End::Reached)
+    } else if paused {
+        Some(End::Paused {
+            time: t_new,
+            state: y_new,
+        })
+    } else {
+        None
+    }
+}
+
 /// The earliest root in the step [t, t + h] of the root functions that went from positive
 /// (`g_old`) to zero or below (`g_new`), located on the step's interpolant `at`.
-pub(crate) fn first_root<const N: usize>(
+fn first_root<const N: usize>(
     ode: &impl Ode<N>,
     at: &mut impl FnMut(f64) -> [f64; N],
     (t, h): (f64, f64),

@@ -22,7 +22,10 @@
 //!   method's order, and events are located on it as in [`crate::rk8`].
 //!
 //! It is tested on problems with closed forms (a stiff Prothero–Robinson equation, a heavily
-//! damped oscillator, a root's time) before the actuator's tests run it.
+//! damped oscillator, a root's time) before the actuator's tests run it. It serves the switch
+//! ([`crate::switch`], `Method::Auto`); `Method::Bdf` stays diffsol's, whose looser Newton
+//! test runs viscous branches that relax in 10⁻⁷ of a period, where this one's cannot
+//! certify a correction at the absolute tolerance's floor (docs/performance.md).
 
 // One index runs over the states of several arrays at once.
 #![allow(clippy::needless_range_loop)]
@@ -31,7 +34,7 @@ mod lu;
 
 use lu::Lu;
 
-use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, first_root, initial_step};
+use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step};
 use crate::trajectory::Sampler;
 
 /// The highest order.
@@ -371,25 +374,19 @@ pub(crate) fn integrate<const N: usize>(
         let mut g_new = [1.0; MAX_ROOTS];
         ode.roots(t, &y_end, &mut g_new[..nr]);
         let mut at = |tau: f64| interpolate(&d, order, t, h, tau);
-        if let Some((time, index)) =
-            first_root(ode, &mut at, (t_old, h), &g_old[..nr], &g_new[..nr])
-        {
-            sampler(time, &mut at);
-            let state = at(time);
-            return Ok((End::Root { time, index, state }, counts));
-        }
-        sampler(t, &mut at);
-        if last {
-            return Ok((End::Reached, counts));
-        }
-        if counts.accepted >= settings.pause_after {
-            return Ok((
-                End::Paused {
-                    time: t,
-                    state: y_end,
-                },
-                counts,
-            ));
+        let paused = counts.accepted >= settings.pause_after;
+        let g = (&g_old[..nr], &g_new[..nr]);
+        if let Some(end) = after_step(
+            ode,
+            &mut at,
+            (t_old, h),
+            (t, y_end),
+            g,
+            last,
+            paused,
+            sampler,
+        ) {
+            return Ok((end, counts));
         }
         g_old = g_new;
         if equal_steps <= order {

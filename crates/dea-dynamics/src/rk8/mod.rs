@@ -21,7 +21,7 @@ mod tableau;
 use tableau::{A, B, BHH, C, D, E5, STAGES, STEP_STAGES};
 
 pub(crate) use crate::stepper::{Counts, End, Ode, Settings, StepError};
-use crate::stepper::{MAX_ROOTS, first_root, initial_step, scaled_squares};
+use crate::stepper::{MAX_ROOTS, after_step, initial_step, scaled_squares};
 use crate::trajectory::Sampler;
 
 const SAFETY: f64 = 0.9;
@@ -217,24 +217,12 @@ pub(crate) fn integrate<const N: usize>(
             ode.roots(t_new, &y_new, &mut g_new[..nr]);
             let span = (step.t, step.h);
             let mut at = |tau| step.at(ode, tau);
-            if let Some((time, index)) = first_root(ode, &mut at, span, &g_old[..nr], &g_new[..nr])
+            let paused = counts.accepted >= settings.pause_after;
+            let g = (&g_old[..nr], &g_new[..nr]);
+            if let Some(end) =
+                after_step(ode, &mut at, span, (t_new, y_new), g, last, paused, sampler)
             {
-                sampler(time, &mut |tau| step.at(ode, tau));
-                let state = step.at(ode, time);
-                return Ok((End::Root { time, index, state }, counts));
-            }
-            sampler(t_new, &mut |tau| step.at(ode, tau));
-            if last {
-                return Ok((End::Reached, counts));
-            }
-            if counts.accepted >= settings.pause_after {
-                return Ok((
-                    End::Paused {
-                        time: t_new,
-                        state: y_new,
-                    },
-                    counts,
-                ));
+                return Ok((end, counts));
             }
             // The next step starts here, its first stage this step's last.
             step.t = t_new;

@@ -23,49 +23,58 @@ const REFRESH: usize = 16;
 /// The largest |λ| over the eigenvalues of the matrix whose columns are `j`, or None where an
 /// entry is not finite.
 pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
-    if !j.iter().flatten().all(|x| x.is_finite()) {
-        return None;
-    }
-    if N == 2 {
-        // λ² − tr λ + det = 0.
-        let (a, b, c, d) = (j[0][0], j[1][0], j[0][1], j[1][1]);
-        let half = 0.5 * (a + d);
-        let det = a * d - b * c;
-        let disc = half * half - det;
-        return Some(if disc < 0.0 {
-            det.sqrt()
-        } else {
-            half.abs() + disc.sqrt()
-        });
-    }
-    let m = nalgebra::DMatrix::from_fn(N, N, |r, c| j[c][r]);
-    m.complex_eigenvalues()
-        .iter()
-        .map(|l| l.norm())
-        .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
+    largest(
+        j,
+        |half, disc, det| {
+            if disc < 0.0 {
+                det.sqrt()
+            } else {
+                half.abs() + disc.sqrt()
+            }
+        },
+        |l| l.norm(),
+    )
 }
 
 /// The largest |Re λ| over the eigenvalues of the matrix whose columns are `j` (the fastest
 /// decay, the stiffness that an oscillation's imaginary part is not), or None where an entry
 /// is not finite.
 pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
+    largest(
+        j,
+        |half, disc, _| {
+            if disc < 0.0 {
+                half.abs()
+            } else {
+                half.abs() + disc.sqrt()
+            }
+        },
+        |l| l.re.abs(),
+    )
+}
+
+/// The largest `measure` over the eigenvalues of the matrix whose columns are `j`: for two
+/// states `two` from the closed form of λ² − tr λ + det = 0 (given tr/2, (tr/2)² − det and
+/// det), beyond two from nalgebra's Schur form. None where an entry or an eigenvalue is not
+/// finite.
+fn largest<const N: usize>(
+    j: &[[f64; N]; N],
+    two: impl Fn(f64, f64, f64) -> f64,
+    measure: impl Fn(&nalgebra::Complex<f64>) -> f64,
+) -> Option<f64> {
     if !j.iter().flatten().all(|x| x.is_finite()) {
         return None;
     }
     if N == 2 {
         let (a, b, c, d) = (j[0][0], j[1][0], j[0][1], j[1][1]);
         let half = 0.5 * (a + d);
-        let disc = half * half - (a * d - b * c);
-        return Some(if disc < 0.0 {
-            half.abs()
-        } else {
-            half.abs() + disc.sqrt()
-        });
+        let det = a * d - b * c;
+        return Some(two(half, half * half - det, det));
     }
     let m = nalgebra::DMatrix::from_fn(N, N, |r, c| j[c][r]);
     m.complex_eigenvalues()
         .iter()
-        .map(|l| l.re.abs())
+        .map(measure)
         .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
 }
 
