@@ -34,7 +34,9 @@ mod lu;
 
 use lu::Lu;
 
-use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step};
+use crate::stepper::{
+    Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step, scaled_squares,
+};
 use crate::trajectory::Sampler;
 
 /// The highest order.
@@ -91,8 +93,7 @@ fn order_f64(k: usize) -> f64 {
 
 /// The root mean square of `v` scaled by `scale`.
 fn rms<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
-    let s: f64 = v.iter().zip(scale).map(|(a, s)| (a / s) * (a / s)).sum();
-    (s / order_f64(N)).sqrt()
+    (scaled_squares(v, scale) / order_f64(N)).sqrt()
 }
 
 /// atol + rtol |y|, by state.
