@@ -281,13 +281,15 @@ fn cone(prestretch: f64, w: f64, height: f64, sign: f64) -> Cone {
     } else {
         height.hypot(w)
     };
-    let cos_theta = w / length;
+    // Two independent divisions where the quotients as written took five in a chain.
+    let (per_length, per_width) = (1.0 / length, 1.0 / w);
+    let cos_theta = w * per_length;
     Cone {
-        radial_stretch: prestretch / cos_theta,
+        radial_stretch: prestretch * length * per_width,
         hoop_stretch: prestretch,
-        sin_theta: height / length,
-        d_radial_stretch: sign * prestretch * height / (w * length),
-        d_sin_theta: sign * cos_theta * cos_theta / length,
+        sin_theta: height * per_length,
+        d_radial_stretch: sign * prestretch * height * per_width * per_length,
+        d_sin_theta: sign * cos_theta * cos_theta * per_length,
     }
 }
 

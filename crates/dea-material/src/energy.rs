@@ -29,15 +29,23 @@ use crate::MaterialError;
 /// digits of I at a strain of 10⁻⁸).
 #[must_use]
 pub fn invariant(stretch_1: f64, stretch_2: f64) -> f64 {
-    let x = (stretch_1 - 1.0) * (stretch_1 + 1.0);
-    let y = (stretch_2 - 1.0) * (stretch_2 + 1.0);
-    let i = (x * x + x * y + y * y + x * y * (x + y)) / ((1.0 + x) * (1.0 + y));
+    let (_, _, n, p) = invariant_parts(stretch_1, stretch_2);
+    let i = n / p;
     // Stretches so large that the quotient overflows (∞/∞) have an infinite invariant.
     if i.is_nan() && !(stretch_1.is_nan() || stretch_2.is_nan()) {
         f64::INFINITY
     } else {
         i
     }
+}
+
+/// The parts of [`invariant`]: (x, y, n, p) with x = λ1² − 1, y = λ2² − 1, p = λ1² λ2² and
+/// I − 3 = n / p.
+fn invariant_parts(stretch_1: f64, stretch_2: f64) -> (f64, f64, f64, f64) {
+    let x = (stretch_1 - 1.0) * (stretch_1 + 1.0);
+    let y = (stretch_2 - 1.0) * (stretch_2 + 1.0);
+    let n = x * x + x * y + y * y + x * y * (x + y);
+    (x, y, n, (1.0 + x) * (1.0 + y))
 }
 
 /// Checks that a stretch is finite and positive, naming it in the error.
@@ -174,6 +182,31 @@ impl Gent {
     }
 }
 
+/// The Gent law's (∂W/∂λ1, ∂W/∂λ2) from the stretches' [`invariant_parts`] (x, y, n, p):
+/// ∂W/∂λ1 = μ (λ1 − 1/(λ1 p)) / (1 − (I − 3)/J) = μ J a1 / (λ1 (J p − n)) with
+/// a1 = λ1² p − 1 = x (2 + x)(1 + y) + y (no cancellation at stretches above one), and
+/// ∂W/∂λ2 likewise; or the lock-up error where J p − n, the margin 1 − (I − 3)/J times J p,
+/// is not positive. The right-hand side of every ODE step asks for ∂W/∂λ1 of two films, and
+/// this takes one division for each where [`Gent::margin`] and [`half_di_d1`] took four.
+fn gent_gradient(gent: &Gent, stretch_1: f64, stretch_2: f64) -> Result<[f64; 2], MaterialError> {
+    check_stretch("stretch_1", stretch_1)?;
+    check_stretch("stretch_2", stretch_2)?;
+    let (x, y, n, p) = invariant_parts(stretch_1, stretch_2);
+    let j = gent.limiting_stretch;
+    let den = j * p - n;
+    if !(den > 0.0 && n.is_finite()) {
+        return Err(MaterialError::LockUp {
+            invariant: invariant(stretch_1, stretch_2),
+            limit: j,
+        });
+    }
+    let c = gent.shear_modulus * j;
+    Ok([
+        c * (x * (2.0 + x) * (1.0 + y) + y) / (stretch_1 * den),
+        c * (y * (2.0 + y) * (1.0 + x) + x) / (stretch_2 * den),
+    ])
+}
+
 /// ∂I/∂λ1 / 2 = λ1 − λ1⁻³λ2⁻².
 fn half_di_d1(stretch_1: f64, stretch_2: f64) -> f64 {
     stretch_1 - 1.0 / (stretch_1.powi(3) * stretch_2 * stretch_2)
@@ -197,12 +230,7 @@ impl StrainEnergy for Gent {
     }
 
     fn gradient(&self, stretch_1: f64, stretch_2: f64) -> Result<[f64; 2], MaterialError> {
-        let q = self.margin(stretch_1, stretch_2)?;
-        let c = self.shear_modulus / q;
-        Ok([
-            c * half_di_d1(stretch_1, stretch_2),
-            c * half_di_d1(stretch_2, stretch_1),
-        ])
+        gent_gradient(self, stretch_1, stretch_2)
     }
 
     fn second_derivative_11(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
@@ -221,13 +249,14 @@ impl StrainEnergy for Gent {
         let g = half_di_d1(stretch_1, stretch_2);
         let dg = 1.0 + 3.0 / (stretch_1.powi(4) * stretch_2 * stretch_2);
         let c = self.shear_modulus / q;
-        Ok([c * g, c * (dg + 2.0 * g * g / (self.limiting_stretch * q))])
+        Ok([
+            self.radial_gradient(stretch_1, stretch_2)?,
+            c * (dg + 2.0 * g * g / (self.limiting_stretch * q)),
+        ])
     }
 
     fn radial_gradient(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
-        let q = self.margin(stretch_1, stretch_2)?;
-        let c = self.shear_modulus / q;
-        Ok(c * half_di_d1(stretch_1, stretch_2))
+        Ok(gent_gradient(self, stretch_1, stretch_2)?[0])
     }
 
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64> {

@@ -10,10 +10,13 @@ pub(crate) struct Lu<const N: usize> {
     factors: [[f64; N]; N],
     /// Row i of P A is row `pivots[i]` of A.
     pivots: [usize; N],
+    /// 1 / U_ii: each solve multiplies by them (a Newton iteration solves once).
+    inverse_diagonal: [f64; N],
 }
 
 impl<const N: usize> Lu<N> {
-    /// The factors of `a` (row by row), or None where a pivot is zero or not finite.
+    /// The factors of `a` (row by row), or None where a pivot is zero, not finite or too small
+    /// to invert.
     pub(crate) fn factor(a: &[[f64; N]; N]) -> Option<Self> {
         let mut f = *a;
         let mut pivots: [usize; N] = std::array::from_fn(|i| i);
@@ -33,7 +36,16 @@ impl<const N: usize> Lu<N> {
                 }
             }
         }
-        Some(Lu { factors: f, pivots })
+        let inverse_diagonal: [f64; N] = std::array::from_fn(|i| 1.0 / f[i][i]);
+        if !inverse_diagonal.iter().all(|x| x.is_finite()) {
+            // A subnormal pivot.
+            return None;
+        }
+        Some(Lu {
+            factors: f,
+            pivots,
+            inverse_diagonal,
+        })
     }
 
     /// x with A x = b.
@@ -49,7 +61,7 @@ impl<const N: usize> Lu<N> {
             for j in i + 1..N {
                 x[i] -= f[i][j] * x[j];
             }
-            x[i] /= f[i][i];
+            x[i] *= self.inverse_diagonal[i];
         }
         x
     }

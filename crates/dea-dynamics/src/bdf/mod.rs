@@ -1,7 +1,8 @@
 //! Variable-order, variable-step backward differentiation for this crate's small fixed-size
 //! systems: the numerical differentiation formulas (NDF) of orders 1 to 5 of Shampine and
-//! Reichelt's ode15s ("The MATLAB ODE Suite", SIAM J. Sci. Comput. 18, 1997), in backward
-//! differences, with a modified Newton iteration on the system's analytic Jacobian.
+//! Reichelt's ode15s ("The MATLAB ODE Suite", SIAM J. Sci. Comput. 18, 1997), and the BDF of
+//! order 6 where the Jacobian's eigenvalues allow it, in backward differences, with a modified
+//! Newton iteration on the system's analytic Jacobian.
 //!
 //! Where Eq. 12's damping makes the film overdamped (ζ/M some 5000 s⁻¹ at both ends of the
 //! Fig. 7c sweep, against ω₀ ≈ 150 s⁻¹) an explicit pair's error is no longer of its order
@@ -18,6 +19,11 @@
 //! - the step and the order change only after k + 1 steps of one size (the backward
 //!   differences are rescaled for a new step by ode15s's matrix), to the order of k − 1, k,
 //!   k + 1 that allows the longest step;
+//! - order 6 is taken only where its step keeps every eigenvalue of the Jacobian inside the
+//!   region where BDF6 is stable ([`SIXTH_TAN`], [`SIXTH_RADIUS`]). ode15s stops at 5 because
+//!   BDF6 is stable only within 17.8° of the negative real axis (and near the origin); the
+//!   overdamped film's eigenvalues are real, and there order 6 takes a third fewer steps than
+//!   order 5 (the end of the Fig. 7c sweep, docs/performance.md);
 //! - the dense output is the interpolating polynomial of the backward differences, of the
 //!   method's order, and events are located on it as in [`crate::rk8`].
 //!
@@ -40,7 +46,14 @@ use crate::stepper::{
 use crate::trajectory::Sampler;
 
 /// The highest order.
-const MAX_ORDER: usize = 5;
+const MAX_ORDER: usize = 6;
+/// tan 17°: BDF6 is stable for every h λ within 17° of the negative real axis (its A(α)
+/// angle is 17.84°; tested below).
+const SIXTH_TAN: f64 = 0.3057;
+/// BDF6 is stable for |h λ| up to 0.72 at every angle of the left half-plane (tested below);
+/// order 6 is used only where h |λ| is at most this for every eigenvalue λ outside the sector
+/// of [`SIXTH_TAN`].
+const SIXTH_RADIUS: f64 = 0.5;
 /// Backward differences kept: orders 0 to k, and two more for the order change.
 const ROWS: usize = MAX_ORDER + 3;
 /// Newton iterations before a step is retried with a new Jacobian, then a shorter step.
@@ -48,8 +61,8 @@ const NEWTON_MAXITER: usize = 4;
 /// The most that one step change shrinks or grows the step by.
 const MIN_FACTOR: f64 = 0.2;
 const MAX_FACTOR: f64 = 10.0;
-/// The NDFs' κ (Shampine and Reichelt, Table 1; κ = 0 gives the BDFs).
-const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0];
+/// The NDFs' κ (Shampine and Reichelt, Table 1; κ = 0 gives the BDFs, as at orders 5 and 6).
+const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415, 0.0, 0.0];
 /// The Newton iteration has converged when its remaining error, estimated from its rate of
 /// convergence, is below this fraction of the tolerance.
 const NEWTON_TOL: f64 = 0.03;
@@ -108,37 +121,37 @@ type Square = [[f64; MAX_ORDER + 1]; MAX_ORDER + 1];
 fn change_matrix(order: usize, factor: f64) -> Square {
     let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
     r[0][..=order].fill(1.0);
-    for i in 1..=order {
+    for i in 1..order + 1 {
         let m = order_f64(i);
-        for j in 1..=order {
-            r[i][j] = r[i - 1][j] * (m - 1.0 - factor * order_f64(j)) / m;
+        let inverse = 1.0 / m;
+        for j in 1..order + 1 {
+            r[i][j] = r[i - 1][j] * (m - 1.0 - factor * order_f64(j)) * inverse;
         }
     }
     r
 }
 
 /// Rescales the differences `d` of order `order` for a step `factor` times as long: the new
-/// differences are (R(k, ρ) U_k)ᵀ times the old, U_k = R(k, 1) ([`Coefficients::unit`]).
-/// R U runs over the full 6 × 6 matrices (zero beyond the order), whose fixed size the
-/// compiler unrolls.
+/// differences are (R(k, ρ) U_k)ᵀ times the old, U_k = R(k, 1) ([`Coefficients::unit`]),
+/// applied as Uᵀ (Rᵀ d): for the few states of this crate's systems two products with the
+/// differences cost less than the matrix product R U.
+/// (Its loops, like the step's, run over `0..order + 1`: the inclusive range's iterator is
+/// slower in loops this short.)
 fn rescale<const N: usize>(d: &mut [[f64; N]; ROWS], order: usize, factor: f64, unit: &Square) {
     let r = change_matrix(order, factor);
-    let mut ru = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
-    for i in 0..=MAX_ORDER {
-        for m in 0..=MAX_ORDER {
-            for k in 0..=MAX_ORDER {
-                ru[i][k] += r[i][m] * unit[m][k];
+    let apply = |m: &Square, d: &[[f64; N]]| {
+        let mut out = [[0.0; N]; MAX_ORDER + 1];
+        for i in 0..order + 1 {
+            for k in 0..order + 1 {
+                for n in 0..N {
+                    out[k][n] += m[i][k] * d[i][n];
+                }
             }
         }
-    }
-    let mut new = [[0.0; N]; MAX_ORDER + 1];
-    for i in 0..=order {
-        for k in 0..=MAX_ORDER {
-            for n in 0..N {
-                new[k][n] += ru[i][k] * d[i][n];
-            }
-        }
-    }
+        out
+    };
+    let rd = apply(&r, &d[..=order]);
+    let new = apply(unit, &rd[..=order]);
     d[..=order].copy_from_slice(&new[..=order]);
 }
 
@@ -232,6 +245,17 @@ fn newton<const N: usize>(
     }
 }
 
+/// Whether a step `h` at order 6 keeps every eigenvalue of the Jacobian `jac` inside BDF6's
+/// region of stability: within the sector of [`SIXTH_TAN`], or of |h λ| ≤ [`SIXTH_RADIUS`].
+/// `outside` remembers the largest |λ| outside the sector for this Jacobian (None: not yet
+/// worked out; infinite where the eigenvalues are not finite).
+fn sixth_fits<const N: usize>(jac: &[[f64; N]; N], outside: &mut Option<f64>, h: f64) -> bool {
+    let rho = *outside.get_or_insert_with(|| {
+        crate::rk8::stability::outside_sector(jac, SIXTH_TAN).unwrap_or(f64::INFINITY)
+    });
+    h * rho <= SIXTH_RADIUS
+}
+
 /// The iteration matrix I − c J from the columns of J.
 fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], c: f64) -> [[f64; N]; N] {
     std::array::from_fn(|r| {
@@ -275,6 +299,7 @@ pub(crate) fn integrate<const N: usize>(
     let mut jac_current = true;
     let mut jac_age = 0;
     let mut lu: Option<Lu<N>> = None;
+    let mut outside = None;
     loop {
         StepError::check(&counts, settings, t, h)?;
         if jac_age >= JACOBIAN_AGE {
@@ -283,6 +308,13 @@ pub(crate) fn integrate<const N: usize>(
             }
             jac_current = true;
             jac_age = 0;
+            lu = None;
+            outside = None;
+        }
+        if order == MAX_ORDER && !sixth_fits(&jac, &mut outside, h) {
+            // A new Jacobian has eigenvalues that BDF6 would not damp at this step.
+            order -= 1;
+            equal_steps = 0;
             lu = None;
         }
         let last = t + 1.01 * h >= t_end;
@@ -295,9 +327,9 @@ pub(crate) fn integrate<const N: usize>(
         }
         let t_new = if last { t_end } else { t + h };
         let c = h / co.alpha[order];
-        let y_pred: [f64; N] = std::array::from_fn(|n| (0..=order).map(|j| d[j][n]).sum());
+        let y_pred: [f64; N] = std::array::from_fn(|n| (0..order + 1).map(|j| d[j][n]).sum());
         let psi: [f64; N] = std::array::from_fn(|n| {
-            (1..=order).map(|j| co.gamma[j] * d[j][n]).sum::<f64>() / co.alpha[order]
+            (1..order + 1).map(|j| co.gamma[j] * d[j][n]).sum::<f64>() / co.alpha[order]
         });
         let scale_pred = scale_of(&y_pred, settings);
         let mut solved = None;
@@ -323,6 +355,7 @@ pub(crate) fn integrate<const N: usize>(
             jac_current = true;
             jac_age = 0;
             lu = None;
+            outside = None;
         }
         if ode.failed() {
             return Ok((End::Failed { time: t_new }, counts));
@@ -366,7 +399,7 @@ pub(crate) fn integrate<const N: usize>(
             d[order + 2][n] = step.d[n] - d[order + 1][n];
             d[order + 1][n] = step.d[n];
         }
-        for i in (0..=order).rev() {
+        for i in (0..order + 1).rev() {
             for n in 0..N {
                 d[i][n] += d[i + 1][n];
             }
@@ -409,16 +442,20 @@ pub(crate) fn integrate<const N: usize>(
         } else {
             0.0
         };
-        let best = if lower > same && lower >= higher {
-            order -= 1;
-            lower
+        let (mut next, mut best) = if lower > same && lower >= higher {
+            (order - 1, lower)
         } else if higher > same && higher > lower {
-            order += 1;
-            higher
+            (order + 1, higher)
         } else {
-            same
+            (order, same)
         };
-        let factor = MAX_FACTOR.min(safety * best).min(h_max / h);
+        let factor_of = |best: f64| MAX_FACTOR.min(safety * best).min(h_max / h);
+        if next == MAX_ORDER && !sixth_fits(&jac, &mut outside, h * factor_of(best)) {
+            next = MAX_ORDER - 1;
+            best = if order == MAX_ORDER { lower } else { same };
+        }
+        order = next;
+        let factor = factor_of(best);
         rescale(&mut d, order, factor, &co.unit[order]);
         h *= factor;
         equal_steps = 0;

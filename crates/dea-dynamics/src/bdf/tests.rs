@@ -1,6 +1,6 @@
 //! The formulas on problems with closed forms: a stiff Prothero–Robinson equation, a heavily
-//! damped oscillator (the overdamped film's kind of stiffness), an oscillator's root, and the
-//! rescaling of the backward differences.
+//! damped oscillator (the overdamped film's kind of stiffness), an oscillator's root, the
+//! rescaling of the backward differences, and BDF6's region of stability.
 
 use super::*;
 use std::cell::Cell;
@@ -226,4 +226,68 @@ fn the_interpolant_reproduces_a_quadratic() {
         let y = interpolate(&d, 2, 3.0, 0.5, tau);
         assert!((y[0] - tau * tau).abs() < 1e-13, "{tau}: {y:?}");
     }
+}
+
+/// The largest modulus of the roots ζ of BDF6's characteristic polynomial at h λ = z,
+/// Σ_{j=1..6} (1/j) (ζ − 1)^j ζ^{6−j} = z ζ⁶, from the eigenvalues of its companion matrix.
+fn bdf6_amplification(z: nalgebra::Complex<f64>) -> f64 {
+    use nalgebra::Complex;
+    // Coefficients of ζ^0..ζ^6.
+    let mut p = [Complex::new(0.0, 0.0); 7];
+    for j in 1..=6 {
+        // (ζ − 1)^j ζ^{6−j} / j, by the binomial theorem.
+        let mut binomial = 1.0;
+        for m in 0..=j {
+            let sign = if (j - m) % 2 == 0 { 1.0 } else { -1.0 };
+            p[m + 6 - j] += Complex::new(sign * binomial / order_f64(j), 0.0);
+            binomial *= order_f64(j - m) / order_f64(m + 1);
+        }
+    }
+    p[6] -= z;
+    let companion = nalgebra::DMatrix::from_fn(6, 6, |r, c| {
+        if c == 5 {
+            -p[r] / p[6]
+        } else if r == c + 1 {
+            Complex::new(1.0, 0.0)
+        } else {
+            Complex::new(0.0, 0.0)
+        }
+    });
+    let (_, t) = nalgebra::Schur::new(companion).unpack();
+    (0..6).map(|i| t[(i, i)].norm()).fold(0.0, f64::max)
+}
+
+#[test]
+fn bdf6_is_stable_where_order_six_is_taken() {
+    let ray = |degrees_off_axis: f64, r: f64| {
+        let a = std::f64::consts::PI - degrees_off_axis.to_radians();
+        bdf6_amplification(nalgebra::Complex::from_polar(r, a))
+    };
+    // The stiff decay at z = −1 is damped, and the polynomial is right: ζ = 1 at z = 0.
+    assert!(ray(0.0, 1.0) < 1.0);
+    assert!((ray(0.0, 0.0) - 1.0).abs() < 1e-9);
+    // Within SIXTH_TAN's 17° of the negative real axis, at every |h λ| up to 10⁴.
+    assert!((SIXTH_TAN - 17.0_f64.to_radians().tan()).abs() < 1e-4);
+    for a in 0..=68 {
+        for e in 0..=70 {
+            let r = 10f64.powf(-3.0 + 0.1 * f64::from(e));
+            let g = ray(0.25 * f64::from(a), r);
+            assert!(
+                g <= 1.0 + 1e-9,
+                "|ζ| = {g} at {}°, r = {r}",
+                0.25 * f64::from(a)
+            );
+        }
+    }
+    // At every angle of the left half-plane up to 0.72 > SIXTH_RADIUS.
+    for a in 0..=90 {
+        for i in 1..=72 {
+            let r = 0.01 * f64::from(i);
+            let g = ray(f64::from(a), r);
+            assert!(g <= 1.0 + 1e-9, "|ζ| = {g} at {a}°, r = {r}");
+        }
+    }
+    // And the bounds are near the region's edge: 20° off the axis and 70° off it leave it.
+    assert!(ray(20.0, 1.6) > 1.0);
+    assert!(ray(70.0, 0.75) > 1.0);
 }

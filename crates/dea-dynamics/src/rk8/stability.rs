@@ -53,6 +53,36 @@ pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]; N]) -> Option<f6
     )
 }
 
+/// The largest |λ| over the eigenvalues of the matrix whose columns are `j` that lie outside
+/// the sector |Im λ| ≤ `tan` (−Re λ) about the negative real axis (0 where all lie inside), or
+/// None where an entry is not finite: what bounds the step of a formula that is stable
+/// within that sector only near the origin (BDF6, [`crate::bdf`]).
+pub(crate) fn outside_sector<const N: usize>(j: &[[f64; N]; N], tan: f64) -> Option<f64> {
+    largest(
+        j,
+        |half, disc, det| {
+            if disc < 0.0 {
+                // half ± i √−disc, of modulus √det.
+                if (-disc).sqrt() <= -tan * half {
+                    0.0
+                } else {
+                    det.sqrt()
+                }
+            } else {
+                // Real: only a positive one lies outside, the larger of the two.
+                (half + disc.sqrt()).max(0.0)
+            }
+        },
+        |l| {
+            if l.im.abs() <= -tan * l.re {
+                0.0
+            } else {
+                l.norm()
+            }
+        },
+    )
+}
+
 /// The largest `measure` over the eigenvalues of the matrix whose columns are `j`: for two
 /// states `two` from the closed form of λ² − tr λ + det = 0 (given tr/2, (tr/2)² − det and
 /// det), beyond two from nalgebra's Schur form. None where an entry or an eigenvalue is not
@@ -167,6 +197,29 @@ mod tests {
         let r = largest_decay_rate(&three).unwrap();
         assert!((r - 3.0).abs() < 1e-12, "{r}");
         assert!(largest_decay_rate(&[[f64::NAN, 0.0], [0.0, 1.0]]).is_none());
+    }
+
+    #[test]
+    fn eigenvalues_outside_the_sector_are_found() {
+        let jac = |k: f64, c: f64| [[0.0, -k], [1.0, -c]];
+        let tan = 0.3057;
+        // Overdamped: both real and negative, inside.
+        assert_eq!(outside_sector(&jac(9e4, 5000.0), tan), Some(0.0));
+        // λ = −5 ± 299.96i, |λ| = 300: outside.
+        let under = outside_sector(&jac(9e4, 10.0), tan).unwrap();
+        assert!((under - 300.0).abs() < 1e-12, "{under}");
+        // λ = −10 ± 2i: within 11.3° of the axis, inside; −10 ± 4i (21.8°) outside.
+        assert_eq!(outside_sector(&jac(104.0, 20.0), tan), Some(0.0));
+        let wide = outside_sector(&jac(116.0, 20.0), tan).unwrap();
+        assert!((wide - 116.0_f64.sqrt()).abs() < 1e-12, "{wide}");
+        // λ = ±3: the growing one is outside.
+        let saddle = outside_sector(&jac(-9.0, 0.0), tan).unwrap();
+        assert!((saddle - 3.0).abs() < 1e-12, "{saddle}");
+        // Beyond two states, by the Schur form: diag(−3, −1 ± 7i), |−1 + 7i| = √50.
+        let three = [[-3.0, 0.0, 0.0], [0.0, -1.0, -7.0], [0.0, 7.0, -1.0]];
+        let r = outside_sector(&three, tan).unwrap();
+        assert!((r - 50.0_f64.sqrt()).abs() < 1e-12, "{r}");
+        assert!(outside_sector(&[[f64::NAN, 0.0], [0.0, 1.0]], tan).is_none());
     }
 
     #[test]
