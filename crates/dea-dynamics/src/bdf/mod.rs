@@ -5,7 +5,7 @@
 //! Newton iteration on the system's analytic Jacobian.
 //!
 //! Where Eq. 12's damping makes the film overdamped (ζ/M some 5000 s⁻¹ at both ends of the
-//! Fig. 7c sweep, against ω₀ ≈ 150 s⁻¹) an explicit pair's error is no longer of its order
+//! Fig. 7c sweep, against ω₀ ≈ 297 s⁻¹) an explicit pair's error is no longer of its order
 //! in h: its stages are accurate to first order only, and h λ of order one carries their
 //! error into the step. There DOP853 takes steps a third of the stability limit, at 14 force
 //! evaluations each, where a multistep formula, with no stages, keeps its order and takes
