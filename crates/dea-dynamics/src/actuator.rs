@@ -42,6 +42,28 @@ pub struct Actuator {
     travel: (f64, f64),
     #[serde(skip)]
     reference_position: f64,
+    #[serde(skip)]
+    scales: Scales,
+}
+
+/// The constant factors of the force (kept: three divisions in each ODE right-hand side): the
+/// pulls' 2π A H0 / λc of the active and the passive film, and the electrical part's
+/// 2π A ε λa(p) / H0 (λc, the cone's hoop stretch, is its film's pre-stretch).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Scales {
+    pull: [f64; 2],
+    electrical: f64,
+}
+
+impl Scales {
+    fn new(g: &Geometry, m: &Material) -> Self {
+        let two_pi_a = 2.0 * std::f64::consts::PI * g.block_radius();
+        let h0 = g.thickness();
+        Self {
+            pull: [g.active_prestretch(), g.passive_prestretch()].map(|pre| two_pi_a * h0 / pre),
+            electrical: two_pi_a * m.permittivity() * g.active_prestretch() / h0,
+        }
+    }
 }
 
 /// The parts of the restoring force R = r0 + Φ² r1 and of its derivative in D at one position.
@@ -105,6 +127,7 @@ impl Actuator {
             material,
             travel,
             reference_position: f64::NAN,
+            scales: Scales::new(&geometry, &material),
         };
         actuator.reference_position = actuator.find_reference_position()?;
         Ok(actuator)
@@ -171,21 +194,21 @@ impl Actuator {
         let active = g.active_cone(position)?;
         let passive = g.passive_cone(position)?;
         let elastic = self.material.elastic();
-        let two_pi_a = 2.0 * std::f64::consts::PI * g.block_radius();
-        let h0 = g.thickness();
+        let Scales {
+            pull: [ka, kp],
+            electrical: e,
+        } = self.scales;
 
         // Axial pull of a film without voltage, 2π A H0 W₁ sin θ / λc, and its D-derivative.
-        let pull = |c: &Cone| -> Result<(f64, f64), MaterialError> {
+        let pull = |c: &Cone, k: f64| -> Result<(f64, f64), MaterialError> {
             let [w1, w11] = elastic.radial_derivatives(c.radial_stretch, c.hoop_stretch)?;
-            let k = two_pi_a * h0 / c.hoop_stretch;
             Ok((
                 k * w1 * c.sin_theta,
                 k * (w11 * c.d_radial_stretch * c.sin_theta + w1 * c.d_sin_theta),
             ))
         };
-        let (fa, dfa) = pull(&active)?;
-        let (fp, dfp) = pull(&passive)?;
-        let e = two_pi_a * self.material.permittivity() * active.hoop_stretch / h0;
+        let (fa, dfa) = pull(&active, ka)?;
+        let (fp, dfp) = pull(&passive, kp)?;
         Ok(ForceSplit {
             mechanical: fa - fp,
             electrical: -e * active.radial_stretch * active.sin_theta,
@@ -206,15 +229,15 @@ impl Actuator {
         let active = g.active_cone(position)?;
         let passive = g.passive_cone(position)?;
         let elastic = self.material.elastic();
-        let two_pi_a = 2.0 * std::f64::consts::PI * g.block_radius();
-        let h0 = g.thickness();
-        let pull = |c: &Cone| -> Result<f64, MaterialError> {
+        let Scales {
+            pull: [ka, kp],
+            electrical: e,
+        } = self.scales;
+        let pull = |c: &Cone, k: f64| -> Result<f64, MaterialError> {
             let w1 = elastic.radial_gradient(c.radial_stretch, c.hoop_stretch)?;
-            let k = two_pi_a * h0 / c.hoop_stretch;
             Ok(k * w1 * c.sin_theta)
         };
-        let (fa, fp) = (pull(&active)?, pull(&passive)?);
-        let e = two_pi_a * self.material.permittivity() * active.hoop_stretch / h0;
+        let (fa, fp) = (pull(&active, ka)?, pull(&passive, kp)?);
         Ok((fa - fp, -e * active.radial_stretch * active.sin_theta))
     }
 
@@ -336,6 +359,21 @@ impl Actuator {
         Ok(CriticalVoltages {
             loss_of_tension: m.loss_of_tension_voltage(h0, l1, l2)?,
             breakdown: m.breakdown_voltage(h0, l1, l2)?,
+        })
+    }
+
+    /// Whether |Φ| (`voltage`, V) is certainly below both of [`Actuator::critical_voltages`]
+    /// with the block at D (`position`, m), by more than their round-off
+    /// ([`Material::holds`]); false where it is not, or where D is outside the travel.
+    #[must_use]
+    pub fn holds(&self, position: f64, voltage: f64) -> bool {
+        self.geometry.active_cone(position).is_ok_and(|c| {
+            self.material.holds(
+                self.geometry.thickness(),
+                c.radial_stretch,
+                c.hoop_stretch,
+                voltage,
+            )
         })
     }
 }

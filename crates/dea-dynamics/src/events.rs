@@ -4,6 +4,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::stepper::UNSEEN;
 use crate::{Actuator, Events};
 
 /// What stopped a run early.
@@ -54,7 +55,6 @@ pub(crate) fn root_values(
     voltage: f64,
     g: &mut [f64],
 ) {
-    let l0 = actuator.geometry().support_length();
     // (Φ_LT² − Φ², Φ_EB² − Φ²) / Φ_EB², positive while the film holds.
     let margins = if events.failure {
         actuator.critical_voltages(evaluable).ok().map(|c| {
@@ -68,6 +68,36 @@ pub(crate) fn root_values(
     } else {
         None
     };
+    fill(actuator, events, position, margins, g);
+}
+
+/// [`root_values`], except that the two failure margins are [`UNSEEN`] where
+/// [`Actuator::holds`] shows |Φ| below both critical voltages by more than round-off: the
+/// margins' square root and power (a seventh of a swept sine's time) are then not needed.
+pub(crate) fn screened_root_values(
+    actuator: &Actuator,
+    events: Events,
+    position: f64,
+    evaluable: f64,
+    voltage: f64,
+    g: &mut [f64],
+) {
+    if events.failure && actuator.holds(evaluable, voltage) {
+        fill(actuator, events, position, Some([UNSEEN, UNSEEN]), g);
+    } else {
+        root_values(actuator, events, position, evaluable, voltage, g);
+    }
+}
+
+/// The root functions of [`ROOTS`] from the failure margins (or none) and the frames.
+fn fill(
+    actuator: &Actuator,
+    events: Events,
+    position: f64,
+    margins: Option<[f64; 2]>,
+    g: &mut [f64],
+) {
+    let l0 = actuator.geometry().support_length();
     for (gi, kind) in g.iter_mut().zip(ROOTS) {
         *gi = match kind {
             EventKind::LowerFrame if events.frames => position / l0,

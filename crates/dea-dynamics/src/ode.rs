@@ -28,15 +28,15 @@ use diffsol::{
 };
 use serde::{Deserialize, Serialize};
 
+mod own;
+
 use crate::events::ROOTS;
-use crate::stepper::{Counts, End, Settings};
 use crate::system::{ForceField, System, Variational};
 use crate::trajectory::Sampler;
 use crate::{
     Drive, DynamicsError, Event, Events, Method, Model, RunStats, Sampling, SimulationOptions,
     SolverOptions, Trajectory,
 };
-use crate::{rk8, switch};
 
 type Mat = NalgebraMat<f64>;
 type Lu = NalgebraLU<f64>;
@@ -209,7 +209,7 @@ pub(crate) fn check_run(
 }
 
 /// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 and its switch with
-/// the crate's BDF by the crate's own integrators in [`run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
+/// the crate's BDF by the crate's own integrators in [`own::run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
 /// that stopped the run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
@@ -224,7 +224,7 @@ pub(crate) fn run<S: System, const N: usize>(
     let so = options.solver;
     let field = sys.field();
     if matches!(so.method, Method::Dop853 | Method::Auto) {
-        return run_own(sys, options, x0, t0, t_end, sampler);
+        return own::run_own(sys, options, x0, t0, t_end, sampler);
     }
     let build = OdeBuilder::<Mat>::new()
         .t0(t0)
@@ -373,111 +373,6 @@ fn event_at_start<S: System>(sys: &S, events: Events, t0: f64, x0: &[f64]) -> Op
     g.iter()
         .position(|&v| v <= 0.0)
         .map(|i| event(sys.field(), i, t0, x0[0], x0[1]))
-}
-
-/// A [`System`] as the crate's own integrators see it.
-struct Own<'s, S> {
-    sys: &'s S,
-    events: Events,
-}
-
-impl<S: System, const N: usize> crate::stepper::Ode<N> for Own<'_, S> {
-    #[inline]
-    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
-        self.sys.rhs(x, t, dx);
-    }
-    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
-        let mut all = [1.0; ROOTS.len()];
-        self.sys.roots(x, t, self.events, &mut all);
-        g.copy_from_slice(&all[..g.len()]);
-    }
-    fn failed(&self) -> bool {
-        self.sys.field().has_failed()
-    }
-    /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton. A
-    /// Jacobian that fails at a state whose force was evaluated is reported as none: its error
-    /// is not the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
-    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
-        let field = self.sys.field();
-        if field.has_failed() {
-            return false;
-        }
-        for (c, column) in j.iter_mut().enumerate() {
-            let mut e = [0.0; N];
-            e[c] = 1.0;
-            self.sys.jacobian(x, t, &e, column);
-        }
-        field.failure.take().is_none()
-    }
-}
-
-/// [`run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and the crate's
-/// BDF ([`crate::switch`]): the same sampler protocol, events and statistics as the diffsol
-/// path.
-fn run_own<S: System, const N: usize>(
-    sys: &S,
-    options: &SimulationOptions,
-    x0: [f64; N],
-    t0: f64,
-    t_end: f64,
-    sampler: &mut Sampler<'_, N>,
-) -> Result<(Option<Event>, RunStats), DynamicsError> {
-    let field = sys.field();
-    let events = options.events;
-    let so = options.solver;
-    let stats = |c: Counts| RunStats {
-        steps: c.accepted,
-        rejected_steps: c.rejected,
-        force_evaluations: field.evaluations.get(),
-        jacobian_evaluations: field.jacobians.get(),
-        newton_iterations: c.newton_iterations,
-        factorisations: c.factorisations,
-    };
-    sampler(t0, &mut |_| x0);
-    if t_end <= t0 {
-        return Ok((None, stats(Counts::default())));
-    }
-    if let Some(ev) = event_at_start(sys, events, t0, &x0) {
-        return Ok((Some(ev), stats(Counts::default())));
-    }
-    let settings = Settings {
-        rtol: so.rtol,
-        atol: so.atol,
-        max_steps: so.max_steps,
-        roots: if events.frames || events.failure {
-            ROOTS.len()
-        } else {
-            0
-        },
-        pause_after: usize::MAX,
-    };
-    let ode = Own { sys, events };
-    let result = if so.method == Method::Auto {
-        switch::integrate(&ode, &settings, x0, t0, t_end, sampler)
-    } else {
-        rk8::integrate(&ode, &settings, x0, t0, t_end, sampler)
-    };
-    let (end, counts) = result.map_err(|e| DynamicsError::Solver {
-        solver: so.method.name(),
-        time: e.time,
-        message: e.message,
-    })?;
-    if let Some(e) = field.failure.take() {
-        return Err(e);
-    }
-    match end {
-        End::Reached => Ok((None, stats(counts))),
-        End::Root { time, index, state } => Ok((
-            Some(event(field, index, time, state[0], state[1])),
-            stats(counts),
-        )),
-        End::Failed { time } => Err(DynamicsError::Solver {
-            solver: so.method.name(),
-            time,
-            message: "the right-hand side failed".into(),
-        }),
-        End::Paused { .. } => unreachable!("run_own's runs do not pause (pause_after MAX)"),
-    }
 }
 
 /// The event `index` at time t with the ODE state (D − D0, Ḋ).

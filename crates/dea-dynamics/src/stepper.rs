@@ -11,6 +11,13 @@ pub(crate) trait Ode<const N: usize> {
     fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
     /// The root functions at (t, x), `g.len()` of them, each positive while the run may go on.
     fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]);
+    /// [`Ode::roots`], except that a root function the system can show to be positive at
+    /// (t, x) more cheaply than it can evaluate it may be given as [`UNSEEN`]. The
+    /// integrators watch each step's end with this, and work an unseen value out only in a
+    /// step at whose end that root function has reached zero (see [`after_step`]).
+    fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
+        self.roots(t, x, g);
+    }
     /// True once a derivative could not be evaluated: the run stops after the step.
     fn failed(&self) -> bool;
     /// Fills `j` with the columns of ∂f/∂x at (t, x), `j[c]` = ∂f/∂x_c, and returns true; or
@@ -38,6 +45,10 @@ pub(crate) struct Settings {
 
 /// The most root functions one run watches.
 pub(crate) const MAX_ROOTS: usize = 8;
+
+/// A root function's value from [`Ode::screened_roots`] where it is positive but was not
+/// evaluated.
+pub(crate) const UNSEEN: f64 = f64::INFINITY;
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -135,21 +146,23 @@ pub(crate) fn initial_step<const N: usize>(
 }
 
 /// What follows an accepted step over `span` = (t, h) that ended at `t_new` in `y_new`, with
-/// the interpolant `at` over it: the run ends at the first root in the step (the sampler
-/// handed the step up to the root), or the sampler is handed the whole step and the run ends
-/// if it was the `last` or the pause is due. None: the run goes on.
+/// the interpolant `at` over it and the root functions `g_old` at its start (in the state
+/// `y_old`) and `g_new` at its end, both from [`Ode::screened_roots`]: the run ends at the
+/// first root in the step (the sampler handed the step up to the root), or the sampler is
+/// handed the whole step and the run ends if it was the `last` or the pause is due. None:
+/// the run goes on.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn after_step<const N: usize>(
     ode: &impl Ode<N>,
     at: &mut impl FnMut(f64) -> [f64; N],
     span: (f64, f64),
     (t_new, y_new): (f64, [f64; N]),
-    (g_old, g_new): (&[f64], &[f64]),
+    (g_old, g_new, y_old): (&[f64], &[f64], &[f64; N]),
     last: bool,
     paused: bool,
     sampler: &mut Sampler<'_, N>,
 ) -> Option<End<N>> {
-    if let Some((time, index)) = first_root(ode, at, span, g_old, g_new) {
+    if let Some((time, index)) = first_root(ode, at, span, (g_old, y_old), g_new) {
         sampler(time, at);
         let state = at(time);
         return Some(End::Root { time, index, state });
@@ -168,19 +181,32 @@ pub(crate) fn after_step<const N: usize>(
 }
 
 /// The earliest root in the step [t, t + h] of the root functions that went from positive
-/// (`g_old`) to zero or below (`g_new`), located on the step's interpolant `at`.
+/// (`g_old`, at the step's start in the state `y_old`) to zero or below (`g_new`), located on
+/// the step's interpolant `at`. An [`UNSEEN`] start value is worked out there first, so that
+/// the root is found from the same values as without the screen.
 fn first_root<const N: usize>(
     ode: &impl Ode<N>,
     at: &mut impl FnMut(f64) -> [f64; N],
     (t, h): (f64, f64),
-    g_old: &[f64],
+    (g_old, y_old): (&[f64], &[f64; N]),
     g_new: &[f64],
 ) -> Option<(f64, usize)> {
     let mut best: Option<(f64, usize)> = None;
+    let mut seen: Option<[f64; MAX_ROOTS]> = None;
     for (index, (&a, &b)) in g_old.iter().zip(g_new).enumerate() {
         if !(a > 0.0 && b <= 0.0) {
             continue;
         }
+        let a = if a == UNSEEN {
+            let g = seen.get_or_insert_with(|| {
+                let mut g = [1.0; MAX_ROOTS];
+                ode.roots(t, y_old, &mut g[..g_old.len()]);
+                g
+            });
+            g[index]
+        } else {
+            a
+        };
         let time = locate(ode, at, (t, h), index, g_old.len(), (a, b));
         if best.is_none_or(|(t, _)| time < t) {
             best = Some((time, index));
@@ -234,3 +260,6 @@ fn locate<const N: usize>(
     }
     hi
 }
+
+#[cfg(test)]
+mod tests;

@@ -81,6 +81,9 @@ impl<O: Ode<N>, const N: usize> Ode<N> for Counting<'_, O> {
     fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
         self.ode.roots(t, x, g);
     }
+    fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
+        self.ode.screened_roots(t, x, g);
+    }
     fn failed(&self) -> bool {
         self.ode.failed()
     }

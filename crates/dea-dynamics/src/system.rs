@@ -7,7 +7,7 @@ use std::cell::Cell;
 
 use dea_numerics::ParameterError;
 
-use crate::events::root_values;
+use crate::events::{root_values, screened_root_values};
 use crate::{Drive, DynamicsError, Events, Model};
 
 /// The force and stiffness of the actuator at any D, continued linearly past the admissible
@@ -27,6 +27,8 @@ pub(crate) struct ForceField<'a> {
     /// The last (t, Φ(t)): BDF's Newton iterations and the root functions after a step ask
     /// for Φ at one t several times, and a swept sine's sine is a tenth of a force evaluation.
     voltage_at: Cell<(f64, f64)>,
+    /// The last (t, ζ(t)), for the same reason.
+    damping_at: Cell<(f64, f64)>,
 }
 
 impl<'a> ForceField<'a> {
@@ -40,6 +42,7 @@ impl<'a> ForceField<'a> {
             jacobians: Cell::new(0),
             failure: Cell::new(None),
             voltage_at: Cell::new((f64::NAN, f64::NAN)),
+            damping_at: Cell::new((f64::NAN, f64::NAN)),
         }
     }
 
@@ -88,10 +91,16 @@ impl<'a> ForceField<'a> {
         }
     }
 
-    /// ζ(t), in N s/m.
+    /// ζ(t), in N s/m, remembered for the last t.
     pub(crate) fn damping(&self, time: f64) -> f64 {
+        let (t, zeta) = self.damping_at.get();
+        if t.to_bits() == time.to_bits() {
+            return zeta;
+        }
         let f = self.drive.frequency(time).unwrap_or(0.0);
-        self.model.damping().at_frequency(f)
+        let zeta = self.model.damping().at_frequency(f);
+        self.damping_at.set((time, zeta));
+        zeta
     }
 
     /// R at (D, t), in N: inside the travel without the stiffness (bit for bit the force of
@@ -143,6 +152,22 @@ impl<'a> ForceField<'a> {
             g,
         );
     }
+
+    /// [`ForceField::roots`], with the failure margins given as `UNSEEN` where
+    /// `Actuator::holds` shows the film far from both failures
+    /// (`crate::stepper::Ode::screened_roots`).
+    pub(crate) fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
+        let d = self.origin + x[0];
+        let phi = if events.failure { self.voltage(t) } else { 0.0 };
+        screened_root_values(
+            self.model.actuator(),
+            events,
+            d,
+            d.clamp(self.inner.0, self.inner.1),
+            phi,
+            g,
+        );
+    }
 }
 
 /// A state-space system that diffsol integrates: the plain (D, Ḋ) system or its variational
@@ -156,6 +181,11 @@ pub(crate) trait System {
     fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         self.field().roots(x, t, events, g);
     }
+    /// The root functions where one may have reached zero; the others may be `UNSEEN`
+    /// (`crate::stepper::Ode::screened_roots`). By default [`System::roots`].
+    fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
+        self.roots(x, t, events, g);
+    }
 }
 
 impl<'a> System for ForceField<'a> {
@@ -168,6 +198,9 @@ impl<'a> System for ForceField<'a> {
     }
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
         ForceField::jacobian(self, x, t, v, y);
+    }
+    fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
+        ForceField::screened_roots(self, x, t, events, g);
     }
 }
 

@@ -79,6 +79,8 @@ pub struct Geometry {
     thickness: f64,
     active_prestretch: f64,
     passive_prestretch: f64,
+    /// 1/(B − A), which every cone needs (kept: a division in each ODE right-hand side).
+    per_width: f64,
 }
 
 /// The unchecked fields of a [`Geometry`], named as in the scene files.
@@ -171,6 +173,7 @@ impl Geometry {
             thickness: positive("thickness", p.thickness)?,
             active_prestretch: at_least("active_prestretch", p.active_prestretch, 1.0, PRE)?,
             passive_prestretch: at_least("passive_prestretch", p.passive_prestretch, 1.0, PRE)?,
+            per_width: 1.0 / (b - a),
         })
     }
 
@@ -185,6 +188,7 @@ impl Geometry {
             thickness: 0.224e-3,
             active_prestretch: 1.5,
             passive_prestretch: 1.5,
+            per_width: 1.0 / (0.035 - 0.015),
         }
     }
 
@@ -248,19 +252,25 @@ impl Geometry {
     /// The active film's cone when the block is at D (`position`, m, in [0, L0]).
     pub fn active_cone(&self, position: f64) -> Result<Cone, GeometryError> {
         let d = self.check_position(position)?;
-        Ok(cone(self.active_prestretch, self.film_width(), d, 1.0))
+        Ok(self.cone(self.active_prestretch, d, 1.0))
     }
 
     /// The passive film's cone, of height L0 − D, when the block is at D (`position`, m, in
     /// [0, L0]). Its derivatives are taken in D, so they carry the sign of d(L0 − D)/dD = −1.
     pub fn passive_cone(&self, position: f64) -> Result<Cone, GeometryError> {
         let d = self.check_position(position)?;
-        Ok(cone(
-            self.passive_prestretch,
-            self.film_width(),
-            self.support_length - d,
-            -1.0,
-        ))
+        Ok(self.cone(self.passive_prestretch, self.support_length - d, -1.0))
+    }
+
+    /// The cone of a film of pre-stretch `prestretch` at height `height` (m), `sign` =
+    /// d(height)/dD.
+    fn cone(&self, prestretch: f64, height: f64, sign: f64) -> Cone {
+        cone(
+            prestretch,
+            (self.film_width(), self.per_width),
+            height,
+            sign,
+        )
     }
 
     /// The height D at which a film of pre-stretch `prestretch` reaches the radial stretch
@@ -272,8 +282,9 @@ impl Geometry {
     }
 }
 
-/// The cone of height `height` over an annulus of width `w`; `sign` is d(height)/dD.
-fn cone(prestretch: f64, w: f64, height: f64, sign: f64) -> Cone {
+/// The cone of height `height` over an annulus of width `w` (with `per_width` = 1/w); `sign`
+/// is d(height)/dD.
+fn cone(prestretch: f64, (w, per_width): (f64, f64), height: f64, sign: f64) -> Cone {
     // The generator's length √(s² + w²): the plain formula where its squares cannot overflow
     // or underflow (it is the hot path of every ODE step), hypot beyond.
     let length = if (1e-150..1e150).contains(&w) && height.abs() < 1e150 {
@@ -281,8 +292,8 @@ fn cone(prestretch: f64, w: f64, height: f64, sign: f64) -> Cone {
     } else {
         height.hypot(w)
     };
-    // Two independent divisions where the quotients as written took five in a chain.
-    let (per_length, per_width) = (1.0 / length, 1.0 / w);
+    // One division (1/w is the geometry's) where the quotients as written took five in a chain.
+    let per_length = 1.0 / length;
     let cos_theta = w * per_length;
     Cone {
         radial_stretch: prestretch * length * per_width,

@@ -105,7 +105,28 @@ impl BreakdownLaw {
             self.strength * h0 * a.powf(-self.exponent),
         )
     }
+
+    /// An upper bound on (λ1 λ2)^(2n) = (E_B H0 / Φ_EB)² without a power of a fraction:
+    /// a^(2n) = a^m a^f ≤ a^m (1 + f (a − 1)) for the area stretch a (`area`, > 0), m = ⌊2n⌋
+    /// and f = 2n − m in [0, 1) (Bernoulli's inequality; the bound exceeds the power by 2.5 %
+    /// for the paper's film at a = 2.7). None where m is beyond ±64 or the bound is not finite.
+    fn squared_power_bound(&self, area: f64) -> Option<f64> {
+        let e = 2.0 * self.exponent;
+        // n is finite (`BreakdownLaw::new`), and so is m.
+        let m = e.floor();
+        if m.abs() > 64.0 {
+            return None;
+        }
+        // |m| ≤ 64, an integer: exact as i32.
+        #[allow(clippy::cast_possible_truncation)]
+        let bound = area.powi(m as i32) * (1.0 + (e - m) * (area - 1.0));
+        bound.is_finite().then_some(bound)
+    }
 }
+
+/// The relative margin by which [`Material::holds`] asks each critical voltage's square to
+/// exceed Φ²: far above the few units of 10⁻¹⁶ by which the voltages' formulas round.
+const HOLD_MARGIN: f64 = 1e-9;
 
 fn finite_state(name: &'static str, value: f64) -> Result<f64, MaterialError> {
     if value.is_finite() {
@@ -385,6 +406,45 @@ impl Material {
             "loss_of_tension_voltage",
             h0 / (stretch_1 * stretch_2) * (tension / self.permittivity()).sqrt(),
         )
+    }
+
+    /// Whether |Φ| (`voltage`, V) is certainly below both [`Material::loss_of_tension_voltage`]
+    /// and [`Material::breakdown_voltage`] of a film of reference thickness H0 (`thickness`,
+    /// m) at stretches (λ1, λ2), decided from their squares, Φ_LT² = H0² λ2 ∂W/∂λ2 / (ε (λ1
+    /// λ2)²) and Φ_EB² ≥ (E_B H0)² / b with b ≥ (λ1 λ2)^(2n) from an integer power
+    /// (`BreakdownLaw::squared_power_bound`), without the square root and the power: true only
+    /// where Φ_LT² and that bound on Φ_EB² exceed Φ² by a relative 10⁻⁹.
+    /// False says nothing: the voltages may still be above |Φ| (within the bound's few per
+    /// cent of Φ_EB), or the state may not be valid (the two methods then say why).
+    ///
+    /// # Example
+    /// ```
+    /// use dea_material::Material;
+    /// let m = Material::oppo_band_8003();
+    /// let (h0, l1, l2) = (0.224e-3, 1.8, 1.5);
+    /// let lower = m
+    ///     .loss_of_tension_voltage(h0, l1, l2)?
+    ///     .min(m.breakdown_voltage(h0, l1, l2)?);
+    /// assert!(m.holds(h0, l1, l2, -0.95 * lower));
+    /// assert!(!m.holds(h0, l1, l2, lower));
+    /// # Ok::<(), dea_material::MaterialError>(())
+    /// ```
+    #[must_use]
+    pub fn holds(&self, thickness: f64, stretch_1: f64, stretch_2: f64, voltage: f64) -> bool {
+        let Ok([_, w2]) = self.elastic.gradient(stretch_1, stretch_2) else {
+            return false;
+        };
+        let area = stretch_1 * stretch_2;
+        let Some(power) = self.breakdown.squared_power_bound(area) else {
+            return false;
+        };
+        let (v2, h2) = (voltage * voltage, thickness * thickness);
+        let keep = (1.0 - HOLD_MARGIN) * h2;
+        let strength = self.breakdown.strength;
+        // A tension at or below zero, and NaN anywhere, fail the first test.
+        thickness > 0.0
+            && v2 * self.permittivity() * area * area < keep * stretch_2 * w2
+            && v2 * power < keep * strength * strength
     }
 
     /// The breakdown voltage of Eq. 10 in V for a film of reference thickness H0

@@ -122,6 +122,30 @@ proptest! {
         prop_assert!((field - critical).abs() <= 1e-12 * critical);
     }
 
+    /// `holds` is sound: where it says |Φ| is below both critical voltages, both (from their
+    /// own methods, with the square root and the power) exceed |Φ|. And it decides: below
+    /// Φ_LT and below Φ_EB shrunk by its bound's documented slack, √(a^f / (1 + f (a − 1)))
+    /// for the area stretch a and f the fraction of 2n, each by 10⁻⁶, it says so.
+    #[test]
+    fn holds_is_sound_and_decides(
+        m in material(), h0 in log_uniform(1e-6, 1e-2), l1 in 1.0..4.0_f64, l2 in 1.0..4.0_f64,
+        r in 0.5..1.5_f64, sign in prop_oneof![Just(1.0), Just(-1.0)],
+    ) {
+        prop_assume!(margin(m.elastic(), l1, l2) > 1e-6);
+        let lt = m.loss_of_tension_voltage(h0, l1, l2).unwrap();
+        let eb = m.breakdown_voltage(h0, l1, l2).unwrap();
+        let phi = sign * r * lt.min(eb);
+        if m.holds(h0, l1, l2, phi) {
+            prop_assert!(phi.abs() < lt && phi.abs() < eb, "Φ = {phi}, Φ_LT = {lt}, Φ_EB = {eb}");
+        }
+        let (a, e) = (l1 * l2, 2.0 * m.breakdown().exponent());
+        let f = e - e.floor();
+        let slack = (a.powf(f) / (1.0 + f * (a - 1.0))).sqrt();
+        let below = (1.0 - 1e-6) * lt.min(eb * slack);
+        prop_assert!(m.holds(h0, l1, l2, sign * below), "Φ = {below}, Φ_LT = {lt}, Φ_EB = {eb}");
+        prop_assert!(!m.holds(h0, l1, l2, lt) && !m.holds(h0, l1, l2, -eb));
+    }
+
     /// The limit stretch of a Gent law is where the invariant reaches J_lim: just inside it the
     /// energy is defined, just outside it is the lock-up error carrying I and J_lim.
     #[test]

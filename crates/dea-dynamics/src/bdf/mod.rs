@@ -289,7 +289,8 @@ pub(crate) fn integrate<const N: usize>(
         return Ok((End::Failed { time: t0 }, counts));
     }
     let mut g_old = [1.0; MAX_ROOTS];
-    ode.roots(t0, &y0, &mut g_old[..nr]);
+    ode.screened_roots(t0, &y0, &mut g_old[..nr]);
+    let mut y_old = y0;
     let mut d = [[0.0; N]; ROWS];
     d[0] = y0;
     d[1] = std::array::from_fn(|i| h * f0[i]);
@@ -406,10 +407,10 @@ pub(crate) fn integrate<const N: usize>(
         }
         let y_end = d[0];
         let mut g_new = [1.0; MAX_ROOTS];
-        ode.roots(t, &y_end, &mut g_new[..nr]);
+        ode.screened_roots(t, &y_end, &mut g_new[..nr]);
         let mut at = |tau: f64| interpolate(&d, order, t, h, tau);
         let paused = counts.accepted >= settings.pause_after;
-        let g = (&g_old[..nr], &g_new[..nr]);
+        let g = (&g_old[..nr], &g_new[..nr], &y_old);
         if let Some(end) = after_step(
             ode,
             &mut at,
@@ -423,6 +424,7 @@ pub(crate) fn integrate<const N: usize>(
             return Ok((end, counts));
         }
         g_old = g_new;
+        y_old = y_end;
         if equal_steps <= order {
             continue;
         }

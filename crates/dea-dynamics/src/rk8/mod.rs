@@ -156,7 +156,7 @@ pub(crate) fn integrate<const N: usize>(
         return Ok((End::Failed { time: t0 }, counts));
     }
     let mut g_old = [1.0; MAX_ROOTS];
-    ode.roots(t0, &y0, &mut g_old[..nr]);
+    ode.screened_roots(t0, &y0, &mut g_old[..nr]);
     let mut step = Step {
         t: t0,
         h: 0.0,
@@ -214,11 +214,12 @@ pub(crate) fn integrate<const N: usize>(
             }
             let t_new = if last { t_end } else { t + h };
             let mut g_new = [1.0; MAX_ROOTS];
-            ode.roots(t_new, &y_new, &mut g_new[..nr]);
+            ode.screened_roots(t_new, &y_new, &mut g_new[..nr]);
             let span = (step.t, step.h);
+            let y_start = step.y;
             let mut at = |tau| step.at(ode, tau);
             let paused = counts.accepted >= settings.pause_after;
-            let g = (&g_old[..nr], &g_new[..nr]);
+            let g = (&g_old[..nr], &g_new[..nr], &y_start);
             if let Some(end) =
                 after_step(ode, &mut at, span, (t_new, y_new), g, last, paused, sampler)
             {

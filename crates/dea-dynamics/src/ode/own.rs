@@ -1,0 +1,130 @@
+//! The crate's own integrators ([`crate::rk8`] and the switch, [`crate::switch`]) on a
+//! [`System`]: the adapter that shows them the system as an [`Ode`], and the run that hands
+//! them the same sampler protocol, events and statistics as the diffsol path of
+//! [`super::run`].
+
+use super::{event, event_at_start};
+use crate::events::ROOTS;
+use crate::stepper::{Counts, End, Ode, Settings};
+use crate::system::System;
+use crate::trajectory::Sampler;
+use crate::{DynamicsError, Event, Events, Method, RunStats, SimulationOptions};
+use crate::{rk8, switch};
+
+/// A [`System`] as the crate's own integrators see it.
+struct Own<'s, S> {
+    sys: &'s S,
+    events: Events,
+}
+
+impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
+    #[inline]
+    fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
+        self.sys.rhs(x, t, dx);
+    }
+    fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
+        let mut all = [1.0; ROOTS.len()];
+        self.sys.roots(x, t, self.events, &mut all);
+        copy_first(&all, g);
+    }
+    fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
+        let mut all = [1.0; ROOTS.len()];
+        self.sys.screened_roots(x, t, self.events, &mut all);
+        copy_first(&all, g);
+    }
+    fn failed(&self) -> bool {
+        self.sys.field().has_failed()
+    }
+    /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton. A
+    /// Jacobian that fails at a state whose force was evaluated is reported as none: its error
+    /// is not the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+        let field = self.sys.field();
+        if field.has_failed() {
+            return false;
+        }
+        for (c, column) in j.iter_mut().enumerate() {
+            let mut e = [0.0; N];
+            e[c] = 1.0;
+            self.sys.jacobian(x, t, &e, column);
+        }
+        field.failure.take().is_none()
+    }
+}
+
+/// The first `g.len()` of `all` into `g`, by element: `copy_from_slice` of a length known only
+/// at run time calls memcpy, which a profile of the T3 sweep showed at 2 % of its time.
+fn copy_first(all: &[f64], g: &mut [f64]) {
+    for (gi, a) in g.iter_mut().zip(all) {
+        *gi = *a;
+    }
+}
+
+/// [`super::run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and the crate's
+/// BDF ([`crate::switch`]): the same sampler protocol, events and statistics as the diffsol
+/// path.
+pub(super) fn run_own<S: System, const N: usize>(
+    sys: &S,
+    options: &SimulationOptions,
+    x0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(Option<Event>, RunStats), DynamicsError> {
+    let field = sys.field();
+    let events = options.events;
+    let so = options.solver;
+    let stats = |c: Counts| RunStats {
+        steps: c.accepted,
+        rejected_steps: c.rejected,
+        force_evaluations: field.evaluations.get(),
+        jacobian_evaluations: field.jacobians.get(),
+        newton_iterations: c.newton_iterations,
+        factorisations: c.factorisations,
+    };
+    sampler(t0, &mut |_| x0);
+    if t_end <= t0 {
+        return Ok((None, stats(Counts::default())));
+    }
+    if let Some(ev) = event_at_start(sys, events, t0, &x0) {
+        return Ok((Some(ev), stats(Counts::default())));
+    }
+    let settings = Settings {
+        rtol: so.rtol,
+        atol: so.atol,
+        max_steps: so.max_steps,
+        roots: if events.frames || events.failure {
+            ROOTS.len()
+        } else {
+            0
+        },
+        pause_after: usize::MAX,
+    };
+    let ode = Own { sys, events };
+    let result = if so.method == Method::Auto {
+        switch::integrate(&ode, &settings, x0, t0, t_end, sampler)
+    } else {
+        rk8::integrate(&ode, &settings, x0, t0, t_end, sampler)
+    };
+    let (end, counts) = result.map_err(|e| DynamicsError::Solver {
+        solver: so.method.name(),
+        time: e.time,
+        message: e.message,
+    })?;
+    if let Some(e) = field.failure.take() {
+        return Err(e);
+    }
+    match end {
+        End::Reached => Ok((None, stats(counts))),
+        End::Root { time, index, state } => Ok((
+            Some(event(field, index, time, state[0], state[1])),
+            stats(counts),
+        )),
+        End::Failed { time } => Err(DynamicsError::Solver {
+            solver: so.method.name(),
+            time,
+            message: "the right-hand side failed".into(),
+        }),
+        End::Paused { .. } => unreachable!("run_own's runs do not pause (pause_after MAX)"),
+    }
+}
