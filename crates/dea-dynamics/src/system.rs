@@ -29,6 +29,8 @@ pub(crate) struct ForceField<'a> {
     voltage_at: Cell<(f64, f64)>,
     /// The last (t, ζ(t)), for the same reason.
     damping_at: Cell<(f64, f64)>,
+    /// 1/M, in 1/kg: a multiplication where a division lay on the path of every evaluation.
+    pub(crate) per_mass: f64,
 }
 
 impl<'a> ForceField<'a> {
@@ -43,6 +45,7 @@ impl<'a> ForceField<'a> {
             failure: Cell::new(None),
             voltage_at: Cell::new((f64::NAN, f64::NAN)),
             damping_at: Cell::new((f64::NAN, f64::NAN)),
+            per_mass: 1.0 / model.mass(),
         }
     }
 
@@ -128,7 +131,7 @@ impl<'a> ForceField<'a> {
         self.evaluations.set(self.evaluations.get() + 1);
         let r = self.force_only(self.origin + x[0], t);
         y[0] = x[1];
-        y[1] = -(r + self.damping(t) * x[1]) / self.model.mass();
+        y[1] = -(r + self.damping(t) * x[1]) * self.per_mass;
     }
 
     /// J v for x = (D − D0, Ḋ).
@@ -136,7 +139,7 @@ impl<'a> ForceField<'a> {
         self.jacobians.set(self.jacobians.get() + 1);
         let (_, k) = self.force(self.origin + x[0], t);
         y[0] = v[1];
-        y[1] = -(k * v[0] + self.damping(t) * v[1]) / self.model.mass();
+        y[1] = -(k * v[0] + self.damping(t) * v[1]) * self.per_mass;
     }
 
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
@@ -218,12 +221,12 @@ impl System for Variational<'_, '_> {
         f.evaluations.set(f.evaluations.get() + 1);
         let (r, k) = f.force(f.origin + x[0], t);
         let z = f.damping(t);
-        let m = f.model.mass();
+        let m = f.per_mass;
         y[0] = x[1];
-        y[1] = -(r + z * x[1]) / m;
+        y[1] = -(r + z * x[1]) * m;
         for c in [2, 4] {
             y[c] = x[c + 1];
-            y[c + 1] = -(k * x[c] + z * x[c + 1]) / m;
+            y[c + 1] = -(k * x[c] + z * x[c + 1]) * m;
         }
     }
     /// The Jacobian of the six-state system, without the terms in ∂²R/∂D² that couple the
@@ -234,10 +237,10 @@ impl System for Variational<'_, '_> {
         f.jacobians.set(f.jacobians.get() + 1);
         let (_, k) = f.force(f.origin + x[0], t);
         let z = f.damping(t);
-        let m = f.model.mass();
+        let m = f.per_mass;
         for c in [0, 2, 4] {
             y[c] = v[c + 1];
-            y[c + 1] = -(k * v[c] + z * v[c + 1]) / m;
+            y[c + 1] = -(k * v[c] + z * v[c + 1]) * m;
         }
     }
 }

@@ -15,7 +15,9 @@
 //! - the step to t + h solves y − c f(t + h, y) = predictor terms for the correction d from
 //!   the predicted y, c = h / α_k, by Newton's method on (I − c J), J the Jacobian reused
 //!   from step to step until the iteration fails to converge;
-//! - the error estimate is the error constant of order k times the correction;
+//! - the error estimate is the error constant of order k times the correction, in the RMS
+//!   norm weighted by atol + rtol max(|y|, |y_new|) over the step's two ends (as DOP853's
+//!   norm is: a state crossing zero does not shrink its weight to atol at one end);
 //! - the step and the order change only after k + 1 steps of one size (the backward
 //!   differences are rescaled for a new step by ode15s's matrix), to the order of k − 1, k,
 //!   k + 1 that allows the longest step;
@@ -40,9 +42,7 @@ mod lu;
 
 use lu::Lu;
 
-use crate::stepper::{
-    Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step, scaled_squares,
-};
+use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step};
 use crate::trajectory::Sampler;
 
 /// The highest order.
@@ -104,14 +104,25 @@ fn order_f64(k: usize) -> f64 {
     x
 }
 
-/// The root mean square of `v` scaled by `scale`.
-fn rms<const N: usize>(v: &[f64; N], scale: &[f64; N]) -> f64 {
-    (scaled_squares(v, scale) / order_f64(N)).sqrt()
+/// The root mean square of `v` scaled by 1/`per_scale`.
+fn rms<const N: usize>(v: &[f64; N], per_scale: &[f64; N]) -> f64 {
+    let squares: f64 = v
+        .iter()
+        .zip(per_scale)
+        .map(|(a, p)| (a * p) * (a * p))
+        .sum();
+    (squares / order_f64(N)).sqrt()
 }
 
-/// atol + rtol |y|, by state.
-fn scale_of<const N: usize>(y: &[f64; N], settings: &Settings) -> [f64; N] {
-    std::array::from_fn(|i| settings.atol + settings.rtol * y[i].abs())
+/// The larger magnitude of each state's two values.
+fn larger<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
+    std::array::from_fn(|i| a[i].abs().max(b[i].abs()))
+}
+
+/// 1/(atol + rtol |y|), by state: the step's norms multiply by it (a division fewer on the
+/// path of each Newton iteration).
+fn per_scale_of<const N: usize>(y: &[f64; N], settings: &Settings) -> [f64; N] {
+    std::array::from_fn(|i| 1.0 / (settings.atol + settings.rtol * y[i].abs()))
 }
 
 /// A matrix of the backward differences' rescaling, orders 0..=k by 0..=k.
@@ -196,7 +207,7 @@ fn newton<const N: usize>(
     psi: &[f64; N],
     c: f64,
     lu: &Lu<N>,
-    scale: &[f64; N],
+    per_scale: &[f64; N],
 ) -> Newton<N> {
     let mut d = [0.0; N];
     let mut y = *y_pred;
@@ -213,7 +224,7 @@ fn newton<const N: usize>(
         }
         let rhs: [f64; N] = std::array::from_fn(|i| c * f[i] - psi[i] - d[i]);
         let dy = lu.solve(&rhs);
-        let norm = rms(&dy, scale);
+        let norm = rms(&dy, per_scale);
         let rate = last_norm.map(|old| norm / old);
         if let Some(rate) = rate {
             let left = i32::try_from(NEWTON_MAXITER - k).unwrap_or(i32::MAX);
@@ -332,7 +343,7 @@ pub(crate) fn integrate<const N: usize>(
         let psi: [f64; N] = std::array::from_fn(|n| {
             (1..order + 1).map(|j| co.gamma[j] * d[j][n]).sum::<f64>() / co.alpha[order]
         });
-        let scale_pred = scale_of(&y_pred, settings);
+        let per_scale_pred = per_scale_of(&larger(&y_old, &y_pred), settings);
         let mut solved = None;
         loop {
             if lu.is_none() {
@@ -340,7 +351,7 @@ pub(crate) fn integrate<const N: usize>(
                 counts.factorisations += 1;
             }
             if let Some(m) = &lu {
-                let step = newton(ode, t_new, &y_pred, &psi, c, m, &scale_pred);
+                let step = newton(ode, t_new, &y_pred, &psi, c, m, &per_scale_pred);
                 counts.newton_iterations += step.iterations;
                 if step.converged {
                     solved = Some(step);
@@ -373,9 +384,9 @@ pub(crate) fn integrate<const N: usize>(
         let safety = 0.9 * order_f64(2 * NEWTON_MAXITER + 1)
             / order_f64(2 * NEWTON_MAXITER + step.iterations);
         let y_new: [f64; N] = std::array::from_fn(|n| y_pred[n] + step.d[n]);
-        let scale = scale_of(&y_new, settings);
+        let per_scale = per_scale_of(&larger(&y_old, &y_new), settings);
         let err_vec: [f64; N] = std::array::from_fn(|n| co.error[order] * step.d[n]);
-        let err = rms(&err_vec, &scale);
+        let err = rms(&err_vec, &per_scale);
         if err.is_nan() || err > 1.0 {
             counts.rejected += 1;
             let factor = if err.is_nan() {
@@ -431,7 +442,7 @@ pub(crate) fn integrate<const N: usize>(
         // The order of k − 1, k, k + 1 that allows the longest next step.
         let norm_at = |k: usize, row: usize| {
             let v: [f64; N] = std::array::from_fn(|n| co.error[k] * d[row][n]);
-            rms(&v, &scale)
+            rms(&v, &per_scale)
         };
         let lower = if order > 1 {
             norm_at(order - 1, order).powf(-1.0 / order_f64(order))
