@@ -46,17 +46,24 @@ pub(crate) const ROOTS: [EventKind; 4] = [
 
 /// The value of each root function of [`ROOTS`] with the block at D (`position`, m, which must
 /// lie in the admissible travel for the failure margins) under Φ (`voltage`, V). Events that
-/// `events` does not ask for, and failure margins that cannot be evaluated, stay at 1.
+/// `events` does not ask for, and failure margins that cannot be evaluated, stay at 1. With
+/// `screen`, the two failure margins are [`UNSEEN`] where [`Actuator::holds`] shows |Φ| below
+/// both critical voltages by more than round-off: their square root and power (a seventh of
+/// a swept sine's time) are then not needed.
 pub(crate) fn root_values(
     actuator: &Actuator,
     events: Events,
-    position: f64,
-    evaluable: f64,
+    (position, evaluable): (f64, f64),
     voltage: f64,
+    screen: bool,
     g: &mut [f64],
 ) {
     // (Φ_LT² − Φ², Φ_EB² − Φ²) / Φ_EB², positive while the film holds.
-    let margins = if events.failure {
+    let margins = if !events.failure {
+        None
+    } else if screen && actuator.holds(evaluable, voltage) {
+        Some([UNSEEN, UNSEEN])
+    } else {
         actuator.critical_voltages(evaluable).ok().map(|c| {
             let p2 = voltage * voltage;
             let s = c.breakdown * c.breakdown;
@@ -65,38 +72,7 @@ pub(crate) fn root_values(
                 (c.breakdown * c.breakdown - p2) / s,
             ]
         })
-    } else {
-        None
     };
-    fill(actuator, events, position, margins, g);
-}
-
-/// [`root_values`], except that the two failure margins are [`UNSEEN`] where
-/// [`Actuator::holds`] shows |Φ| below both critical voltages by more than round-off: the
-/// margins' square root and power (a seventh of a swept sine's time) are then not needed.
-pub(crate) fn screened_root_values(
-    actuator: &Actuator,
-    events: Events,
-    position: f64,
-    evaluable: f64,
-    voltage: f64,
-    g: &mut [f64],
-) {
-    if events.failure && actuator.holds(evaluable, voltage) {
-        fill(actuator, events, position, Some([UNSEEN, UNSEEN]), g);
-    } else {
-        root_values(actuator, events, position, evaluable, voltage, g);
-    }
-}
-
-/// The root functions of [`ROOTS`] from the failure margins (or none) and the frames.
-fn fill(
-    actuator: &Actuator,
-    events: Events,
-    position: f64,
-    margins: Option<[f64; 2]>,
-    g: &mut [f64],
-) {
     let l0 = actuator.geometry().support_length();
     for (gi, kind) in g.iter_mut().zip(ROOTS) {
         *gi = match kind {

@@ -209,8 +209,9 @@ pub(crate) fn check_run(
 }
 
 /// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 and its switch with
-/// the crate's BDF by the crate's own integrators in [`own::run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event
-/// that stopped the run, if any.
+/// the crate's BDF by the crate's own integrators in [`own::run_own`], the others by building
+/// the diffsol problem) and hands each step to `sampler`. Returns the event that stopped the
+/// run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
     options: &SimulationOptions,

@@ -7,7 +7,7 @@ use std::cell::Cell;
 
 use dea_numerics::ParameterError;
 
-use crate::events::{root_values, screened_root_values};
+use crate::events::root_values;
 use crate::{Drive, DynamicsError, Events, Model};
 
 /// The force and stiffness of the actuator at any D, continued linearly past the admissible
@@ -144,30 +144,26 @@ impl<'a> ForceField<'a> {
 
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
     pub(crate) fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
-        let d = self.origin + x[0];
-        let phi = if events.failure { self.voltage(t) } else { 0.0 };
-        root_values(
-            self.model.actuator(),
-            events,
-            d,
-            d.clamp(self.inner.0, self.inner.1),
-            phi,
-            g,
-        );
+        self.root_functions(x, t, events, false, g);
     }
 
     /// [`ForceField::roots`], with the failure margins given as `UNSEEN` where
     /// `Actuator::holds` shows the film far from both failures
     /// (`crate::stepper::Ode::screened_roots`).
     pub(crate) fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
+        self.root_functions(x, t, events, true, g);
+    }
+
+    fn root_functions(&self, x: &[f64], t: f64, events: Events, screen: bool, g: &mut [f64]) {
         let d = self.origin + x[0];
         let phi = if events.failure { self.voltage(t) } else { 0.0 };
-        screened_root_values(
+        let evaluable = d.clamp(self.inner.0, self.inner.1);
+        root_values(
             self.model.actuator(),
             events,
-            d,
-            d.clamp(self.inner.0, self.inner.1),
+            (d, evaluable),
             phi,
+            screen,
             g,
         );
     }

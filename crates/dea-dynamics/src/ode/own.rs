@@ -60,9 +60,9 @@ fn copy_first(all: &[f64], g: &mut [f64]) {
     }
 }
 
-/// [`super::run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and the crate's
-/// BDF ([`crate::switch`]): the same sampler protocol, events and statistics as the diffsol
-/// path.
+/// [`super::run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and
+/// the crate's BDF ([`crate::switch`]): the same sampler protocol, events and statistics as
+/// the diffsol path.
 pub(super) fn run_own<S: System, const N: usize>(
     sys: &S,
     options: &SimulationOptions,
