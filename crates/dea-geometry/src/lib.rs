@@ -166,30 +166,41 @@ impl Geometry {
         if b - a <= 0.0 {
             return Err(ParameterError::new("frame_radius", b, "larger than block_radius").into());
         }
-        Ok(Self {
+        Ok(Self::checked(GeometryParameters {
             block_radius: a,
             frame_radius: b,
             support_length: positive("support_length", p.support_length)?,
             thickness: positive("thickness", p.thickness)?,
             active_prestretch: at_least("active_prestretch", p.active_prestretch, 1.0, PRE)?,
             passive_prestretch: at_least("passive_prestretch", p.passive_prestretch, 1.0, PRE)?,
-            per_width: 1.0 / (b - a),
-        })
+        }))
+    }
+
+    /// The geometry of parameters already checked, with the 1/(B − A) it keeps.
+    fn checked(p: GeometryParameters) -> Self {
+        Self {
+            block_radius: p.block_radius,
+            frame_radius: p.frame_radius,
+            support_length: p.support_length,
+            thickness: p.thickness,
+            active_prestretch: p.active_prestretch,
+            passive_prestretch: p.passive_prestretch,
+            per_width: 1.0 / (p.frame_radius - p.block_radius),
+        }
     }
 
     /// The paper's actuator: A = 15 mm, B = 35 mm (as its calculations use it), L0 = 28 mm,
     /// H0 = 0.224 mm, λa(p) = λp(p) = 1.5.
     #[must_use]
     pub fn paper() -> Self {
-        Self {
+        Self::checked(GeometryParameters {
             block_radius: 0.015,
             frame_radius: 0.035,
             support_length: 0.028,
             thickness: 0.224e-3,
             active_prestretch: 1.5,
             passive_prestretch: 1.5,
-            per_width: 1.0 / (0.035 - 0.015),
-        }
+        })
     }
 
     /// A, the block radius, in m.
@@ -262,15 +273,27 @@ impl Geometry {
         Ok(self.cone(self.passive_prestretch, self.support_length - d, -1.0))
     }
 
-    /// The cone of a film of pre-stretch `prestretch` at height `height` (m), `sign` =
-    /// d(height)/dD.
+    /// The cone of a film of pre-stretch `prestretch` at height `height` (m) over the annulus
+    /// of width w = B − A; `sign` is d(height)/dD.
     fn cone(&self, prestretch: f64, height: f64, sign: f64) -> Cone {
-        cone(
-            prestretch,
-            (self.film_width(), self.per_width),
-            height,
-            sign,
-        )
+        let w = self.film_width();
+        // The generator's length √(s² + w²): the plain formula where its squares cannot
+        // overflow or underflow (it is the hot path of every ODE step), hypot beyond.
+        let length = if (1e-150..1e150).contains(&w) && height.abs() < 1e150 {
+            (height * height + w * w).sqrt()
+        } else {
+            height.hypot(w)
+        };
+        // One division (1/w is kept) where the quotients as written took five in a chain.
+        let (per_length, per_width) = (1.0 / length, self.per_width);
+        let cos_theta = w * per_length;
+        Cone {
+            radial_stretch: prestretch * length * per_width,
+            hoop_stretch: prestretch,
+            sin_theta: height * per_length,
+            d_radial_stretch: sign * prestretch * height * per_width * per_length,
+            d_sin_theta: sign * cos_theta * cos_theta * per_length,
+        }
     }
 
     /// The height D at which a film of pre-stretch `prestretch` reaches the radial stretch
@@ -279,28 +302,6 @@ impl Geometry {
     pub fn height_at_radial_stretch(&self, prestretch: f64, radial_stretch: f64) -> Option<f64> {
         let r = radial_stretch / prestretch;
         (r >= 1.0).then(|| self.film_width() * ((r - 1.0) * (r + 1.0)).sqrt())
-    }
-}
-
-/// The cone of height `height` over an annulus of width `w` (with `per_width` = 1/w); `sign`
-/// is d(height)/dD.
-fn cone(prestretch: f64, (w, per_width): (f64, f64), height: f64, sign: f64) -> Cone {
-    // The generator's length √(s² + w²): the plain formula where its squares cannot overflow
-    // or underflow (it is the hot path of every ODE step), hypot beyond.
-    let length = if (1e-150..1e150).contains(&w) && height.abs() < 1e150 {
-        (height * height + w * w).sqrt()
-    } else {
-        height.hypot(w)
-    };
-    // One division (1/w is the geometry's) where the quotients as written took five in a chain.
-    let per_length = 1.0 / length;
-    let cos_theta = w * per_length;
-    Cone {
-        radial_stretch: prestretch * length * per_width,
-        hoop_stretch: prestretch,
-        sin_theta: height * per_length,
-        d_radial_stretch: sign * prestretch * height * per_width * per_length,
-        d_sin_theta: sign * cos_theta * cos_theta * per_length,
     }
 }
 
