@@ -15,6 +15,7 @@
 //! fixed frequencies, and a sweep at 1 Hz/s is slow next to the block's response time, so the
 //! damping at each instant is taken to be that of the steady drive at the frequency then.
 
+use dea_numerics::turns::sin_turns;
 use dea_numerics::{ParameterError, check};
 use std::fmt;
 use std::sync::Arc;
@@ -151,25 +152,23 @@ impl Drive {
         Ok(())
     }
 
-    /// Φ(t), in V.
+    /// Φ(t), in V. The sines take their phase in turns ([`sin_turns`]), which reduces it
+    /// exactly.
     #[must_use]
     pub fn voltage(&self, time: f64) -> f64 {
-        use std::f64::consts::TAU;
         match self {
             Self::Constant { voltage } => *voltage,
             Self::Sine {
                 bias,
                 amplitude,
                 frequency,
-            } => bias + amplitude * (TAU * frequency * time).sin(),
+            } => bias + amplitude * sin_turns(frequency * time),
             Self::Sweep {
                 bias,
                 amplitude,
                 start_frequency,
                 rate,
-            } => {
-                bias + amplitude * (TAU * (start_frequency * time + 0.5 * rate * time * time)).sin()
-            }
+            } => bias + amplitude * sin_turns(start_frequency * time + 0.5 * rate * time * time),
             Self::Custom(f) => f(time),
         }
     }

@@ -7,6 +7,8 @@
 //!   ([`check::positive`], [`check::finite`], [`check::increasing_positive`], ...).
 //! - [`roots`]: scalar searches on a bracket: bisection to a root, Newton's method safeguarded
 //!   by its bracket, and golden-section search for a maximum.
+//! - [`turns`]: the sine of an angle in turns, sin(2π p), reduced exactly in turns (a drive's
+//!   phase at every force evaluation).
 //!
 //! **dea-numerics knows nothing of films, cones, time or ODE solvers; it is the bottom of the
 //! ladder and depends on no other crate of the workspace.**
@@ -27,6 +29,7 @@
 pub mod check;
 mod error;
 pub mod roots;
+pub mod turns;
 
 pub use error::ParameterError;
 
