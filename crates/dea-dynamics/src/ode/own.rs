@@ -22,15 +22,20 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]) {
         self.sys.rhs(x, t, dx);
     }
+    /// A run watches all of [`ROOTS`] or none ([`run_own`]'s settings), so `g` is either
+    /// whole or empty and is filled in place (a buffer copied into it by a length known only
+    /// at run time was a memcpy, 2 % of the T3 sweep).
     fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
-        let mut all = [1.0; ROOTS.len()];
-        self.sys.roots(x, t, self.events, &mut all);
-        copy_first(&all, g);
+        debug_assert!(g.is_empty() || g.len() == ROOTS.len());
+        if !g.is_empty() {
+            self.sys.roots(x, t, self.events, g);
+        }
     }
     fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
-        let mut all = [1.0; ROOTS.len()];
-        self.sys.screened_roots(x, t, self.events, &mut all);
-        copy_first(&all, g);
+        debug_assert!(g.is_empty() || g.len() == ROOTS.len());
+        if !g.is_empty() {
+            self.sys.screened_roots(x, t, self.events, g);
+        }
     }
     fn failed(&self) -> bool {
         self.sys.field().has_failed()
@@ -49,14 +54,6 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
             self.sys.jacobian(x, t, &e, column);
         }
         field.failure.take().is_none()
-    }
-}
-
-/// The first `g.len()` of `all` into `g`, by element: `copy_from_slice` of a length known only
-/// at run time calls memcpy, which a profile of the T3 sweep showed at 2 % of its time.
-fn copy_first(all: &[f64], g: &mut [f64]) {
-    for (gi, a) in g.iter_mut().zip(all) {
-        *gi = *a;
     }
 }
 
