@@ -5,10 +5,10 @@
 //! force evaluation of a run asks for its sine. `(TAU * p).sin()` rounds 2π p first, an error
 //! of half an ulp of 2π p (4.5e-13 rad at the end of the Fig. 7c sweep, 1255 cycles), and
 //! then reduces that large argument by multiples of π/2, which took a tenth of the sweep's time
-//! (docs/performance.md). In turns the reduction is exact: p − round(p), then the nearest
-//! quarter turn, both exact in floating point, leave s with |s| ≤ 1/8 and sin(2π p) = ±sin(2π
-//! s) or ±cos(2π s); the one rounded product is 2π s, and the two series on |2π s| ≤ π/4 are
-//! Taylor's, truncated where their next term is below 1e-16 of the result.
+//! (docs/performance.md). In turns the reduction is exact: 4p rounded to the nearest integer q
+//! leaves t = 4p − q with |t| ≤ ½, exactly, and sin(2π p) = ±sin(π t/2) or ±cos(π t/2) by q
+//! mod 4; the two series on |π t/2| ≤ π/4 are Taylor's, truncated where their next term is
+//! below 1e-16 of the result.
 
 /// sin(2π p) for an angle p in turns; NaN for a p that is not finite.
 ///
@@ -53,7 +53,7 @@ pub fn sin_turns(p: f64) -> f64 {
 }
 
 /// sin(π t / 2) for |t| ≤ ½: the Taylor series of sin x at x = π t / 2 to x¹⁵, the powers of
-/// π/2 folded into the coefficients (the next term is below 5e-17 of the result). The
+/// π/2 folded into the coefficients (the next term is below 7e-17 of the result). The
 /// polynomial in z = t² is evaluated by Estrin's scheme, in powers z, z², z⁴ whose products
 /// are independent, rather than by Horner's chain of seven dependent multiply-adds: the caller
 /// waits on the sine. (`f64::mul_add` is a call into libm on the baseline x86-64 target, so
@@ -168,7 +168,8 @@ mod tests {
         for s in [1e-300, 1e-9, 0.01, 0.1, 0.2, 0.3, 0.45] {
             assert_eq!(sin_turns(-s), -sin_turns(s));
         }
-        // Beyond 2⁵¹ a double is a multiple of ½ turn (the other branch of the rounding).
+        // From 2⁴⁹ turns on a double is a multiple of 1/8 turn: the other branch of the
+        // rounding.
         assert_eq!(sin_turns(2_251_799_813_685_248.5).abs(), 0.0);
         assert_eq!(sin_turns(-1.0e17), 0.0);
         let eighth = sin_turns(2f64.powi(49) + 0.125);
