@@ -16,23 +16,14 @@ use std::sync::Arc;
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{
     Actuator, Damping, Drive, DynamicsError, EventKind, Events, Method, Model, Sampling,
-    SimulationOptions, SolverOptions, simulate,
+    SimulationOptions, simulate,
 };
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::{BreakdownLaw, Material};
 use proptest::prelude::*;
 
-fn options(method: Method, rtol: f64, atol: f64) -> SimulationOptions {
-    SimulationOptions {
-        solver: SolverOptions {
-            method,
-            rtol,
-            atol,
-            ..SolverOptions::default()
-        },
-        ..SimulationOptions::default()
-    }
-}
+mod common;
+use common::options;
 
 /// The largest relative change of ½MV² + Π over a run, as a fraction of the oscillation's
 /// energy above the potential's minimum.

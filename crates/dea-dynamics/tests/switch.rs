@@ -8,22 +8,11 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
 use dea_dynamics::strategies::actuator;
-use dea_dynamics::{
-    Damping, Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, simulate,
-};
+use dea_dynamics::{Damping, Drive, Method, Model, Sampling, simulate};
 use proptest::prelude::*;
 
-fn options(method: Method, rtol: f64, atol: f64) -> SimulationOptions {
-    SimulationOptions {
-        solver: SolverOptions {
-            method,
-            rtol,
-            atol,
-            ..SolverOptions::default()
-        },
-        ..SimulationOptions::default()
-    }
-}
+mod common;
+use common::options;
 
 proptest! {
     #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
