@@ -486,7 +486,11 @@ proptest! {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 12, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(12),
+        ..ProptestConfig::default()
+    })]
     /// Harmonic balance with 8 harmonics agrees with shooting on the amplitude, and its error
     /// estimate is honest (the true difference lies within it, plus shooting's own tolerance).
     #[test]

@@ -231,7 +231,11 @@ mod any_design {
     use proptest::prelude::*;
 
     proptest! {
-        #![proptest_config(ProptestConfig { cases: 32, ..ProptestConfig::default() })]
+        #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(32),
+        ..ProptestConfig::default()
+    })]
         /// Every public analysis on any valid design: a finite answer that satisfies the model's
         /// identities, or a typed error; never a panic or a NaN.
         #[test]

@@ -58,7 +58,11 @@ fn bdf(rtol: f64) -> SolverOptions {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 6, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(6),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn fast_branches_give_the_elastic_run(a in actuator(), r in 0.1_f64..1.0) {
@@ -72,8 +76,11 @@ proptest! {
         let run = simulate_viscous(&v, &drive, &sampling, &opts, None).unwrap();
         let d0 = a.reference_position();
         let stroke = elastic.position.iter().map(|d| (d - d0).abs()).fold(0.0, f64::max);
-        // With a floor at D's round-off, for strokes of picometres.
-        let floor = 4.0 * f64::EPSILON * a.geometry().support_length();
+        // Two BDF runs agree to their tolerances, not to D's round-off: each holds the
+        // displacement to rtol of itself and atol (1e-14 m) absolutely, and a global error is
+        // some ten local ones. A stroke of picometres (L0 = 1 m, H0 = 10 µm, 1 kPa: 0.16 pm)
+        // is then held to about 1e-13 m, which a floor of 4 ε L0 (9e-16 m) asked to beat.
+        let floor = 100.0 * opts.solver.atol + 4.0 * f64::EPSILON * a.geometry().support_length();
         for (p, q) in run.trajectory.position.iter().zip(&elastic.position) {
             prop_assert!((p - q).abs() <= 1e-4 * stroke + floor, "{p} against {q}, stroke {stroke}");
         }
@@ -102,8 +109,10 @@ proptest! {
         )
         .unwrap();
         let end = run.trajectory.position[1];
-        // With a floor at D's round-off: a thin film at a small voltage strokes by picometres.
-        let floor = 4.0 * f64::EPSILON * a.geometry().support_length();
+        // With a floor at the run's absolute tolerance (1e-14 m, a global error some ten
+        // local ones) rather than D's round-off: a thin film at a small voltage strokes by
+        // picometres.
+        let floor = 100.0 * 1e-14 + 4.0 * f64::EPSILON * a.geometry().support_length();
         prop_assert!((end - inst).abs() <= 1e-5 * (relaxed - d0) + floor, "{end} against {inst}");
         // The modes: the frozen stiffness, by a central difference of the frozen force.
         let zero = vec![0.0; 4];
@@ -117,7 +126,8 @@ proptest! {
         prop_assert!((modes.frequency / f - 1.0).abs() < 1e-5, "{} against {f}", modes.frequency);
         let zeta = v.model().damping().at_frequency(0.0);
         let ratio = zeta / (2.0 * (k * m).sqrt());
-        prop_assert!((modes.damping_ratio / ratio - 1.0).abs() < 1e-4, "{} against {ratio}", modes.damping_ratio);
+        let got = modes.damping_ratio;
+        prop_assert!(got.is_some_and(|g| (g / ratio - 1.0).abs() < 1e-4), "{got:?} against {ratio}");
     }
 }
 
@@ -202,8 +212,8 @@ fn the_dynamic_stiffness_meets_the_modes_and_both_limits() {
     // The vibration's eigenvalue solves M λ² + ζ λ + K*(λ) = 0.
     let modes = viscous_modes(&v, 0.0).unwrap();
     let (lr, li) = (
-        -modes.damping_ratio * modes.frequency * TAU,
-        modes.damped_frequency * TAU,
+        -modes.damping_ratio.unwrap() * modes.frequency * TAU,
+        modes.damped_frequency.unwrap() * TAU,
     );
     let (kr, ki) = complex_stiffness(&v, 0.0, (lr, li)).unwrap();
     let (l2r, l2i) = (lr * lr - li * li, 2.0 * lr * li);
@@ -304,4 +314,201 @@ fn the_instantaneous_path_is_the_frozen_equilibria_and_weak_branches_leave_the_e
         (w.voltage / relaxed.voltage - 1.0).abs() < 1e-7,
         "{w:?} {relaxed:?}"
     );
+}
+
+/// g(s) = M s² + ζ s + K*(s) on the real axis, the small-signal problem's characteristic
+/// function (its roots are the vibration's eigenvalues; `complex_stiffness` eliminates the
+/// branches' states by Cramer's rule, not by an eigendecomposition), with its scale.
+fn characteristic(v: &ViscousModel, bias: f64, zeta: f64, s: (f64, f64)) -> ((f64, f64), f64) {
+    use dea_analysis::viscous::complex_stiffness;
+    let m = v.model().mass();
+    let (kr, ki) = complex_stiffness(v, bias, s).unwrap();
+    let (sr, si) = s;
+    let (s2r, s2i) = (sr * sr - si * si, 2.0 * sr * si);
+    let g = (m * s2r + zeta * sr + kr, m * s2i + zeta * si + ki);
+    (g, m * sr.hypot(si).powi(2) + zeta * sr.hypot(si) + kr.hypot(ki))
+}
+
+/// Runs `f` on a thread with a 2 MiB stack, the size of a parallel study's threads.
+fn on_small_stack<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+    std::thread::Builder::new()
+        .stack_size(2 << 20)
+        .spawn(f)
+        .unwrap()
+        .join()
+        .unwrap()
+}
+
+/// The paper's film with Maxwell branches of 300 kPa relaxing in 1 ms … 100 s (log-spaced,
+/// `k` of them), as the defects issue tried.
+fn log_spaced(k: usize, damping: Damping) -> ViscousModel {
+    let model = Model::new(Actuator::paper(), 0.01516, damping).unwrap();
+    let b = (0..k)
+        .map(|i| {
+            #[allow(clippy::cast_precision_loss)]
+            let tau = 10f64.powf(-3.0 + 5.0 * i as f64 / (k - 1).max(1) as f64);
+            MaxwellBranch::new(
+                ElasticModel::NeoHookean(NeoHookean::new(300e3).unwrap()),
+                tau,
+            )
+            .unwrap()
+        })
+        .collect();
+    ViscousModel::new(model, b).unwrap()
+}
+
+#[test]
+fn six_branches_answer_on_a_two_mebibyte_stack() {
+    use dea_analysis::forcing::SineDrive;
+    use dea_analysis::response::SteadyMethod;
+    use dea_analysis::viscous::{ViscousResponseOptions, viscous_response};
+    on_small_stack(|| {
+        let v = log_spaced(6, Damping::Constant(0.181));
+        // The modes: the pair solves the small-signal problem M λ² + ζ λ + K*(λ) = 0.
+        let modes = viscous_modes(&v, 1000.0).unwrap();
+        assert_eq!(modes.real_modes.len(), 24);
+        let (f, zr) = (modes.frequency, modes.damping_ratio.unwrap());
+        let lambda = (-zr * f * TAU, modes.damped_frequency.unwrap() * TAU);
+        let (g, scale) = characteristic(&v, 1000.0, 0.181, lambda);
+        assert!(g.0.hypot(g.1) < 1e-9 * scale, "{g:?} of {scale}");
+        // Harmonic balance against shooting, about the resonance.
+        let drive = SineDrive::new(0.0, 2000.0).unwrap();
+        let at = [0.4 * f, 0.5 * f, 0.6 * f];
+        let by = |method| {
+            let options = ViscousResponseOptions {
+                method,
+                ..ViscousResponseOptions::default()
+            };
+            viscous_response(&v, &drive, &at, &options)
+        };
+        let hb = by(SteadyMethod::HarmonicBalance(8));
+        let shot = by(SteadyMethod::Shooting);
+        for ((_, p), (_, q)) in hb.iter().zip(&shot) {
+            let (p, q) = (p.as_ref().unwrap(), q.as_ref().unwrap());
+            assert!(
+                (p.amplitude / q.amplitude - 1.0).abs() < 1e-6,
+                "{} against {}",
+                p.amplitude,
+                q.amplitude
+            );
+            assert_eq!(q.multipliers.len(), 26);
+            assert!(p.stable && q.stable);
+        }
+        // Creep ends at the relaxed equilibrium (the slowest branch relaxes in 100 s; after
+        // 20 of its times e⁻²⁰ of the way is left).
+        let c = creep(&v, 3000.0, 2000.0, 0.05, &SolverOptions::default()).unwrap();
+        let end = *c.run.trajectory.position.last().unwrap();
+        let gap = c.relaxed - c.instantaneous;
+        assert!((end - c.relaxed).abs() < 1e-6 * gap, "{end} against {}", c.relaxed);
+    });
+}
+
+#[test]
+fn a_creep_near_the_relaxed_state_ends() {
+    // The defects issue's creep: one branch of 300 kPa relaxing in 50 ms beside a Gent spring
+    // of 300 kPa. Its step cap met a Jacobian on which nalgebra's Schur iteration never ended
+    // past 1.5 s; to 10 s it must now end, at the relaxed equilibrium, and agree with a run at
+    // a tenth of the tolerance.
+    use dea_material::{Gent, Material};
+    let paper = Actuator::paper();
+    let gent = ElasticModel::Gent(Gent::new(300e3, 538.0).unwrap());
+    let material = Material::new(
+        gent,
+        paper.material().relative_permittivity(),
+        *paper.material().breakdown(),
+    )
+    .unwrap();
+    let a = Actuator::new(*paper.geometry(), material).unwrap();
+    let model = Model::new(a, 0.01516, Damping::Constant(0.181)).unwrap();
+    let branch = MaxwellBranch::new(gent, 0.05).unwrap();
+    let v = ViscousModel::new(model, vec![branch]).unwrap();
+    let at = |rtol: f64| {
+        let solver = SolverOptions {
+            rtol,
+            ..SolverOptions::default()
+        };
+        creep(&v, 3000.0, 10.0, 100.0, &solver).unwrap()
+    };
+    let (c, fine) = (at(1e-8), at(1e-9));
+    let gap = c.relaxed - c.instantaneous;
+    let end = *c.run.trajectory.position.last().unwrap();
+    assert!((end - c.relaxed).abs() < 1e-8 * gap, "{end} against {}", c.relaxed);
+    let worst = c
+        .run
+        .trajectory
+        .position
+        .iter()
+        .zip(&fine.run.trajectory.position)
+        .map(|(p, q)| (p - q).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 1e-6 * gap, "{worst} of a creep of {gap}");
+}
+
+#[test]
+fn eq12_on_a_viscous_film_is_overdamped_not_unstable() {
+    // Eq. 12 gives 68 N s/m at 0 Hz and some 90 N s/m near the film's 50 Hz: far above the
+    // critical 2 M ω ≈ 10 N s/m. The vibration's two eigenvalues are real, and they are the
+    // real roots of the small-signal problem, found here by bisection on its sign changes;
+    // every one of its roots is among the modes.
+    let v = log_spaced(1, Damping::paper_eq12());
+    let modes = viscous_modes(&v, 0.0).unwrap();
+    assert!(modes.overdamped, "{modes:?}");
+    assert_eq!((modes.damped_frequency, modes.damping_ratio), (None, None));
+    assert_eq!(modes.real_modes.len(), 6);
+    let zeta = v.model().damping().at_frequency(modes.frequency);
+    let g = |s: f64| characteristic(&v, 0.0, zeta, (s, 0.0)).0.0;
+    let mut roots = Vec::new();
+    #[allow(clippy::cast_precision_loss)]
+    let grid: Vec<f64> = (0..=4000).map(|i| -10f64.powf(-1.0 + 6.0 * i as f64 / 4000.0)).collect();
+    for w in grid.windows(2) {
+        let (mut lo, mut hi) = (w[0], w[1]);
+        if g(lo).signum() == g(hi).signum() {
+            continue;
+        }
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if g(mid).signum() == g(lo).signum() {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        let s = 0.5 * (lo + hi);
+        // A root, not a pole of K* (where the sign changes through infinity).
+        let (_, scale) = characteristic(&v, 0.0, zeta, (s, 0.0));
+        if g(s).abs() < 1e-6 * scale {
+            roots.push(s);
+        }
+    }
+    // The two of the vibration and one of the branch that couples to the motion (the others,
+    // −1/τ, cancel between K* and the branch's block): degree 2 + 4 less three.
+    assert_eq!(roots.len(), 3, "{roots:?}");
+    for r in roots {
+        assert!(
+            modes.real_modes.iter().any(|m| (m / r - 1.0).abs() < 1e-8),
+            "{r} not among {:?}",
+            modes.real_modes
+        );
+    }
+}
+
+#[test]
+fn eq12_where_it_is_light_gives_the_fixed_point_of_the_pair() {
+    // A block of 60 g lowers the vibration into Eq. 12's light band (15–35 Hz), where ζ is a
+    // few N s/m at most and the vibration underdamped. The pair solves the small-signal
+    // problem at ζ evaluated at its own damped frequency.
+    let model = Model::new(Actuator::paper(), 0.06, Damping::paper_eq12()).unwrap();
+    let branch = MaxwellBranch::new(
+        ElasticModel::NeoHookean(NeoHookean::new(100e3).unwrap()),
+        0.05,
+    )
+    .unwrap();
+    let v = ViscousModel::new(model, vec![branch]).unwrap();
+    let modes = viscous_modes(&v, 0.0).unwrap();
+    assert!(!modes.overdamped, "{modes:?}");
+    let fd = modes.damped_frequency.unwrap();
+    let zeta = v.model().damping().at_frequency(fd);
+    let lambda = (-modes.damping_ratio.unwrap() * modes.frequency * TAU, fd * TAU);
+    let (g, scale) = characteristic(&v, 0.0, zeta, lambda);
+    assert!(g.0.hypot(g.1) < 1e-9 * scale, "{g:?} of {scale} at {fd} Hz");
 }

@@ -45,18 +45,20 @@ pub fn creep(
 }
 
 /// `dea modes`: the small-signal modes at the relaxed equilibrium under Φdc (`bias`, V):
-/// JSON `frequency` (Hz), `damped_frequency` (Hz), `damping_ratio`, `real_modes` (1/s),
-/// `position` (m), `bias` (V).
+/// JSON `frequency` (Hz), `damped_frequency` (Hz), `damping_ratio`, `overdamped`,
+/// `real_modes` (1/s), `position` (m), `bias` (V); an overdamped vibration has a null damped
+/// frequency and damping ratio (empty CSV cells) and `overdamped` true.
 pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
     let m = viscous_modes(&scene.viscous_model()?, bias)?;
     let csv = csv_table(
-        "bias,position,frequency,damped_frequency,damping_ratio",
+        "bias,position,frequency,damped_frequency,damping_ratio,overdamped",
         std::iter::once(vec![
             m.bias.to_string(),
             m.position.to_string(),
             m.frequency.to_string(),
-            m.damped_frequency.to_string(),
-            m.damping_ratio.to_string(),
+            m.damped_frequency.map(|f| f.to_string()).unwrap_or_default(),
+            m.damping_ratio.map(|z| z.to_string()).unwrap_or_default(),
+            m.overdamped.to_string(),
         ]),
     );
     Ok(Output {

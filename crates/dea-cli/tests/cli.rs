@@ -474,7 +474,11 @@ fn hostile_arguments() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        ..ProptestConfig::default()
+    })]
     /// Mutated scenes (a value replaced by an arbitrary token) never crash the command: the exit
     /// status is 0, 1 or 2, and a failure prints one line.
     #[test]

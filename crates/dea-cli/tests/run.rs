@@ -282,7 +282,11 @@ fn mutated_study() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48),
+        ..ProptestConfig::default()
+    })]
     #[test]
     fn mutated_studies_exit_0_1_or_2_and_write_nothing_on_2(study in mutated_study()) {
         let tmp = tempfile::tempdir().unwrap();

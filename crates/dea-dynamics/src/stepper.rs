@@ -20,13 +20,38 @@ pub(crate) trait Ode<const N: usize> {
     }
     /// True once a derivative could not be evaluated: the run stops after the step.
     fn failed(&self) -> bool;
-    /// Fills `j` with the columns of ∂f/∂x at (t, x), `j[c]` = ∂f/∂x_c, and returns true; or
-    /// returns false where the system has no Jacobian (DOP853's step is then not capped for
-    /// stability; BDF cannot go on).
-    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+    /// Fills `j` with the leading `j.len()` (at most N) columns of ∂f/∂x at (t, x), `j[c]` =
+    /// ∂f/∂x_c, and returns true; or returns false where the system has no Jacobian (DOP853's
+    /// step is then not capped for stability; BDF cannot go on). The integrators ask for all N
+    /// columns (BDF's Newton) or for the [`Ode::spectral_states`] leading ones (the
+    /// eigenvalue tests). `j` is on the heap ([`columns`]): N × N grows with the model.
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]]) -> bool {
         let _ = (t, x, j);
         false
     }
+    /// The number k of leading states whose k × k block of the Jacobian has every eigenvalue
+    /// of the whole Jacobian among its own: N, or for a system carried with its variational
+    /// equations the base system's states (the Jacobian is block triangular with that block
+    /// on its diagonal, so the rest of its spectrum repeats the block's). The step caps and
+    /// the stiffness tests work on that block alone.
+    fn spectral_states(&self) -> usize {
+        N
+    }
+}
+
+/// `k` zeroed columns of N entries on the heap: Jacobians and iteration matrices, whose N × N
+/// entries grow with the model (a variational system of six Maxwell branches has N = 702, a
+/// 3.9 MB matrix that a 2 MiB thread's stack cannot hold).
+pub(crate) fn columns<const N: usize>(k: usize) -> Vec<[f64; N]> {
+    vec![[0.0; N]; k]
+}
+
+/// Copies the leading `j.len()` columns of the small matrix `all` into `j`: an
+/// [`Ode::jacobian`] whose Jacobian is known whole.
+#[cfg(test)]
+pub(crate) fn leading<const N: usize>(j: &mut [[f64; N]], all: [[f64; N]; N]) {
+    let k = j.len();
+    j.copy_from_slice(&all[..k]);
 }
 
 /// An integrator's settings.

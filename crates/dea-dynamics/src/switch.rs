@@ -25,7 +25,7 @@
 use std::cell::Cell;
 
 use crate::rk8::stability::largest_decay_rate;
-use crate::stepper::{Counts, End, Ode, Settings, StepError};
+use crate::stepper::{Counts, End, Ode, Settings, StepError, columns};
 use crate::trajectory::Sampler;
 use crate::{bdf, rk8};
 
@@ -87,9 +87,12 @@ impl<O: Ode<N>, const N: usize> Ode<N> for Counting<'_, O> {
     fn failed(&self) -> bool {
         self.ode.failed()
     }
-    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
-        self.evaluations.set(self.evaluations.get() + N as u64);
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]]) -> bool {
+        self.evaluations.set(self.evaluations.get() + j.len() as u64);
         self.ode.jacobian(t, x, j)
+    }
+    fn spectral_states(&self) -> usize {
+        self.ode.spectral_states()
     }
 }
 
@@ -175,7 +178,7 @@ pub(crate) fn integrate<const N: usize>(
 /// Whether the run is stiff enough at (t, y), for DOP853's mean step `h`, for BDF to be
 /// worth a trial ([`GATE`]); a system without a Jacobian stays with DOP853 (BDF needs one).
 fn stiff<const N: usize>(ode: &impl Ode<N>, t: f64, y: &[f64; N], h: f64) -> bool {
-    let mut j = [[0.0; N]; N];
+    let mut j = columns::<N>(ode.spectral_states());
     if !ode.jacobian(t, y, &mut j) {
         return false;
     }

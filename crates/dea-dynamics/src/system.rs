@@ -173,6 +173,11 @@ impl<'a> ForceField<'a> {
 /// extension.
 pub(crate) trait System {
     const N: usize;
+    /// The leading states whose block of the Jacobian holds its whole spectrum
+    /// (`crate::stepper::Ode::spectral_states`): all of them, or the base system's for a
+    /// variational extension, whose Jacobian is block triangular with the base Jacobian on its
+    /// diagonal.
+    const SPECTRAL_STATES: usize = Self::N;
     fn field(&self) -> &ForceField<'_>;
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);
@@ -209,6 +214,7 @@ pub(crate) struct Variational<'f, 'a>(pub(crate) &'f ForceField<'a>);
 
 impl System for Variational<'_, '_> {
     const N: usize = 6;
+    const SPECTRAL_STATES: usize = 2;
     fn field(&self) -> &ForceField<'_> {
         self.0
     }

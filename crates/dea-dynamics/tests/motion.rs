@@ -88,7 +88,11 @@ fn energy_is_conserved_over_1000_periods() {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(16),
+        ..ProptestConfig::default()
+    })]
     /// Energy conservation across the design space: 50 periods from a displaced start.
     #[test]
     fn energy_is_conserved_for_any_design(a in actuator(), u in 0.1..0.9_f64, mass in 1e-3..1.0_f64) {

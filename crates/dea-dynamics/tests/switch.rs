@@ -15,7 +15,11 @@ mod common;
 use common::options;
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 16, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig {
+        // PROPTEST_CASES where it is set: the soak (`cargo xtask soak`).
+        cases: std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(16),
+        ..ProptestConfig::default()
+    })]
     /// An overdamped film (ζ / (2 M ω₀) from 3 to 30) under a sine from a third of its corner
     /// frequency to ten times it, for ten periods, at a voltage below a third of the critical
     /// ones at D0: auto and

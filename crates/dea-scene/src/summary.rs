@@ -321,7 +321,8 @@ fn viscous_summary(v: &crate::engine::ViscousOutcome) -> Value {
             json!({
                 "kind": "modes",
                 "at_first_bias": points.first().and_then(|p| p.1.as_ref().ok()).map(|m| json!({
-                    "bias": m.bias, "frequency": m.frequency, "damping_ratio": m.damping_ratio })),
+                    "bias": m.bias, "frequency": m.frequency, "damping_ratio": m.damping_ratio,
+                    "overdamped": m.overdamped })),
                 "points": failed(bad, n),
             })
         }

@@ -156,3 +156,44 @@ fn bad_viscous_studies_name_their_key() {
         assert!(got.contains(want), "{study}: {got}");
     }
 }
+
+#[test]
+fn six_branches_run_every_viscous_kind_on_a_parallel_studys_stack() {
+    // Six branches of 300 kPa relaxing in 1 ms … 100 s (the most a scene takes), each study
+    // on a thread with the 2 MiB stack of a parallel study's threads: the flow map's 702
+    // variational states once overflowed it.
+    let branches: String = (0..6)
+        .map(|i| {
+            let tau = 10f64.powf(-3.0 + f64::from(i));
+            format!("[[material.branch]]\nshear_modulus = 300e3\nrelaxation_time = {tau}\n")
+        })
+        .collect();
+    for study in [
+        "kind = \"creep\"\nvoltage = 3000.0\nduration = 2.0\nsample_rate = 50.0",
+        "kind = \"modes\"\nbiases = [0.0, 2000.0]",
+        "kind = \"dynamic-stiffness\"\nfrequencies = [1.0, 10.0, 100.0]",
+        "kind = \"frequency-response\"\nfrequencies = [20.0, 30.0]",
+        "kind = \"frequency-response\"\nmethod = \"shooting\"\nfrequencies = [20.0, 30.0]",
+        "kind = \"static-curve\"\nvoltages = \"0:4000:5\"",
+    ] {
+        let s = Scene::from_toml(&text(&branches, study)).unwrap();
+        let answered = std::thread::Builder::new()
+            .stack_size(2 << 20)
+            .spawn(move || {
+                let r = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
+                match r.outcome {
+                    Outcome::Viscous(ViscousOutcome::Response { points, .. }) => {
+                        points.iter().all(|(_, o)| o.as_ref().is_ok_and(|o| o.multipliers.len() == 26))
+                    }
+                    Outcome::Viscous(ViscousOutcome::Modes(points)) => {
+                        points.iter().all(|(_, m)| m.as_ref().is_ok_and(|m| m.real_modes.len() == 24))
+                    }
+                    _ => true,
+                }
+            })
+            .unwrap()
+            .join()
+            .unwrap();
+        assert!(answered, "{study}: a point without an answer");
+    }
+}

@@ -137,12 +137,18 @@ pub struct ViscousModes {
     /// The relaxed equilibrium, in m.
     pub position: f64,
     /// |λ| / 2π of the vibration's complex pair, in Hz (the undamped natural frequency of the
-    /// equivalent oscillator).
+    /// equivalent oscillator). Where the vibration is overdamped, that of the pair without
+    /// the damping law (ζ = 0, the frequency at which ζ(f) was evaluated), or √(K/M) / 2π
+    /// with K the relaxed stiffness where the branches alone overdamp it.
     pub frequency: f64,
-    /// Im λ / 2π, the damped frequency, in Hz.
-    pub damped_frequency: f64,
-    /// −Re λ / |λ|, the damping ratio of the vibration (dashpots and ζ together).
-    pub damping_ratio: f64,
+    /// Im λ / 2π, the damped frequency, in Hz; `None` where the vibration is overdamped.
+    pub damped_frequency: Option<f64>,
+    /// −Re λ / |λ|, the damping ratio of the vibration (dashpots and ζ together); `None`
+    /// where the vibration is overdamped (a ratio of at least 1: no complex pair).
+    pub damping_ratio: Option<f64>,
+    /// True where the vibration is overdamped: every eigenvalue is real, and the vibration's
+    /// two are among `real_modes`.
+    pub overdamped: bool,
     /// The real eigenvalues (1/s, negative for a stable film): the branches' relaxations.
     pub real_modes: Vec<f64>,
 }
@@ -181,10 +187,24 @@ pub fn viscous_modes(viscous: &ViscousModel, bias: f64) -> Result<ViscousModes, 
             .filter(|c| c.im > 0.0)
             .max_by(|p, q| p.im.total_cmp(&q.im))
     };
+    let stiffness = eq.stiffness + b.d_position;
+    if stiffness.is_nan() || stiffness <= 0.0 {
+        return Err(AnalysisError::Unstable {
+            position: eq.position,
+            stiffness,
+        });
+    }
+    // Without the damping law (ζ = 0): the frequency at which ζ(f) is first evaluated. The
+    // fixed point starts there, not at 0 Hz, where Eq. 12's 68 N s/m overdamps the film and
+    // leaves no frequency to go on from.
+    let undamped = modes(0.0)?;
+    let start = pair(&undamped).map_or((stiffness / m).sqrt(), |p| p.re.hypot(p.im)) / TAU;
     let damping = model.damping();
-    let mut zeta = damping.at_frequency(0.0);
+    let mut zeta = damping.at_frequency(start);
     let mut lambdas = modes(zeta)?;
     if damping.depends_on_frequency() {
+        // ζ at the damped frequency of the pair it gives, at most 50 times (a contraction
+        // for the laws in use: some ten iterations to 1e-12); an overdamped vibration ends it.
         for _ in 0..50 {
             let Some(p) = pair(&lambdas) else { break };
             let next = damping.at_frequency(p.im / TAU);
@@ -195,23 +215,26 @@ pub fn viscous_modes(viscous: &ViscousModel, bias: f64) -> Result<ViscousModes, 
             lambdas = modes(zeta)?;
         }
     }
-    let p = pair(&lambdas).ok_or(AnalysisError::Unstable {
-        position: eq.position,
-        stiffness: eq.stiffness + b.d_position,
-    })?;
-    let r = p.re.hypot(p.im);
     let mut real_modes: Vec<f64> = lambdas
         .iter()
         .filter(|c| c.im == 0.0)
         .map(|c| c.re)
         .collect();
     real_modes.sort_by(f64::total_cmp);
+    let (frequency, damped_frequency, damping_ratio) = match pair(&lambdas) {
+        Some(p) => {
+            let r = p.re.hypot(p.im);
+            (r / TAU, Some(p.im / TAU), Some(-p.re / r))
+        }
+        None => (start, None, None),
+    };
     Ok(ViscousModes {
         bias: phi,
         position: eq.position,
-        frequency: r / TAU,
-        damped_frequency: p.im / TAU,
-        damping_ratio: -p.re / r,
+        frequency,
+        overdamped: damped_frequency.is_none(),
+        damped_frequency,
+        damping_ratio,
         real_modes,
     })
 }

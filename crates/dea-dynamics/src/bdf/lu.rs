@@ -1,13 +1,14 @@
-//! The LU factors, with partial pivoting, of a small dense matrix held on the stack: BDF's
-//! iteration matrix I − c J, two by two for an elastic film and up to 26 by 26 with viscous
-//! branches, factored whenever the step or the order changes.
+//! The LU factors, with partial pivoting, of a dense matrix held on the heap: BDF's iteration
+//! matrix I − c J, two by two for an elastic film, up to 26 by 26 with viscous branches and
+//! 702 by 702 for their variational equations (3.9 MB, more than a 2 MiB thread's stack),
+//! factored whenever the step or the order changes.
 
 // One index runs over rows of the factors and of the right-hand side at once.
 #![allow(clippy::needless_range_loop)]
 
 /// P A = L U, L unit lower triangular and U upper, stored together row by row.
 pub(crate) struct Lu<const N: usize> {
-    factors: [[f64; N]; N],
+    factors: Vec<[f64; N]>,
     /// Row i of P A is row `pivots[i]` of A.
     pivots: [usize; N],
     /// 1 / U_ii: each solve multiplies by them (a Newton iteration solves once).
@@ -15,10 +16,11 @@ pub(crate) struct Lu<const N: usize> {
 }
 
 impl<const N: usize> Lu<N> {
-    /// The factors of `a` (row by row), or None where a pivot is zero, not finite or too small
+    /// The factors of `a` (its N rows), or None where a pivot is zero, not finite or too small
     /// to invert.
-    pub(crate) fn factor(a: &[[f64; N]; N]) -> Option<Self> {
-        let mut f = *a;
+    pub(crate) fn factor(a: &[[f64; N]]) -> Option<Self> {
+        debug_assert_eq!(a.len(), N);
+        let mut f = a.to_vec();
         let mut pivots: [usize; N] = std::array::from_fn(|i| i);
         for k in 0..N {
             let p = (k..N).max_by(|&i, &j| f[i][k].abs().total_cmp(&f[j][k].abs()))?;

@@ -42,7 +42,9 @@ mod lu;
 
 use lu::Lu;
 
-use crate::stepper::{Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, initial_step};
+use crate::stepper::{
+    Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, columns, initial_step,
+};
 use crate::trajectory::Sampler;
 
 /// The highest order.
@@ -260,18 +262,23 @@ fn newton<const N: usize>(
 /// region of stability: within the sector of [`SIXTH_TAN`], or of |h λ| ≤ [`SIXTH_RADIUS`].
 /// `outside` remembers the largest |λ| outside the sector for this Jacobian (None: not yet
 /// worked out; infinite where the eigenvalues are not finite).
-fn sixth_fits<const N: usize>(jac: &[[f64; N]; N], outside: &mut Option<f64>, h: f64) -> bool {
+fn sixth_fits<const N: usize>(
+    jac: &[[f64; N]],
+    states: usize,
+    outside: &mut Option<f64>,
+    h: f64,
+) -> bool {
     let rho = *outside.get_or_insert_with(|| {
-        crate::rk8::stability::outside_sector(jac, SIXTH_TAN).unwrap_or(f64::INFINITY)
+        crate::rk8::stability::outside_sector(&jac[..states], SIXTH_TAN).unwrap_or(f64::INFINITY)
     });
     h * rho <= SIXTH_RADIUS
 }
 
-/// The iteration matrix I − c J from the columns of J.
-fn iteration_matrix<const N: usize>(jac: &[[f64; N]; N], c: f64) -> [[f64; N]; N] {
-    std::array::from_fn(|r| {
-        std::array::from_fn(|col| f64::from(u8::from(r == col)) - c * jac[col][r])
-    })
+/// The iteration matrix I − c J (rows, on the heap) from the columns of J.
+fn iteration_matrix<const N: usize>(jac: &[[f64; N]], c: f64) -> Vec<[f64; N]> {
+    (0..N)
+        .map(|r| std::array::from_fn(|col| f64::from(u8::from(r == col)) - c * jac[col][r]))
+        .collect()
 }
 
 /// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
@@ -295,7 +302,8 @@ pub(crate) fn integrate<const N: usize>(
     ode.derivative(t0, &y0, &mut f0);
     // The first step of the first-order formula, whose local error is O(h²).
     let mut h = initial_step(ode, t0, &y0, &f0, settings, h_max, 2);
-    let mut jac = [[0.0; N]; N];
+    let mut jac = columns::<N>(N);
+    let spectral = ode.spectral_states();
     if ode.failed() || !ode.jacobian(t0, &y0, &mut jac) {
         return Ok((End::Failed { time: t0 }, counts));
     }
@@ -323,7 +331,7 @@ pub(crate) fn integrate<const N: usize>(
             lu = None;
             outside = None;
         }
-        if order == MAX_ORDER && !sixth_fits(&jac, &mut outside, h) {
+        if order == MAX_ORDER && !sixth_fits(&jac, spectral, &mut outside, h) {
             // A new Jacobian has eigenvalues that BDF6 would not damp at this step.
             order -= 1;
             equal_steps = 0;
@@ -463,7 +471,7 @@ pub(crate) fn integrate<const N: usize>(
             (order, same)
         };
         let factor_of = |best: f64| MAX_FACTOR.min(safety * best).min(h_max / h);
-        if next == MAX_ORDER && !sixth_fits(&jac, &mut outside, h * factor_of(best)) {
+        if next == MAX_ORDER && !sixth_fits(&jac, spectral, &mut outside, h * factor_of(best)) {
             next = MAX_ORDER - 1;
             best = if order == MAX_ORDER { lower } else { same };
         }

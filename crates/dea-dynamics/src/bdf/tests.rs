@@ -41,8 +41,8 @@ impl Ode<2> for Damped {
     fn failed(&self) -> bool {
         false
     }
-    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]; 2]) -> bool {
-        *j = [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.beta]];
+    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
+        crate::stepper::leading(j, [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.beta]]);
         true
     }
 }
@@ -61,7 +61,7 @@ impl Ode<1> for ProtheroRobinson {
     fn failed(&self) -> bool {
         false
     }
-    fn jacobian(&self, _t: f64, _x: &[f64; 1], j: &mut [[f64; 1]; 1]) -> bool {
+    fn jacobian(&self, _t: f64, _x: &[f64; 1], j: &mut [[f64; 1]]) -> bool {
         j[0][0] = self.lambda;
         true
     }

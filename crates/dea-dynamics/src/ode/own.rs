@@ -43,7 +43,7 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton. A
     /// Jacobian that fails at a state whose force was evaluated is reported as none: its error
     /// is not the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
-    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]; N]) -> bool {
+    fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]]) -> bool {
         let field = self.sys.field();
         if field.has_failed() {
             return false;
@@ -54,6 +54,9 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
             self.sys.jacobian(x, t, &e, column);
         }
         field.failure.take().is_none()
+    }
+    fn spectral_states(&self) -> usize {
+        S::SPECTRAL_STATES
     }
 }
 

@@ -235,7 +235,9 @@ pub(crate) fn integrate<const N: usize>(
             if rejected_last {
                 h_new = h_new.min(h);
             }
-            h = cap.limit(h_new, rejected_last, |j| ode.jacobian(t_new, &y_new, j));
+            h = cap.limit(h_new, rejected_last, ode.spectral_states(), |j| {
+                ode.jacobian(t_new, &y_new, j)
+            });
             rejected_last = false;
         } else {
             counts.rejected += 1;

@@ -22,7 +22,7 @@ const REFRESH: usize = 16;
 
 /// The largest |λ| over the eigenvalues of the matrix whose columns are `j`, or None where an
 /// entry is not finite.
-pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
+pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
     largest(
         j,
         |half, disc, det| {
@@ -32,14 +32,14 @@ pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> 
                 half.abs() + disc.sqrt()
             }
         },
-        |l| l.norm(),
+        |l| l.re.hypot(l.im),
     )
 }
 
 /// The largest |Re λ| over the eigenvalues of the matrix whose columns are `j` (the fastest
 /// decay, the stiffness that an oscillation's imaginary part is not), or None where an entry
 /// is not finite.
-pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]; N]) -> Option<f64> {
+pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
     largest(
         j,
         |half, disc, _| {
@@ -57,7 +57,7 @@ pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]; N]) -> Option<f6
 /// the sector |Im λ| ≤ `tan` (−Re λ) about the negative real axis (0 where all lie inside), or
 /// None where an entry is not finite: what bounds the step of a formula that is stable
 /// within that sector only near the origin (BDF6, [`crate::bdf`]).
-pub(crate) fn outside_sector<const N: usize>(j: &[[f64; N]; N], tan: f64) -> Option<f64> {
+pub(crate) fn outside_sector<const N: usize>(j: &[[f64; N]], tan: f64) -> Option<f64> {
     largest(
         j,
         |half, disc, det| {
@@ -77,35 +77,59 @@ pub(crate) fn outside_sector<const N: usize>(j: &[[f64; N]; N], tan: f64) -> Opt
             if l.im.abs() <= -tan * l.re {
                 0.0
             } else {
-                l.norm()
+                l.re.hypot(l.im)
             }
         },
     )
 }
 
-/// The largest `measure` over the eigenvalues of the matrix whose columns are `j`: for two
-/// states `two` from the closed form of λ² − tr λ + det = 0 (given tr/2, (tr/2)² − det and
-/// det), beyond two from nalgebra's Schur form. None where an entry or an eigenvalue is not
-/// finite.
+/// The largest `measure` over the eigenvalues of the leading k × k block of the matrix whose
+/// leading k = `j.len()` columns are `j` (the block of [`crate::stepper::Ode::spectral_states`]):
+/// for k = 2 `two` from the closed form of λ² − tr λ + det = 0 (given tr/2, (tr/2)² − det and
+/// det), beyond two from faer's eigenvalues. faer's QR iteration has a cap and returns an
+/// error where it does not converge (nalgebra's Schur form loops without one on some
+/// matrices: a creep run that never returned); there the measure is bounded by
+/// [`norm_bound`], which every measure here is at most, so that a step cap or a stiffness test
+/// errs on the safe side. None where an entry or an eigenvalue is not finite.
 fn largest<const N: usize>(
-    j: &[[f64; N]; N],
+    j: &[[f64; N]],
     two: impl Fn(f64, f64, f64) -> f64,
-    measure: impl Fn(&nalgebra::Complex<f64>) -> f64,
+    measure: impl Fn(&faer::complex::Complex<f64>) -> f64,
 ) -> Option<f64> {
-    if !j.iter().flatten().all(|x| x.is_finite()) {
+    let k = j.len();
+    debug_assert!(k <= N);
+    if !j.iter().all(|c| c[..k].iter().all(|x| x.is_finite())) {
         return None;
     }
-    if N == 2 {
+    if k == 2 {
         let (a, b, c, d) = (j[0][0], j[1][0], j[0][1], j[1][1]);
         let half = 0.5 * (a + d);
         let det = a * d - b * c;
         return Some(two(half, half * half - det, det));
     }
-    let m = nalgebra::DMatrix::from_fn(N, N, |r, c| j[c][r]);
-    m.complex_eigenvalues()
+    let m = faer::Mat::<f64>::from_fn(k, k, |r, c| j[c][r]);
+    match m.eigenvalues() {
+        Ok(l) => l
+            .iter()
+            .map(measure)
+            .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x))),
+        Err(_) => Some(norm_bound(j)),
+    }
+}
+
+/// min(‖B‖₁, ‖B‖∞) of the leading k × k block B of the matrix whose leading k = `j.len()`
+/// columns are `j`: a bound on every |λ| of B that needs no decomposition (each induced norm
+/// bounds the spectral radius).
+pub(crate) fn norm_bound<const N: usize>(j: &[[f64; N]]) -> f64 {
+    let k = j.len();
+    let one = j
         .iter()
-        .map(measure)
-        .try_fold(0.0_f64, |a, x| x.is_finite().then(|| a.max(x)))
+        .map(|c| c[..k].iter().map(|x| x.abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    let infinity = (0..k)
+        .map(|r| j.iter().map(|c| c[r].abs()).sum::<f64>())
+        .fold(0.0, f64::max);
+    one.min(infinity)
 }
 
 /// The cap on the step from the last ρ, and when to work it out again.
@@ -131,14 +155,15 @@ impl Cap {
         &mut self,
         h: f64,
         rejected: bool,
-        jacobian: impl FnOnce(&mut [[f64; N]; N]) -> bool,
+        states: usize,
+        jacobian: impl FnOnce(&mut [[f64; N]]) -> bool,
     ) -> f64 {
         self.since += 1;
         let near = self
             .rho
             .is_none_or(|rho| rejected || h * rho > 0.5 * RADIUS);
         if self.available && near && (self.rho.is_none() || self.since >= REFRESH) {
-            let mut j = [[0.0; N]; N];
+            let mut j = crate::stepper::columns::<N>(states);
             self.available = jacobian(&mut j);
             if self.available {
                 // A Jacobian that is not finite keeps the last ρ.
@@ -159,6 +184,7 @@ impl Cap {
 mod tests {
     use super::super::tableau::{A, B, STEP_STAGES};
     use super::*;
+    use proptest::prelude::{Just, prop_oneof};
 
     /// |R(z)| of the pair's step for y′ = λ y, z = h λ = (re, im).
     fn amplification(re: f64, im: f64) -> f64 {
@@ -265,33 +291,112 @@ mod tests {
     fn the_cap_works_rho_out_only_near_it() {
         let mut cap = Cap::new();
         let calls = std::cell::Cell::new(0);
-        let jac = |j: &mut [[f64; 2]; 2]| {
+        let jac = |j: &mut [[f64; 2]]| {
             calls.set(calls.get() + 1);
-            *j = [[0.0, -1e4], [1.0, 0.0]]; // ρ = 100
+            crate::stepper::leading(j, [[0.0, -1e4], [1.0, 0.0]]); // ρ = 100
             true
         };
         // The first accepted step works ρ out; far below the cap, no more.
-        assert_eq!(cap.limit(1e-4, false, jac), 1e-4);
+        assert_eq!(cap.limit(1e-4, false, 2, jac), 1e-4);
         for _ in 0..100 {
-            assert_eq!(cap.limit(1e-4, false, jac), 1e-4);
+            assert_eq!(cap.limit(1e-4, false, 2, jac), 1e-4);
         }
         assert_eq!(calls.get(), 1);
         // A proposal above the cap is cut to it; near it, ρ is refreshed every REFRESH steps.
         let limit = SAFETY * RADIUS / 100.0;
         for _ in 0..(3 * REFRESH) {
-            assert!((cap.limit(1.0, false, jac) - limit).abs() < 1e-15);
+            assert!((cap.limit(1.0, false, 2, jac) - limit).abs() < 1e-15);
         }
         assert_eq!(calls.get(), 4);
         // A system without a Jacobian is never capped, and never asked again.
         let mut none = Cap::new();
         let mut asked = 0;
         for _ in 0..50 {
-            let h = none.limit::<2>(1.0, true, |_| {
+            let h = none.limit::<2>(1.0, true, 2, |_| {
                 asked += 1;
                 false
             });
             assert_eq!(h, 1.0);
         }
         assert_eq!(asked, 1);
+    }
+
+    /// The three folds on `j` (of 6 states, its leading `k` columns) on a thread of their
+    /// own, with the answer or None where they took longer than `bound`.
+    fn folds_within(j: Vec<[f64; 6]>, bound: std::time::Duration) -> Option<[Option<f64>; 3]> {
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let folds = [
+                spectral_radius(&j),
+                largest_decay_rate(&j),
+                outside_sector(&j, 0.3),
+            ];
+            let _ = tx.send(folds);
+        });
+        rx.recv_timeout(bound).ok()
+    }
+
+    /// A matrix of a kind that stalls a QR iteration without a cap: 0 any, 1 zero, 2 rank
+    /// one, 3 a nilpotent shift nudged by `eps` in its corner (its eigenvalues eps^(1/k) on a
+    /// circle), 4 a permutation (every eigenvalue on the unit circle), 5 a rotation by π/2
+    /// scaled by `scale`, repeated on the diagonal (each eigenvalue twice, defective pairs).
+    fn kind_of(kind: u8, k: usize, e: &[f64], eps: f64, scale: f64) -> Vec<[f64; 6]> {
+        let mut j = vec![[0.0; 6]; k];
+        for c in 0..k {
+            for r in 0..k {
+                j[c][r] = match kind {
+                    0 => scale * e[6 * c + r],
+                    2 => scale * e[r] * e[6 + c],
+                    3 if r == c + 1 => 1.0,
+                    3 if r == 0 && c == k - 1 => eps,
+                    4 if r == (c + 1) % k => 1.0,
+                    5 if r / 2 == c / 2 && r != c && r < k - k % 2 => {
+                        if r > c { scale } else { -scale }
+                    }
+                    _ => 0.0,
+                };
+            }
+        }
+        j
+    }
+
+    proptest::proptest! {
+        // Every fold ends, on random, zero, degenerate and defective matrices, with a value
+        // that the norm bound holds (or None for an entry that is not finite). The time bound
+        // is for a hang (a creep run whose step cap never returned), not for speed.
+        #[test]
+        fn the_folds_end_on_any_matrix(
+            kind in 0_u8..6,
+            k in 2_usize..=6,
+            e in proptest::collection::vec(-1.0_f64..1.0, 36),
+            eps in prop_oneof![Just(0.0), 1e-300_f64..1e-12, 1e-12_f64..1.0],
+            scale in prop_oneof![Just(1.0), 1e-12_f64..1e12],
+        ) {
+            let j = kind_of(kind, k, &e, eps, scale);
+            let bound = norm_bound(&j);
+            let folds = folds_within(j, std::time::Duration::from_secs(20));
+            proptest::prop_assert!(folds.is_some(), "no answer within 20 s");
+            for fold in folds.unwrap() {
+                let v = fold.expect("finite entries give a value");
+                proptest::prop_assert!(v >= 0.0 && v <= bound * (1.0 + 1e-9) + 1e-300, "{v} above {bound}");
+            }
+            if kind == 1 {
+                proptest::prop_assert_eq!(spectral_radius(&kind_of(1, k, &e, eps, scale)), Some(0.0));
+            }
+        }
+    }
+
+    #[test]
+    fn the_fallback_bound_holds_the_spectrum() {
+        // diag(−3, −1 ± 7i): ‖·‖₁ = ‖·‖∞ = 8 ≥ |−1 ± 7i| = 7.07.
+        let three = [[-3.0, 0.0, 0.0], [0.0, -1.0, -7.0], [0.0, 7.0, -1.0]];
+        assert_eq!(norm_bound(&three), 8.0);
+        // Only the leading block counts: a huge entry outside it is not seen.
+        let mut j = [[0.0; 3]; 2];
+        j[0][2] = 1e300;
+        j[0][0] = -2.0;
+        j[1][1] = -5.0;
+        assert_eq!(norm_bound(&j), 5.0);
+        assert!((spectral_radius(&j).unwrap() - 5.0).abs() < 1e-15);
     }
 }

@@ -200,8 +200,8 @@ impl Ode<2> for Damped {
     fn failed(&self) -> bool {
         false
     }
-    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]; 2]) -> bool {
-        *j = [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.gamma]];
+    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
+        crate::stepper::leading(j, [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.gamma]]);
         self.with_jacobian
     }
 }

@@ -33,8 +33,8 @@ impl Ode<2> for Oscillator {
     fn failed(&self) -> bool {
         false
     }
-    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]; 2]) -> bool {
-        *j = [[0.0, -1.0], [1.0, 0.0]];
+    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
+        crate::stepper::leading(j, [[0.0, -1.0], [1.0, 0.0]]);
         true
     }
 }

@@ -49,8 +49,8 @@ impl Ode<2> for Changing {
     fn failed(&self) -> bool {
         false
     }
-    fn jacobian(&self, t: f64, _x: &[f64; 2], j: &mut [[f64; 2]; 2]) -> bool {
-        *j = [[0.0, -OMEGA0 * OMEGA0], [1.0, -self.damping(t)]];
+    fn jacobian(&self, t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
+        crate::stepper::leading(j, [[0.0, -OMEGA0 * OMEGA0], [1.0, -self.damping(t)]]);
         true
     }
 }

@@ -50,6 +50,7 @@ impl<const N: usize, const NV: usize> ViscousVariational<'_, '_, N, NV> {
 
 impl<const N: usize, const NV: usize> System for ViscousVariational<'_, '_, N, NV> {
     const N: usize = NV;
+    const SPECTRAL_STATES: usize = N;
     fn field(&self) -> &ForceField<'_> {
         self.0.field
     }

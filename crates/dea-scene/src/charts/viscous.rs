@@ -68,7 +68,14 @@ pub(super) fn charts(name: &str, outcome: &ViscousOutcome) -> Vec<Drawn> {
                 y: "damping ratio",
                 series: vec![Series::line(
                     "−Re λ / |λ|",
-                    ok_points(points, |b, m| (b * KV, m.damping_ratio)),
+                    // An overdamped vibration has no ratio below one to draw.
+                    points
+                        .iter()
+                        .filter_map(|(b, m)| {
+                            let ratio = m.as_ref().ok()?.damping_ratio?;
+                            Some((b * KV, ratio))
+                        })
+                        .collect(),
                 )],
             },
         ],

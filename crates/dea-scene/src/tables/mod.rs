@@ -18,7 +18,7 @@
 //! | fit | NAME.csv, NAME_parameters.csv | the data's two columns (`voltage,displacement`, `frequency,amplitude` or `time,displacement`) and `fitted_displacement` or `fitted_amplitude`; parameter (key path), value, std_error (SI) |
 //! | optimise | NAME.csv | each varied key, objective (m, Hz from the target, or V), critical_voltage (V), margin_active, evaluations |
 //! | creep | NAME.csv | time (s), displacement (m, D − D0) |
-//! | modes | NAME.csv | bias (V), position (m), frequency (Hz), damped_frequency (Hz), damping_ratio, slowest_relaxation (1/s), status |
+//! | modes | NAME.csv | bias (V), position (m), frequency (Hz), damped_frequency (Hz), damping_ratio, slowest_relaxation (1/s), status (`overdamped`: no damped frequency or ratio) |
 //! | dynamic-stiffness | NAME.csv | frequency (Hz, of the motion), storage (N/m), loss (N/m), equivalent_damping (N s/m) |
 //! | frequency-response of a viscoelastic film | NAME.csv | frequency (Hz), amplitude (m), mean (m, D itself), stable, largest_multiplier, [error_estimate (relative), method,] status |
 //! | pareto-front | NAME.csv | floor (V), each varied key, objective (m), critical_voltage (V), margin_active, dominated, status |

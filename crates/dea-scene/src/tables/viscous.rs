@@ -38,12 +38,16 @@ pub(super) fn tables(name: &str, outcome: &ViscousOutcome) -> Vec<Table> {
                     vec![
                         number(m.position),
                         number(m.frequency),
-                        number(m.damped_frequency),
-                        number(m.damping_ratio),
+                        m.damped_frequency.map(number).unwrap_or_default(),
+                        m.damping_ratio.map(number).unwrap_or_default(),
                         m.real_modes.last().map(|r| number(*r)).unwrap_or_default(),
                     ]
                 }));
-                row.push(status(m));
+                // An overdamped vibration has an answer without a damped frequency or ratio.
+                row.push(match m {
+                    Ok(m) if m.overdamped => "overdamped".into(),
+                    _ => status(m),
+                });
                 t.rows.push(row);
             }
             vec![t]
