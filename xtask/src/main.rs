@@ -12,11 +12,14 @@
 //!   docs/performance.md.
 //! - `cost-growth` (on the release build): how each analysis's cost grows with its work, the
 //!   fitted exponent and the two-thread speed-up, into docs/performance.md.
+//! - `soak [CASES]`: the test suite with every property test at CASES cases (10⁴ by default)
+//!   from a fresh seed (CI's seed is fixed); run it before each stop.
 
 mod figures;
 mod growth;
 mod peer;
 mod perf;
+mod soak;
 
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -41,14 +44,19 @@ fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let words: Vec<&str> = args.iter().map(String::as_str).collect();
     let result = match words.as_slice() {
-        ["reproduce-figures"] => reproduce(false),
-        ["reproduce-figures", "--check"] => reproduce(true),
+        ["reproduce-figures"] => reproduce(&root(), false),
+        ["reproduce-figures", "--check"] => reproduce(&root(), true),
         ["work-precision"] => perf::work_precision(&root()),
         ["bench-peer"] => peer::bench_peer(&root()),
         ["cost-growth"] => growth::cost_growth(&root()),
+        ["soak"] => soak::soak(&root(), soak::DEFAULT_CASES),
+        ["soak", n] if n.parse::<u32>().is_ok_and(|n| n > 0) => {
+            soak::soak(&root(), n.parse().unwrap_or(soak::DEFAULT_CASES))
+        }
         _ => {
             eprintln!(
-                "usage: cargo xtask reproduce-figures [--check] | work-precision | bench-peer | cost-growth"
+                "usage: cargo xtask reproduce-figures [--check] | work-precision | bench-peer | \
+                 cost-growth | soak [CASES]"
             );
             return ExitCode::from(2);
         }
@@ -62,7 +70,17 @@ fn main() -> ExitCode {
     }
 }
 
-fn reproduce(check: bool) -> Result<(), String> {
+/// The main job, writing into (or with `check`, comparing with) the committed files under
+/// `out` (the repository's root, or a copy of its files for a test): `docs/figures/`,
+/// `docs/figures.md` and `scenes/paper-amplitudes.csv`.
+///
+/// A figure's files are written only where one of its tables is missing or differs from the
+/// committed data by more than `--check`'s tolerance, and the amplitudes likewise; the report,
+/// whose numbers have four significant digits, where its text differs. Another CPU (glibc's
+/// libm picks FMA or AVX2 variants of exp, log, pow and sin at load time) moves the last
+/// digits of the numbers; with this the main job leaves such a checkout as it was
+/// (docs/figures.md, "The same numbers on every machine").
+fn reproduce(out: &Path, check: bool) -> Result<(), String> {
     let start = Instant::now();
     let scene = figures::paper_scene().map_err(|e| e.to_string())?;
     let mut all = Vec::new();
@@ -77,8 +95,8 @@ fn reproduce(check: bool) -> Result<(), String> {
         all.extend(figs);
     }
     let amplitudes = figures::synthetic_amplitudes(&scene).map_err(|e| e.to_string())?;
-    let amplitudes_path = root().join("scenes").join("paper-amplitudes.csv");
-    let dir = root().join("docs").join("figures");
+    let amplitudes_path = out.join("scenes").join("paper-amplitudes.csv");
+    let dir = out.join("docs").join("figures");
     if check {
         let mut problems = Vec::new();
         for f in &all {
@@ -103,17 +121,32 @@ fn reproduce(check: bool) -> Result<(), String> {
         ));
     }
     std::fs::create_dir_all(&dir).map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
+    let mut written = 0;
     for f in &all {
-        write(&dir.join(format!("fig{}.svg", f.id)), f.svg.as_bytes())?;
+        let svg = dir.join(format!("fig{}.svg", f.id));
+        let agrees = |t: &Table| compare(t, &dir.join(format!("{}.csv", t.name))).is_empty();
+        if svg.exists() && f.tables.iter().all(agrees) {
+            continue;
+        }
+        write(&svg, f.svg.as_bytes())?;
         for t in &f.tables {
             write(&dir.join(format!("{}.csv", t.name)), t.csv().as_bytes())?;
         }
+        written += 1;
     }
-    write(&amplitudes_path, amplitudes_csv(&amplitudes).as_bytes())?;
-    write(
-        &root().join("docs").join("figures.md"),
-        report(&all).as_bytes(),
-    )?;
+    if !compare_amplitudes(&amplitudes, &amplitudes_path).is_empty() {
+        write(&amplitudes_path, amplitudes_csv(&amplitudes).as_bytes())?;
+    }
+    let report_path = out.join("docs").join("figures.md");
+    let text = report(&all);
+    if std::fs::read(&report_path).ok().as_deref() != Some(text.as_bytes()) {
+        write(&report_path, text.as_bytes())?;
+    }
+    eprintln!(
+        "wrote {written} of {} figures (the others agree with the committed data within \
+         {CHECK_RELATIVE:e})",
+        all.len()
+    );
     // The timings go to the terminal only, so that running the main job leaves the checkout
     // as it was.
     print_summary(&timings, start.elapsed().as_secs_f64());
@@ -226,6 +259,25 @@ fn report(all: &[Figure]) -> String {
          as SI tables, with charts for any design. The time the reproduction takes is printed on\n\
          the terminal (and measured in [performance.md](performance.md)), not written here.\n",
     );
+    s.push_str(
+        "\n## The same numbers on every machine\n\n\
+         The last digits of these numbers depend on the CPU: glibc's libm picks FMA or AVX2 \
+         variants of exp, log, pow and sin when a program loads, and each rounds a few results \
+         differently. On an AMD EPYC with AVX-512, the data committed from another machine \
+         differed from the recomputed data in 19 of its 20 CSV tables (in none of the SVG \
+         charts or the amplitudes), every number within the \
+         check's tolerance; with glibc's FMA and AVX2 variants switched off \
+         (`GLIBC_TUNABLES=glibc.cpu.hwcaps=-AVX2,-FMA`) 5 tables differ again from that \
+         machine's own. Making every computation bit for bit the same on every instruction set \
+         would mean replacing the libm, so the main job instead writes a figure's files only \
+         where one of its tables differs from the committed data by more than `--check`'s \
+         tolerance (relative 1e-6, with a floor of 1e-6 of the column's largest magnitude), \
+         and this report only where its text (four significant digits) differs. A clone stays \
+         clean on any machine, and `--check` means what it did: the recomputed data agree \
+         with the committed data to that tolerance. A test runs the main job on the other \
+         libm path in a copy of the committed files and checks that it leaves every one \
+         as it was (xtask's `the_main_job_on_another_path_leaves_the_committed_files_alone`).\n",
+    );
     s.push_str(CHANGES);
     for f in all {
         s.push_str(&format!(
@@ -321,6 +373,66 @@ mod tests {
     /// of the workspace with xtask's own features (7 min 43 s of a CI run before this test).
     #[test]
     fn the_figures_match_the_committed_data() {
-        assert_eq!(super::reproduce(true), Ok(()));
+        assert_eq!(super::reproduce(&super::root(), true), Ok(()));
+    }
+
+    /// glibc's hardware capabilities that select its libm variants: without them exp, log,
+    /// pow, sin and cos take their SSE2 paths, whose last bits differ from the FMA ones.
+    const OTHER_PATH: &str = "glibc.cpu.hwcaps=-AVX2,-FMA,-AVX512F,-AVX2_Usable,-FMA_Usable";
+
+    /// The main job on the other libm path, in a copy of the committed files: it leaves every
+    /// one of them as it was (what `git status --porcelain` would show empty). The work is
+    /// done by [`main_job_in_a_copy`], run as a child process so that glibc reads the tunable
+    /// at start.
+    #[test]
+    fn the_main_job_on_another_path_leaves_the_committed_files_alone() {
+        let out = std::process::Command::new(std::env::current_exe().unwrap())
+            .args([
+                "--exact",
+                "tests::main_job_in_a_copy",
+                "--ignored",
+                "--nocapture",
+            ])
+            .env("GLIBC_TUNABLES", OTHER_PATH)
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stderr).into_owned()
+            + &String::from_utf8_lossy(&out.stdout);
+        assert!(out.status.success(), "{text}");
+        assert!(text.contains("1 passed"), "the child ran no test: {text}");
+    }
+
+    #[test]
+    #[ignore = "run by the_main_job_on_another_path_leaves_the_committed_files_alone"]
+    fn main_job_in_a_copy() {
+        use std::fs;
+        let root = super::root();
+        let tmp = tempfile::tempdir().unwrap();
+        let files: Vec<std::path::PathBuf> = fs::read_dir(root.join("docs/figures"))
+            .unwrap()
+            .map(|e| e.unwrap().path().strip_prefix(&root).unwrap().to_path_buf())
+            .chain([
+                "docs/figures.md".into(),
+                "scenes/paper-amplitudes.csv".into(),
+            ])
+            .collect();
+        for f in &files {
+            fs::create_dir_all(tmp.path().join(f).parent().unwrap()).unwrap();
+            fs::copy(root.join(f), tmp.path().join(f)).unwrap();
+        }
+        super::reproduce(tmp.path(), false).unwrap();
+        let changed: Vec<_> = files
+            .iter()
+            .filter(|f| fs::read(root.join(f)).unwrap() != fs::read(tmp.path().join(f)).unwrap())
+            .collect();
+        assert!(changed.is_empty(), "the main job rewrote {changed:?}");
+        let mut listed: Vec<_> = fs::read_dir(tmp.path().join("docs/figures"))
+            .unwrap()
+            .collect();
+        listed.retain(|e| {
+            let p = e.as_ref().unwrap().path();
+            !files.iter().any(|f| tmp.path().join(f) == p)
+        });
+        assert!(listed.is_empty(), "new files: {listed:?}");
     }
 }

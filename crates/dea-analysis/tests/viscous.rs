@@ -326,7 +326,10 @@ fn characteristic(v: &ViscousModel, bias: f64, zeta: f64, s: (f64, f64)) -> ((f6
     let (sr, si) = s;
     let (s2r, s2i) = (sr * sr - si * si, 2.0 * sr * si);
     let g = (m * s2r + zeta * sr + kr, m * s2i + zeta * si + ki);
-    (g, m * sr.hypot(si).powi(2) + zeta * sr.hypot(si) + kr.hypot(ki))
+    (
+        g,
+        m * sr.hypot(si).powi(2) + zeta * sr.hypot(si) + kr.hypot(ki),
+    )
 }
 
 /// Runs `f` on a thread with a 2 MiB stack, the size of a parallel study's threads.
@@ -399,7 +402,11 @@ fn six_branches_answer_on_a_two_mebibyte_stack() {
         let c = creep(&v, 3000.0, 2000.0, 0.05, &SolverOptions::default()).unwrap();
         let end = *c.run.trajectory.position.last().unwrap();
         let gap = c.relaxed - c.instantaneous;
-        assert!((end - c.relaxed).abs() < 1e-6 * gap, "{end} against {}", c.relaxed);
+        assert!(
+            (end - c.relaxed).abs() < 1e-6 * gap,
+            "{end} against {}",
+            c.relaxed
+        );
     });
 }
 
@@ -432,7 +439,11 @@ fn a_creep_near_the_relaxed_state_ends() {
     let (c, fine) = (at(1e-8), at(1e-9));
     let gap = c.relaxed - c.instantaneous;
     let end = *c.run.trajectory.position.last().unwrap();
-    assert!((end - c.relaxed).abs() < 1e-8 * gap, "{end} against {}", c.relaxed);
+    assert!(
+        (end - c.relaxed).abs() < 1e-8 * gap,
+        "{end} against {}",
+        c.relaxed
+    );
     let worst = c
         .run
         .trajectory
@@ -459,7 +470,9 @@ fn eq12_on_a_viscous_film_is_overdamped_not_unstable() {
     let g = |s: f64| characteristic(&v, 0.0, zeta, (s, 0.0)).0.0;
     let mut roots = Vec::new();
     #[allow(clippy::cast_precision_loss)]
-    let grid: Vec<f64> = (0..=4000).map(|i| -10f64.powf(-1.0 + 6.0 * i as f64 / 4000.0)).collect();
+    let grid: Vec<f64> = (0..=4000)
+        .map(|i| -10f64.powf(-1.0 + 6.0 * i as f64 / 4000.0))
+        .collect();
     for w in grid.windows(2) {
         let (mut lo, mut hi) = (w[0], w[1]);
         if g(lo).signum() == g(hi).signum() {
@@ -508,7 +521,10 @@ fn eq12_where_it_is_light_gives_the_fixed_point_of_the_pair() {
     assert!(!modes.overdamped, "{modes:?}");
     let fd = modes.damped_frequency.unwrap();
     let zeta = v.model().damping().at_frequency(fd);
-    let lambda = (-modes.damping_ratio.unwrap() * modes.frequency * TAU, fd * TAU);
+    let lambda = (
+        -modes.damping_ratio.unwrap() * modes.frequency * TAU,
+        fd * TAU,
+    );
     let (g, scale) = characteristic(&v, 0.0, zeta, lambda);
     assert!(g.0.hypot(g.1) < 1e-9 * scale, "{g:?} of {scale} at {fd} Hz");
 }

@@ -108,15 +108,15 @@ pub enum Command {
     Response {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Φac, in V.
+        /// Φac, in V [default: the scene's drive.amplitude].
         #[arg(long, allow_negative_numbers = true)]
-        amplitude: f64,
+        amplitude: Option<f64>,
         /// Drive frequencies, as START:STOP:N in Hz.
         #[arg(long, allow_hyphen_values = true)]
         frequencies: String,
-        /// Φdc, in V.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
+        /// Φdc, in V [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
         /// The steady-state method: harmonic-balance (fast; falls back to shooting where it
         /// does not converge; the default) or shooting (exact to the ODE tolerance).
         #[arg(long, value_enum)]
@@ -149,13 +149,14 @@ pub enum Command {
         /// Where it heads (Hz or V).
         #[arg(long, allow_negative_numbers = true)]
         to: f64,
-        /// Φac, in V, where it does not vary.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        amplitude: f64,
-        /// Φdc, in V, where it does not vary.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
-        /// f, in Hz, where it does not vary (needed for --parameter amplitude or bias).
+        /// Φac, in V, where it does not vary [default: the scene's drive.amplitude].
+        #[arg(long, allow_negative_numbers = true)]
+        amplitude: Option<f64>,
+        /// Φdc, in V, where it does not vary [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
+        /// f, in Hz, where it does not vary (needed for --parameter amplitude or bias)
+        /// [default: the scene's drive.frequency].
         #[arg(long, allow_negative_numbers = true)]
         frequency: Option<f64>,
         /// The orbits' method: harmonic-balance (Hill's multipliers) or shooting (the
@@ -177,9 +178,9 @@ pub enum Command {
         /// Drive frequencies, as START:STOP:N in Hz.
         #[arg(long, allow_hyphen_values = true)]
         frequencies: String,
-        /// Φdc, in V.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
+        /// Φdc, in V [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
     },
     /// A stroboscopic bifurcation diagram: for each Φac (V) in turn, the response settled from
     /// the previous one's state, its Poincaré points once a forcing period (D − D0 in m, Ḋ in
@@ -188,15 +189,15 @@ pub enum Command {
     Bifurcation {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// f, in Hz.
+        /// f, in Hz [default: the scene's drive.frequency].
         #[arg(long, allow_negative_numbers = true)]
-        frequency: f64,
+        frequency: Option<f64>,
         /// Φac values, as START:STOP:N in V.
         #[arg(long, allow_hyphen_values = true)]
         amplitudes: String,
-        /// Φdc, in V.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
+        /// Φdc, in V [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
         /// Poincaré points recorded at each amplitude.
         #[arg(long, default_value_t = 100)]
         points: usize,
@@ -283,15 +284,15 @@ pub enum Command {
         /// The record's length, in s.
         #[arg(long, allow_negative_numbers = true)]
         duration: f64,
-        /// Φac, in V.
+        /// Φac, in V [default: the scene's drive.amplitude].
         #[arg(long, allow_negative_numbers = true)]
-        amplitude: f64,
+        amplitude: Option<f64>,
         /// Samples per second, in Hz.
         #[arg(long, allow_negative_numbers = true)]
         sample_rate: f64,
-        /// Φdc, in V.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
+        /// Φdc, in V [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
     },
     /// A transient from rest at D0 under Φdc + Φac sin(2πft), sampled at a rate (Hz) for a
     /// duration (s): time (s), displacement D − D0 (m), velocity (m/s). Needs actuator.mass
@@ -299,15 +300,15 @@ pub enum Command {
     Simulate {
         /// The scene file (TOML).
         scene: PathBuf,
-        /// Φac, in V.
+        /// Φac, in V [default: the scene's drive.amplitude].
         #[arg(long, allow_negative_numbers = true)]
-        amplitude: f64,
-        /// f, in Hz.
+        amplitude: Option<f64>,
+        /// f, in Hz [default: the scene's drive.frequency].
         #[arg(long, allow_negative_numbers = true)]
-        frequency: f64,
-        /// Φdc, in V.
-        #[arg(long, default_value_t = 0.0, allow_negative_numbers = true)]
-        bias: f64,
+        frequency: Option<f64>,
+        /// Φdc, in V [default: the scene's drive.bias, else 0].
+        #[arg(long, allow_negative_numbers = true)]
+        bias: Option<f64>,
         /// The duration, in s.
         #[arg(long, allow_negative_numbers = true)]
         duration: f64,
@@ -412,6 +413,30 @@ pub enum ParameterArg {
 pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
     dea_scene::values::parse_range(&format!("--{name}"), text)
         .map_err(|e| CliError::Input(e.to_string().replace("scene file: ", "")))
+}
+
+/// Φac, Φdc or f of a drive command (`name`: amplitude, bias or frequency, the flag's name and
+/// the `[drive]` key's alike): the flag where it is given, else the scene's `drive.NAME`, else
+/// `fallback` (Φdc's 0 V); with none of them an input error (exit 2) naming both.
+pub(crate) fn drive_arg(
+    scene: &dea_scene::Scene,
+    name: &str,
+    flag: Option<f64>,
+    fallback: Option<f64>,
+) -> Result<f64, CliError> {
+    let table = scene.drive.unwrap_or_default();
+    let from_scene = match name {
+        "amplitude" => table.amplitude,
+        "bias" => table.bias,
+        "frequency" => table.frequency,
+        _ => None,
+    };
+    match flag.or(from_scene).or(fallback) {
+        Some(v) => finite_arg(name, v),
+        None => Err(CliError::Input(format!(
+            "missing --{name}: give it, or drive.{name} in the scene"
+        ))),
+    }
 }
 
 pub(crate) fn finite_arg(name: &str, v: f64) -> Result<f64, CliError> {

@@ -28,7 +28,7 @@ pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Csv, Output, write_atomically};
 
-use args::finite_arg;
+use args::{drive_arg, finite_arg};
 
 /// Reads and parses a scene file (`-`: standard input), reading at most
 /// [`dea_scene::scene::MAX_SCENE_BYTES`] whatever the file is.
@@ -85,9 +85,9 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             let method = args::response_method(*method, *harmonics, *tolerance, s.tolerance()?)?;
             questions::response(
                 &s,
-                finite_arg("amplitude", *amplitude)?,
+                drive_arg(&s, "amplitude", *amplitude, None)?,
                 &f,
-                finite_arg("bias", *bias)?,
+                drive_arg(&s, "bias", *bias, Some(0.0))?,
                 method,
             )
         }
@@ -139,14 +139,17 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             amplitude,
             sample_rate,
             bias,
-        } => questions::sweep(
-            &read_scene(scene)?,
-            finite_arg("bias", *bias)?,
-            finite_arg("amplitude", *amplitude)?,
-            (*start, *rate),
-            *duration,
-            *sample_rate,
-        ),
+        } => {
+            let s = read_scene(scene)?;
+            questions::sweep(
+                &s,
+                drive_arg(&s, "bias", *bias, Some(0.0))?,
+                drive_arg(&s, "amplitude", *amplitude, None)?,
+                (*start, *rate),
+                *duration,
+                *sample_rate,
+            )
+        }
         Command::Bifurcation {
             scene,
             frequency,
@@ -159,9 +162,9 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             let a = parse_range("amplitudes", amplitudes)?;
             questions::bifurcation(
                 &s,
-                *frequency,
+                drive_arg(&s, "frequency", *frequency, None)?,
                 &a,
-                finite_arg("bias", *bias)?,
+                drive_arg(&s, "bias", *bias, Some(0.0))?,
                 *points,
                 *settle_periods,
             )
@@ -176,19 +179,33 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             frequency,
             method,
             harmonics,
-        } => branch::branch(
-            &read_scene(scene)?,
-            &branch::BranchArgs {
-                parameter: *parameter,
-                from: *from,
-                to: *to,
-                amplitude: *amplitude,
-                bias: *bias,
-                frequency: *frequency,
-                method: *method,
-                harmonics: *harmonics,
-            },
-        ),
+        } => {
+            let s = read_scene(scene)?;
+            // The parameter that varies needs no fixed value.
+            let varies = |p: ParameterArg| (*parameter == p).then_some(0.0);
+            let frequency = match parameter {
+                ParameterArg::Frequency => None,
+                _ => Some(drive_arg(&s, "frequency", *frequency, None)?),
+            };
+            branch::branch(
+                &s,
+                &branch::BranchArgs {
+                    parameter: *parameter,
+                    from: *from,
+                    to: *to,
+                    amplitude: drive_arg(
+                        &s,
+                        "amplitude",
+                        *amplitude,
+                        varies(ParameterArg::Amplitude),
+                    )?,
+                    bias: drive_arg(&s, "bias", *bias, Some(0.0))?,
+                    frequency,
+                    method: *method,
+                    harmonics: *harmonics,
+                },
+            )
+        }
         Command::Envelope {
             scene,
             frequencies,
@@ -196,7 +213,7 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         } => {
             let s = read_scene(scene)?;
             let f = parse_range("frequencies", frequencies)?;
-            questions::envelope(&s, &f, finite_arg("bias", *bias)?)
+            questions::envelope(&s, &f, drive_arg(&s, "bias", *bias, Some(0.0))?)
         }
         Command::Simulate {
             scene,
@@ -214,11 +231,12 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                     "invalid --tolerance {t}: must be a finite positive error in D, in m"
                 )));
             }
+            let s = read_scene(scene)?;
             questions::simulate(
-                &read_scene(scene)?,
-                finite_arg("amplitude", *amplitude)?,
-                *frequency,
-                finite_arg("bias", *bias)?,
+                &s,
+                drive_arg(&s, "amplitude", *amplitude, None)?,
+                drive_arg(&s, "frequency", *frequency, None)?,
+                drive_arg(&s, "bias", *bias, Some(0.0))?,
                 *duration,
                 *sample_rate,
                 *tolerance,

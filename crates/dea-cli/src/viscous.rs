@@ -56,7 +56,9 @@ pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
             m.bias.to_string(),
             m.position.to_string(),
             m.frequency.to_string(),
-            m.damped_frequency.map(|f| f.to_string()).unwrap_or_default(),
+            m.damped_frequency
+                .map(|f| f.to_string())
+                .unwrap_or_default(),
             m.damping_ratio.map(|z| z.to_string()).unwrap_or_default(),
             m.overdamped.to_string(),
         ]),

@@ -654,3 +654,172 @@ fn bifurcation_reports_period_and_exponent() {
         assert_input_error(&dea(&a), needle);
     }
 }
+
+/// The drive commands take Φac, Φdc and f from the scene's `[drive]` where a flag is absent,
+/// a flag overrides it, and with neither a needed value is exit 2 naming the flag and the key.
+#[test]
+fn the_drive_commands_default_to_the_scenes_drive() {
+    let design = PAPER.split("[[study]]").next().unwrap();
+    let with = design.replace(
+        "[drive]\namplitude = 2000.0",
+        "[drive]\namplitude = 1500.0\nbias = 500.0\nfrequency = 24.0",
+    );
+    assert_ne!(with, design, "the paper scene's [drive] table moved");
+    let scene = scene_file("drive.toml", with.as_bytes());
+    let bare = scene_file(
+        "no-drive.toml",
+        design.replace("[drive]\namplitude = 2000.0", "").as_bytes(),
+    );
+    let s = path(&scene);
+    let same = |a: &[&str], b: &[&str]| {
+        let (x, y) = (dea(a), dea(b));
+        assert_eq!(json(&x), json(&y), "{a:?} against {b:?}");
+    };
+    same(
+        &["response", s, "--frequencies", "20:24:3"],
+        &[
+            "response",
+            s,
+            "--frequencies",
+            "20:24:3",
+            "--amplitude",
+            "1500",
+            "--bias",
+            "500",
+        ],
+    );
+    same(
+        &["simulate", s, "--duration", "0.05", "--sample-rate", "200"],
+        &[
+            "simulate",
+            s,
+            "--duration",
+            "0.05",
+            "--sample-rate",
+            "200",
+            "--amplitude",
+            "1500",
+            "--frequency",
+            "24",
+            "--bias",
+            "500",
+        ],
+    );
+    same(
+        &["envelope", s, "--frequencies", "20:30:2"],
+        &["envelope", s, "--frequencies", "20:30:2", "--bias", "500"],
+    );
+    same(
+        &[
+            "bifurcation",
+            s,
+            "--amplitudes",
+            "1000:1500:2",
+            "--points",
+            "4",
+        ],
+        &[
+            "bifurcation",
+            s,
+            "--amplitudes",
+            "1000:1500:2",
+            "--points",
+            "4",
+            "--frequency",
+            "24",
+            "--bias",
+            "500",
+        ],
+    );
+    same(
+        &[
+            "branch",
+            s,
+            "--parameter",
+            "amplitude",
+            "--from",
+            "1000",
+            "--to",
+            "1200",
+        ],
+        &[
+            "branch",
+            s,
+            "--parameter",
+            "amplitude",
+            "--from",
+            "1000",
+            "--to",
+            "1200",
+            "--frequency",
+            "24",
+            "--bias",
+            "500",
+        ],
+    );
+    same(
+        &[
+            "sweep",
+            s,
+            "--start",
+            "20",
+            "--rate",
+            "10",
+            "--duration",
+            "0.2",
+            "--sample-rate",
+            "500",
+        ],
+        &[
+            "sweep",
+            s,
+            "--start",
+            "20",
+            "--rate",
+            "10",
+            "--duration",
+            "0.2",
+            "--sample-rate",
+            "500",
+            "--amplitude",
+            "1500",
+            "--bias",
+            "500",
+        ],
+    );
+    // A flag overrides the scene.
+    let over = json(&dea(&[
+        "response",
+        s,
+        "--frequencies",
+        "24:24:1",
+        "--amplitude",
+        "1000",
+    ]));
+    let at = json(&dea(&["response", s, "--frequencies", "24:24:1"]));
+    assert_ne!(over["points"][0]["amplitude"], at["points"][0]["amplitude"]);
+    // Neither: exit 2 naming both; Φdc alone has a default, 0 V.
+    let b = path(&bare);
+    assert_input_error(
+        &dea(&["response", b, "--frequencies", "20:24:3"]),
+        "--amplitude: give it, or drive.amplitude",
+    );
+    assert_input_error(
+        &dea(&[
+            "simulate",
+            b,
+            "--amplitude",
+            "100",
+            "--duration",
+            "0.1",
+            "--sample-rate",
+            "10",
+        ]),
+        "--frequency: give it, or drive.frequency",
+    );
+    assert_input_error(
+        &dea(&["branch", b, "--from", "20", "--to", "24"]),
+        "--amplitude: give it, or drive.amplitude",
+    );
+    json(&dea(&["envelope", b, "--frequencies", "20:30:2"]));
+}

@@ -88,7 +88,8 @@ impl<O: Ode<N>, const N: usize> Ode<N> for Counting<'_, O> {
         self.ode.failed()
     }
     fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]]) -> bool {
-        self.evaluations.set(self.evaluations.get() + j.len() as u64);
+        self.evaluations
+            .set(self.evaluations.get() + j.len() as u64);
         self.ode.jacobian(t, x, j)
     }
     fn spectral_states(&self) -> usize {

@@ -182,12 +182,12 @@ fn six_branches_run_every_viscous_kind_on_a_parallel_studys_stack() {
             .spawn(move || {
                 let r = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
                 match r.outcome {
-                    Outcome::Viscous(ViscousOutcome::Response { points, .. }) => {
-                        points.iter().all(|(_, o)| o.as_ref().is_ok_and(|o| o.multipliers.len() == 26))
-                    }
-                    Outcome::Viscous(ViscousOutcome::Modes(points)) => {
-                        points.iter().all(|(_, m)| m.as_ref().is_ok_and(|m| m.real_modes.len() == 24))
-                    }
+                    Outcome::Viscous(ViscousOutcome::Response { points, .. }) => points
+                        .iter()
+                        .all(|(_, o)| o.as_ref().is_ok_and(|o| o.multipliers.len() == 26)),
+                    Outcome::Viscous(ViscousOutcome::Modes(points)) => points
+                        .iter()
+                        .all(|(_, m)| m.as_ref().is_ok_and(|m| m.real_modes.len() == 24)),
                     _ => true,
                 }
             })

@@ -351,7 +351,11 @@ mod tests {
                     3 if r == 0 && c == k - 1 => eps,
                     4 if r == (c + 1) % k => 1.0,
                     5 if r / 2 == c / 2 && r != c && r < k - k % 2 => {
-                        if r > c { scale } else { -scale }
+                        if r > c {
+                            scale
+                        } else {
+                            -scale
+                        }
                     }
                     _ => 0.0,
                 };

@@ -201,7 +201,10 @@ impl Ode<2> for Damped {
         false
     }
     fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
-        crate::stepper::leading(j, [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.gamma]]);
+        crate::stepper::leading(
+            j,
+            [[0.0, -self.omega * self.omega], [1.0, -2.0 * self.gamma]],
+        );
         self.with_jacobian
     }
 }
