@@ -228,6 +228,12 @@ fn print_summary(timings: &[(&str, usize, f64)], total: f64) {
 
 /// Changes to the committed figure data that a commit made on purpose, newest first.
 const CHANGES: &str = "\n## Changes to the figure data\n\n\
+- 2026-12-20: the envelope continues each orbit past the static failure voltage (12.51 kV), \
+which capped it before (`static-failure`), and ends where the cycle meets a limit: every one \
+of the 61 frequencies now ends at breakdown on the orbit or at the upper frame. Above the 2f \
+resonance the limit rises to 14.15 kV at 23.5 Hz (ζ = 0.181 N s/m) and falls to 12.77 kV at \
+40 Hz; with Eq. 12 the low frequencies end at 12.66 kV. Only `envelope.csv` and its chart \
+change.\n\
 - 2026-12-13: new, beyond the paper: the safe operating envelope (`envelope.csv`, \
 `figenvelope.svg`). No existing table changes.\n\
 - 2026-12-13: the figures are computed by running the studies of `scenes/paper.toml` through \

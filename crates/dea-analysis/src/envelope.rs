@@ -9,7 +9,13 @@
 //! of the static failure voltage still meets it: that locates the limit to the tolerance. A Newton that no longer
 //! converges from an orbit a tolerance away is the branch turning back in Φac: a `fold`,
 //! unless that orbit is within one step's reach of a frame, which is then the limit.
-
+//!
+//! Φdc + Φac may pass the static failure voltage: the orbit does not sit at the static
+//! equilibrium, and at the voltage's peak its stretch is not the static one, so the limit is
+//! what the cycle meets (above the 2f resonance of the paper's design at ζ = 0.05 N s/m,
+//! breakdown on the orbit at 12.93 kV where the static curve breaks down at 12.51 kV). The
+//! continuation is bounded: past [`SEARCH_BOUND`] times the static failure voltage it stops
+//! with `search-bound`.
 use dea_dynamics::Model;
 use dea_numerics::check;
 use rayon::prelude::*;
@@ -19,7 +25,12 @@ use crate::error::AnalysisError;
 use crate::failure::{FailureOptions, failure};
 use crate::forcing::SineDrive;
 use crate::margins::OrbitMargins;
-use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
+use crate::shooting::{PeriodicOrbit, ShootingOptions, orbit_past_static_failure, periodic_orbit};
+
+/// The envelope's continuation stops at this multiple of the static failure voltage (less
+/// |Φdc|) with every limit still ahead: no design tried comes near it (the film breaks down on
+/// its orbit first), but the search is bounded.
+pub const SEARCH_BOUND: f64 = 4.0;
 
 /// What ends the envelope at a frequency.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -37,8 +48,13 @@ pub enum Limit {
     Unstable,
     /// The branch turns back in Φac (shooting no longer converges next to the last orbit).
     Fold,
-    /// Φdc + Φac reaches the static failure voltage without any other limit first.
+    /// Φdc + Φac reaches the static failure voltage without any other limit first. No
+    /// longer produced by [`envelope`], which continues the orbit past that voltage; kept so
+    /// that earlier outputs still read.
     StaticFailure,
+    /// Φac reached [`SEARCH_BOUND`] times the static failure voltage (less |Φdc|) with the
+    /// orbit inside every limit.
+    SearchBound,
 }
 
 impl Limit {
@@ -53,6 +69,7 @@ impl Limit {
             Self::Unstable => "unstable",
             Self::Fold => "fold",
             Self::StaticFailure => "static-failure",
+            Self::SearchBound => "search-bound",
         }
     }
 }
@@ -150,11 +167,6 @@ fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
     Some(match f.kind {
         FailureKind::LowerFrame => Limit::LowerFrame,
         FailureKind::UpperFrame => Limit::UpperFrame,
-        FailureKind::LossOfTension | FailureKind::ElectricalBreakdown
-            if matches!(e, AnalysisError::PastFailure { .. }) =>
-        {
-            Limit::StaticFailure
-        }
         FailureKind::LossOfTension => Limit::LossOfTension,
         FailureKind::ElectricalBreakdown => Limit::ElectricalBreakdown,
         // The envelope shoots at fixed settings: a missed tolerance cannot arise.
@@ -212,7 +224,11 @@ fn envelope_at(
     let tol = options.tolerance * static_voltage;
     let orbit_at = |phi: f64, guess: Option<[f64; 2]>| -> Result<PeriodicOrbit, AnalysisError> {
         let forcing = SineDrive::new(bias, phi)?.at(frequency)?;
-        periodic_orbit(model, &forcing, guess, &options.shooting)
+        match guess {
+            // Continued from the last orbit: past the static failure voltage too.
+            Some(g) => orbit_past_static_failure(model, &forcing, Some(g), &options.shooting),
+            None => periodic_orbit(model, &forcing, None, &options.shooting),
+        }
     };
     // One trial: inside every limit (the orbit), or the limit met.
     let trial = |phi: f64,
@@ -236,18 +252,16 @@ fn envelope_at(
             orbit_at(tol.min(room) * 1e-3, None)?
         }
     };
+    let bound = SEARCH_BOUND * room;
     let limit = loop {
-        let phi = (good_phi + step).min(room);
+        let phi = (good_phi + step).min(bound);
         if phi <= good_phi {
-            break Limit::StaticFailure;
+            break Limit::SearchBound;
         }
         match trial(phi, Some(good.start))? {
             Ok(o) => {
                 good_phi = phi;
                 good = o;
-                if phi >= room {
-                    break Limit::StaticFailure;
-                }
                 step = (1.5 * step).min(options.first_step * room);
             }
             // Halve the step until the limit is bracketed within a tolerance or the branch is

@@ -135,6 +135,21 @@ pub fn periodic_orbit(
 ) -> Result<PeriodicOrbit, AnalysisError> {
     options.validate()?;
     forcing.check_below_failure(model)?;
+    orbit_past_static_failure(model, forcing, guess, options)
+}
+
+/// [`periodic_orbit`] without its refusal of a drive whose peak Φdc + Φac reaches the static
+/// failure voltage: the orbit does not sit at the static equilibrium, and its own margins
+/// ([`PeriodicOrbit::margins`]) say whether its cycle meets a limit (the envelope continues
+/// orbits that far). Without a `guess` the drive's root-mean-square voltage must have an
+/// equilibrium.
+pub fn orbit_past_static_failure(
+    model: &Model,
+    forcing: &SineForcing,
+    guess: Option<[f64; 2]>,
+    options: &ShootingOptions,
+) -> Result<PeriodicOrbit, AnalysisError> {
+    options.validate()?;
     let (frequency, period) = (forcing.frequency(), forcing.period());
     let drive = &forcing.to_drive();
     let x0 = match guess {

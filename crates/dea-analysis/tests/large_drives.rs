@@ -16,7 +16,7 @@ use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
 use dea_analysis::reasons::FailureKind;
 use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response};
-use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_analysis::shooting::{ShootingOptions, orbit_past_static_failure, periodic_orbit};
 use dea_dynamics::{Damping, Model};
 
 fn light() -> Model {
@@ -144,7 +144,7 @@ fn the_harmonic_series_starts_where_the_orbit_starts() {
 
 #[test]
 fn the_envelope_limit_is_where_a_margin_crosses_zero() {
-    use dea_analysis::envelope::{EnvelopeOptions, Limit, envelope};
+    use dea_analysis::envelope::{EnvelopeOptions, Limit, SEARCH_BOUND, envelope};
     let model = light();
     let options = EnvelopeOptions::default();
     let freqs = [12.0, 23.0, 40.0];
@@ -155,14 +155,15 @@ fn the_envelope_limit_is_where_a_margin_crosses_zero() {
         .collect();
     let tol = options.tolerance * 12.51e3;
     for p in &e {
+        // The orbit is continued past the static failure voltage where it stays inside.
         assert!(
-            p.amplitude_limit > 0.0 && p.amplitude_limit <= 12.51e3,
+            p.amplitude_limit > 0.0 && p.amplitude_limit < SEARCH_BOUND * 12.51e3,
             "{p:?}"
         );
         assert!(p.stroke > 0.0);
         let at = |phi: f64| {
             let forcing = SineDrive::new(0.0, phi).unwrap().at(p.frequency).unwrap();
-            periodic_orbit(&model, &forcing, None, &ShootingOptions::default())
+            orbit_past_static_failure(&model, &forcing, None, &ShootingOptions::default())
         };
         // Just below: inside every limit.
         let below = at(p.amplitude_limit).unwrap();
@@ -170,9 +171,10 @@ fn the_envelope_limit_is_where_a_margin_crosses_zero() {
         assert!(below.stable && m.lower_frame.value > 0.0 && m.upper_frame.value > 0.0);
         assert!(m.loss_of_tension.value > 0.0 && m.breakdown.value > 0.0);
         // Just above: outside the named one (or no orbit there at all).
-        if p.limit == Limit::StaticFailure {
-            continue;
-        }
+        assert!(
+            !matches!(p.limit, Limit::StaticFailure | Limit::SearchBound),
+            "{p:?}"
+        );
         match at(p.amplitude_limit + 2.0 * tol) {
             Ok(o) => {
                 let m = o.margins;
@@ -182,7 +184,7 @@ fn the_envelope_limit_is_where_a_margin_crosses_zero() {
                     Limit::LossOfTension => m.loss_of_tension.value < 0.0,
                     Limit::ElectricalBreakdown => m.breakdown.value < 0.0,
                     Limit::Unstable => !o.stable,
-                    Limit::Fold | Limit::StaticFailure => false,
+                    Limit::Fold | Limit::StaticFailure | Limit::SearchBound => false,
                 };
                 assert!(
                     outside,
@@ -266,4 +268,20 @@ fn an_envelope_that_ends_grazing_a_frame_names_the_frame() {
     }
     let tol = EnvelopeOptions::default().tolerance * 12.51e3;
     assert!((limits[0] - limits[1]).abs() <= tol, "{limits:?}");
+}
+
+#[test]
+fn above_the_2f_resonance_the_envelope_passes_the_static_failure_voltage() {
+    // At 30 Hz with ζ = 0.05 N s/m the orbit stays inside every limit past the static
+    // breakdown at 12.51 kV: an independent continuation in Φac (the defects issue) finds it
+    // crossing breakdown on the orbit at 12.93 kV.
+    use dea_analysis::envelope::{EnvelopeOptions, Limit, envelope};
+    let model = Model::paper()
+        .with_damping(Damping::Constant(0.05))
+        .unwrap();
+    let e = envelope(&model, 0.0, &[30.0], &EnvelopeOptions::default()).unwrap();
+    let p = e[0].as_ref().unwrap();
+    assert_eq!(p.limit, Limit::ElectricalBreakdown, "{p:?}");
+    assert!((p.amplitude_limit / 12.93e3 - 1.0).abs() < 5e-3, "{p:?}");
+    assert!(p.amplitude_limit > 12.51e3, "{p:?}");
 }

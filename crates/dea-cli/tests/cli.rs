@@ -591,11 +591,13 @@ fn envelope_names_the_limit_at_each_frequency() {
         "unstable",
         "fold",
         "static-failure",
+        "search-bound",
     ];
     for q in points {
         assert!(known.contains(&q["limit"].as_str().unwrap()), "{q}");
         let a = q["amplitude_limit"].as_f64().unwrap();
-        assert!(a > 0.0 && a <= 12.51e3 * 1.001, "{q}");
+        // Past the static failure voltage (12.51 kV) where the orbit stays inside every limit.
+        assert!(a > 0.0 && a < 4.0 * 12.51e3, "{q}");
         assert!(q["stroke"].as_f64().unwrap() > 0.0);
     }
     for (range, needle) in [

@@ -370,22 +370,28 @@ pub fn envelope(d: &Envelopes) -> Prose {
                 )
             })
     };
-    let bounded = |e: &[dea_analysis::envelope::EnvelopePoint]| {
+    // Frequencies whose orbit stays inside every limit past the static failure voltage.
+    let beyond = |e: &[dea_analysis::envelope::EnvelopePoint]| {
         e.iter()
-            .filter(|p| p.limit == dea_analysis::envelope::Limit::StaticFailure)
+            .filter(|p| p.amplitude_limit > d.static_failure)
             .count()
+    };
+    let highest = |e: &[dea_analysis::envelope::EnvelopePoint]| {
+        e.iter().map(|p| p.amplitude_limit).fold(0.0, f64::max) * 1e-3
     };
     prose(
         "Beyond the paper: the safe operating envelope without bias",
         "The paper's failure analysis is static (first failure at 12.51 kV in the model); it does not bound the dynamic drive.",
         format!(
-            "The largest Φac whose orbit, continued from a small drive, stays stable, inside the frames and below the film's loss of tension and breakdown over its whole cycle: lowest {} with ζ = 0.181 N s/m, {} with Eq. 12. Near the 2f resonance the block reaches the upper frame well below the static failure voltage; at {} of {} frequencies (ζ = 0.181) and {} of {} (Eq. 12) the static failure voltage is reached first. See docs/dynamics.md.",
+            "The largest Φac whose orbit, continued from a small drive, stays stable, inside the frames and below the film's loss of tension and breakdown over its whole cycle: lowest {} with ζ = 0.181 N s/m, {} with Eq. 12. Near the 2f resonance the block reaches the upper frame well below the static failure voltage; at {} of {} frequencies (ζ = 0.181) and {} of {} (Eq. 12) the orbit stays inside every limit past the static failure voltage, up to {:.2} kV and {:.2} kV, where the film breaks down on the orbit. See docs/dynamics.md.",
             lowest(&d.constant),
             lowest(&d.eq12),
-            bounded(&d.constant),
+            beyond(&d.constant),
             d.constant.len(),
-            bounded(&d.eq12),
-            d.eq12.len()
+            beyond(&d.eq12),
+            d.eq12.len(),
+            highest(&d.constant),
+            highest(&d.eq12)
         ),
     )
 }
