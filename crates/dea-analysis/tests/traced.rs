@@ -198,3 +198,77 @@ fn a_branch_that_reaches_the_frame_ends_there_with_the_frame_named() {
     assert!(last.orbit.max < 0.028 && last.orbit.max > 0.027, "{last:?}");
     assert!(!r.resonance.unwrap().bracketed);
 }
+
+#[test]
+fn a_grid_response_through_a_fold_reports_the_branch_peak_and_every_orbit() {
+    use dea_analysis::response::ResponseOptions;
+    use dea_analysis::traced::response_through_folds;
+    use dea_numerics::roots::golden_section_max;
+    // The defects issue's curve: ζ = 0.02 N s/m, 3 kV; the grid 23.0 … 23.8 Hz steps from the
+    // lower branch (5.03 mm at 23.44 Hz) to the upper (11.50 mm at 23.46 Hz).
+    let model = Model::paper()
+        .with_damping(Damping::Constant(0.02))
+        .unwrap();
+    let drive = SineDrive::new(0.0, 3000.0).unwrap();
+    let grid: Vec<f64> = (0..41).map(|i| 23.0 + 0.02 * f64::from(i)).collect();
+    let r = response_through_folds(
+        &model,
+        &drive,
+        &grid,
+        &ResponseOptions::default(),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let shooting = ShootingOptions::default();
+    let shoot = |f: f64, guess: Option<[f64; 2]>| {
+        periodic_orbit(&model, &drive.at(f).unwrap(), guess, &shooting)
+    };
+    // Brute force at 23.44 Hz: shooting from a grid of starts finds the stable orbits there.
+    let f = grid[22];
+    let d0 = model.actuator().reference_position();
+    let mut found: Vec<f64> = Vec::new();
+    for i in 0..12 {
+        for v in [-0.6, -0.3, 0.0, 0.3, 0.6] {
+            let start = [d0 - 0.004 + 0.0015 * f64::from(i), v];
+            if let Ok(o) = shoot(f, Some(start)) {
+                if o.stable && !found.iter().any(|a| (a / o.amplitude - 1.0).abs() < 1e-6) {
+                    found.push(o.amplitude);
+                }
+            }
+        }
+    }
+    found.sort_by(f64::total_cmp);
+    let at: Vec<_> = r.points.iter().filter(|p| p.frequency == f).collect();
+    let stable: Vec<f64> = at
+        .iter()
+        .filter(|p| p.stable)
+        .map(|p| p.amplitude)
+        .collect();
+    assert_eq!(stable.len(), found.len(), "{stable:?} against {found:?}");
+    for (a, b) in stable.iter().zip(&found) {
+        assert!((a / b - 1.0).abs() < 1e-6, "{a} against {b}");
+    }
+    assert_eq!(at.len(), 3, "lower, middle (unstable) and upper: {at:?}");
+    assert!(!at[1].stable);
+    // The peak of the upper branch by shooting, continued from its orbit at 23.44 Hz down to
+    // the fold at 23.423 Hz, by golden-section search: the response's resonance.
+    let upper = shoot(f, Some([d0 - 0.004 + 0.0015 * 11.0, 0.0])).unwrap();
+    assert!((upper.amplitude / found[found.len() - 1] - 1.0).abs() < 1e-6);
+    let last = std::cell::Cell::new(upper.start);
+    let amplitude = |g: f64| -> Result<f64, dea_analysis::AnalysisError> {
+        let o = shoot(g, Some(last.get()))?;
+        last.set(o.start);
+        Ok(o.amplitude)
+    };
+    let (fp, ap) = golden_section_max(amplitude, (23.426, 23.44), 1e-9).unwrap();
+    let peak = r.resonance;
+    assert!(peak.bracketed);
+    assert!(
+        (peak.frequency - fp).abs() < 1e-4,
+        "{peak:?} against {fp} Hz"
+    );
+    assert!(
+        (peak.amplitude / ap - 1.0).abs() < 1e-6,
+        "{peak:?} against {ap} m"
+    );
+}

@@ -10,10 +10,11 @@ use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{FailureOptions, failure as failure_of};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
-use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response_observed};
+use dea_analysis::response::{ResponseOptions, SteadyMethod};
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
+use dea_analysis::traced::response_through_folds;
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
 use crate::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
@@ -141,7 +142,7 @@ pub fn response(
     let drive = SineDrive::new(bias, amplitude)?;
     // A curve whose every point fails is still a curve: each point says why.
     let (points, failures, resonance, stats) =
-        match frequency_response_observed(&model, &drive, f, &options, &mut progress) {
+        match response_through_folds(&model, &drive, f, &options, &mut progress) {
             Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
             Err(dea_analysis::AnalysisError::NoSteadyState { failures }) => (
                 Vec::new(),

@@ -8,6 +8,8 @@ use plotters::prelude::*;
 pub enum Mark {
     /// A line through the points.
     Line,
+    /// A dashed line through the points (an unstable branch).
+    Dashed,
     /// Filled squares.
     Square,
     /// Filled triangles.
@@ -141,7 +143,7 @@ pub fn chart(
                 .filter(|p| p.0.is_finite() && p.1.is_finite())
                 .collect();
             let pts = match s.mark {
-                Mark::Line => envelope(pts),
+                Mark::Line | Mark::Dashed => envelope(pts),
                 _ => pts,
             };
             let name = s.name.clone();
@@ -153,6 +155,14 @@ pub fn chart(
                         .label(name)
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
+                        });
+                }
+                Mark::Dashed => {
+                    c.draw_series(DashedLineSeries::new(pts, 6, 4, colour.stroke_width(2)))
+                        .map_err(e)?
+                        .label(name)
+                        .legend(move |(x, y)| {
+                            PathElement::new(vec![(x, y), (x + 8, y)], colour.stroke_width(2))
                         });
                 }
                 Mark::Square => {

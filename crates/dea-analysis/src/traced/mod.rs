@@ -24,8 +24,10 @@ use crate::reasons::SteadyFailure;
 use crate::response::{Resonance, ResponsePoint, SteadyMethod};
 use crate::shooting::ShootingOptions;
 
+mod grid;
 mod tracer;
 
+pub use grid::{JUMP, response_through_folds};
 use tracer::BranchTracer;
 
 /// Options of a traced response.

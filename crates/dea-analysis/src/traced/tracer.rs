@@ -263,6 +263,66 @@ impl<'m> BranchTracer<'m> {
         Ok((point, start))
     }
 
+    /// The orbits of a frequency `branch` at the drive frequency `value`: one on each segment between
+    /// neighbouring branch points that straddles it (a branch point at exactly `value` taken as
+    /// it is), located on the segment by the Illinois method on the arclength with
+    /// [`point_along`] (at most 40 corrections a segment). Each comes with its stability from
+    /// the branch's multipliers there.
+    pub(super) fn at_parameter(
+        &mut self,
+        branch: &Traced,
+        value: f64,
+    ) -> Result<Vec<ResponsePoint>, AnalysisError> {
+        let target = self.family.scaled(value);
+        let raw = &branch.raw.points;
+        let mut found = Vec::new();
+        for (k, b) in raw.iter().enumerate() {
+            #[allow(clippy::float_cmp)] // a branch point at the value itself
+            if b.parameter == target {
+                found.push(self.orbit(b)?.0);
+                continue;
+            }
+            let Some(next) = raw.get(k + 1) else { break };
+            let (ga, gb) = (b.parameter - target, next.parameter - target);
+            if ga.signum() == gb.signum() || gb == 0.0 {
+                continue;
+            }
+            let mut lo = (0.0, ga);
+            let mut hi = (next.arclength - b.arclength, gb);
+            let options = self.options.continuation;
+            let mut best: Option<BranchPoint> = None;
+            for _ in 0..40 {
+                let s = lo.0 - lo.1 * (hi.0 - lo.0) / (hi.1 - lo.1);
+                let p = match &mut self.problem {
+                    Problem::Harmonic(pr, _) => point_along(pr, b, s, &options)?,
+                    Problem::Shooting(pr) => point_along(pr, b, s, &options)?,
+                };
+                let g = p.parameter - target;
+                let done = g.abs() <= 1e-13 * target.abs();
+                best = Some(p);
+                if done {
+                    break;
+                }
+                // Illinois: the end kept twice in a row is halved.
+                if g.signum() == lo.1.signum() {
+                    lo = (s, g);
+                    hi.1 *= 0.5;
+                } else {
+                    hi = (s, g);
+                    lo.1 *= 0.5;
+                }
+            }
+            // A segment where 40 corrections did not come within 1e-9 of the value gives none.
+            if let Some(p) = best.filter(|p| (p.parameter - target).abs() <= 1e-9 * target.abs()) {
+                let (mut orbit, _) = self.orbit(&p)?;
+                // At most 1e-9 from it, and as a rule 1e-13: the grid's value.
+                orbit.frequency = value;
+                found.push(orbit);
+            }
+        }
+        Ok(found)
+    }
+
     /// The largest amplitude of the points inside every limit, refined along the arclength
     /// between the neighbours of the largest point.
     pub(super) fn resonance(

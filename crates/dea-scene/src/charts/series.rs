@@ -122,6 +122,44 @@ pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<S
         .collect()
 }
 
+/// The stable orbits of a response as lines, split where a frequency carries two of them
+/// (a folded curve): the lower line takes the smaller amplitude at each frequency, the upper
+/// the larger, and a frequency with one joins the line whose last amplitude is nearer.
+fn stable_lines(c: &ResponseCurve) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+    let (mut lower, mut upper): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
+    let stable: Vec<(f64, f64)> = c
+        .points
+        .iter()
+        .filter_map(|(f, p)| {
+            let p = p.as_ref().ok().filter(|p| p.stable)?;
+            Some((*f, p.amplitude * MM))
+        })
+        .collect();
+    let mut i = 0;
+    while i < stable.len() {
+        let f = stable[i].0;
+        let at: Vec<(f64, f64)> = stable[i..]
+            .iter()
+            .take_while(|p| p.0 == f)
+            .copied()
+            .collect();
+        i += at.len();
+        if at.len() > 1 {
+            lower.push(at[0]);
+            upper.push(at[at.len() - 1]);
+            continue;
+        }
+        let gap =
+            |line: &[(f64, f64)]| line.last().map_or(f64::INFINITY, |q| (q.1 - at[0].1).abs());
+        if upper.is_empty() || gap(&lower) <= gap(&upper) {
+            lower.push(at[0]);
+        } else {
+            upper.push(at[0]);
+        }
+    }
+    (lower, upper)
+}
+
 pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
     let unstable: Vec<(f64, f64)> = c
         .points
@@ -133,12 +171,20 @@ pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
                 .map(|p| (*f, p.amplitude * MM))
         })
         .collect();
-    let mut s = vec![Series::line(
-        format!("{label}steady amplitude"),
-        ok_points(&c.points, |f, p| (f, p.amplitude * MM)),
-    )];
+    let (lower, upper) = stable_lines(c);
+    let mut s = vec![Series::line(format!("{label}steady amplitude"), lower)];
+    if !upper.is_empty() {
+        s.push(Series::line(format!("{label}upper stable branch"), upper));
+    }
     if !unstable.is_empty() {
-        s.push(Series::marks("unstable", unstable, Mark::Dot));
+        // Solid where stable, dashed where not (the middle of a fold); a lone unstable orbit
+        // as a dot.
+        let mark = if unstable.len() > 1 {
+            Mark::Dashed
+        } else {
+            Mark::Dot
+        };
+        s.push(Series::marks("unstable", unstable, mark));
     }
     if let Some(r) = c.resonance {
         s.push(Series::marks(

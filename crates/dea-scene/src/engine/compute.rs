@@ -9,9 +9,10 @@ use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::poincare::{PoincareOptions, poincare_section};
-use dea_analysis::response::{ResponseOptions, ResponsePoint, frequency_response_observed};
+use dea_analysis::response::{ResponseOptions, ResponsePoint};
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::spectrum::swept_sine;
+use dea_analysis::traced::response_through_folds;
 use dea_dynamics::{Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate};
 use rayon::prelude::*;
 
@@ -31,7 +32,7 @@ fn curve(
     options: &ResponseOptions,
     tick: &(dyn Fn(usize) + Sync),
 ) -> Answer<ResponseCurve> {
-    let r = frequency_response_observed(model, drive, frequencies, options, &mut |_, _| tick(1));
+    let r = response_through_folds(model, drive, frequencies, options, &mut |_, _| tick(1));
     let (points, failures, resonance, stats) = match r {
         Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
         Err(AnalysisError::NoSteadyState { failures }) => {
