@@ -163,9 +163,8 @@ impl PyScene {
         self.ask(py, |s| viscous::creep(s, voltage, duration, sample_rate))
     }
 
-    /// A viscoelastic film's small-signal modes at a DC bias (V), as `dea modes`: `frequency`
-    /// and `damped_frequency` (Hz), `damping_ratio` (both None where `overdamped`), `real_modes`
-    /// (1/s).
+    /// A viscoelastic film's small-signal modes at a DC bias (V), as `dea modes`: `frequency`,
+    /// `damped_frequency` (Hz), `damping_ratio` (None where `overdamped`), `real_modes` (1/s).
     #[pyo3(signature = (bias = 0.0))]
     fn modes<'py>(&self, py: Python<'py>, bias: f64) -> PyResult<Bound<'py, PyAny>> {
         self.ask(py, |s| viscous::modes(s, bias))

@@ -200,6 +200,7 @@ fn a_branch_that_reaches_the_frame_ends_there_with_the_frame_named() {
 }
 
 #[test]
+#[allow(clippy::float_cmp)] // the orbits of a grid frequency carry it exactly
 fn a_grid_response_through_a_fold_reports_the_branch_peak_and_every_orbit() {
     use dea_analysis::response::ResponseOptions;
     use dea_analysis::traced::response_through_folds;
@@ -230,10 +231,11 @@ fn a_grid_response_through_a_fold_reports_the_branch_peak_and_every_orbit() {
     for i in 0..12 {
         for v in [-0.6, -0.3, 0.0, 0.3, 0.6] {
             let start = [d0 - 0.004 + 0.0015 * f64::from(i), v];
-            if let Ok(o) = shoot(f, Some(start)) {
-                if o.stable && !found.iter().any(|a| (a / o.amplitude - 1.0).abs() < 1e-6) {
-                    found.push(o.amplitude);
-                }
+            if let Ok(o) = shoot(f, Some(start))
+                && o.stable
+                && !found.iter().any(|a| (a / o.amplitude - 1.0).abs() < 1e-6)
+            {
+                found.push(o.amplitude);
             }
         }
     }

@@ -84,7 +84,9 @@ pub fn response_through_folds(
     for &f in frequencies {
         for orbit in tracer.at_parameter(&branch, f)? {
             let inside = SteadyFailure::crossing(&orbit.margins, orbit.amplitude).is_none();
-            // The grid's own orbit at f, found again on the branch.
+            // The grid's own orbit at f, found again on the branch (both carry the grid's
+            // frequency exactly).
+            #[allow(clippy::float_cmp)]
             let known = response.points.iter().any(|p| {
                 p.frequency == f && (p.amplitude - orbit.amplitude).abs() <= 1e-6 * orbit.amplitude
             });

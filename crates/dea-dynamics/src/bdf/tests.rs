@@ -256,7 +256,10 @@ fn bdf6_amplification(z: nalgebra::Complex<f64>) -> f64 {
             Complex::new(0.0, 0.0)
         }
     });
-    let (_, t) = nalgebra::Schur::new(companion).unpack();
+    // Schur::new has no iteration cap (nalgebra issues 611, 764, 1528): try_new with one.
+    let (_, t) = nalgebra::Schur::try_new(companion, f64::EPSILON, 10_000)
+        .expect("the companion matrix's Schur form within 10 000 iterations")
+        .unpack();
     (0..6).map(|i| t[(i, i)].norm()).fold(0.0, f64::max)
 }
 

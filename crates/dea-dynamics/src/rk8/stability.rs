@@ -390,6 +390,8 @@ mod tests {
         }
     }
 
+    // Sums of small integers, exact.
+    #[allow(clippy::float_cmp)]
     #[test]
     fn the_fallback_bound_holds_the_spectrum() {
         // diag(−3, −1 ± 7i): ‖·‖₁ = ‖·‖∞ = 8 ≥ |−1 ± 7i| = 7.07.

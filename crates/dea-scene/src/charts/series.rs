@@ -122,11 +122,16 @@ pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<S
         .collect()
 }
 
+/// A chart line's points.
+type Line = Vec<(f64, f64)>;
+
 /// The stable orbits of a response as lines, split where a frequency carries two of them
 /// (a folded curve): the lower line takes the smaller amplitude at each frequency, the upper
 /// the larger, and a frequency with one joins the line whose last amplitude is nearer.
-fn stable_lines(c: &ResponseCurve) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
-    let (mut lower, mut upper): (Vec<(f64, f64)>, Vec<(f64, f64)>) = (Vec::new(), Vec::new());
+// The orbits of one grid frequency carry it exactly.
+#[allow(clippy::float_cmp)]
+fn stable_lines(c: &ResponseCurve) -> (Line, Line) {
+    let (mut lower, mut upper): (Line, Line) = (Vec::new(), Vec::new());
     let stable: Vec<(f64, f64)> = c
         .points
         .iter()
