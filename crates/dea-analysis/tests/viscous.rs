@@ -99,7 +99,14 @@ proptest! {
         if relaxed - d0 < 1e-9 * a.geometry().support_length() {
             return Ok(());
         }
-        prop_assert!(inst > d0 && inst < relaxed, "the frozen film strokes less: {d0} {inst} {relaxed}");
+        // The frozen springs may stiffen the film by less than the two equilibria's tolerances
+        // (1e-13 L0 and 1e-15 of the travel's end): a soak drew a film pre-stretched 5.4 times,
+        // whose tension's stiffness leaves the branch's 1.6e-16 m against a stroke of 1.7e-11 m.
+        let slack = 1e-12 * a.geometry().support_length();
+        prop_assert!(
+            inst > d0 && inst < relaxed + slack,
+            "the frozen film strokes less: {d0} {inst} {relaxed}"
+        );
         let run = simulate_viscous(
             &v,
             &Drive::Constant { voltage: phi },
