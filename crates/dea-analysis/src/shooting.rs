@@ -135,7 +135,7 @@ pub fn periodic_orbit(
 ) -> Result<PeriodicOrbit, AnalysisError> {
     options.validate()?;
     forcing.check_below_failure(model)?;
-    orbit_past_static_failure(model, forcing, guess, options)
+    shoot(model, forcing, guess, options)
 }
 
 /// [`periodic_orbit`] without its refusal of a drive whose peak Φdc + Φac reaches the static
@@ -150,6 +150,16 @@ pub fn orbit_past_static_failure(
     options: &ShootingOptions,
 ) -> Result<PeriodicOrbit, AnalysisError> {
     options.validate()?;
+    shoot(model, forcing, guess, options)
+}
+
+/// The shooting of [`periodic_orbit`] and [`orbit_past_static_failure`], with valid options.
+fn shoot(
+    model: &Model,
+    forcing: &SineForcing,
+    guess: Option<[f64; 2]>,
+    options: &ShootingOptions,
+) -> Result<PeriodicOrbit, AnalysisError> {
     let (frequency, period) = (forcing.frequency(), forcing.period());
     let drive = &forcing.to_drive();
     let x0 = match guess {

@@ -47,9 +47,10 @@ fn jump(grid: &[ResponsePoint], i: usize) -> bool {
 
 /// The frequency response of `model` under `drive` over the grid `frequencies` (Hz, each > 0,
 /// increasing), as [`frequency_response_observed`], completed through its folds (module
-/// docs). Where no neighbouring points jump it is the grid response unchanged. The tracing
-/// uses the response's method: harmonic balance with its harmonics, or shooting (for shooting
-/// and a tolerance).
+/// docs). Where no neighbouring points jump it is the grid response unchanged, and where the
+/// branch cannot be traced (from the grid's first frequency) the grid response is kept. The
+/// tracing uses the response's method: harmonic balance with its harmonics, or shooting (for
+/// shooting and a tolerance). The statistics are the grid's.
 pub fn response_through_folds(
     model: &Model,
     drive: &SineDrive,
@@ -79,10 +80,23 @@ pub fn response_through_folds(
         scale: first,
     };
     let mut tracer = BranchTracer::new(model, family, &trace)?;
-    let branch = tracer.run(first, (first, last))?;
+    // A branch that cannot be traced (no orbit to start from, a corrector that fails) leaves
+    // the grid's answer as it is; an invalid argument is an error.
+    let soft = |e: AnalysisError| SteadyFailure::from_error(&e).map(|_| ()).ok_or(e);
+    let branch = match tracer.run(first, (first, last)) {
+        Ok(b) => b,
+        Err(e) => return soft(e).map(|()| response),
+    };
     let mut added = Vec::new();
     for &f in frequencies {
-        for orbit in tracer.at_parameter(&branch, f)? {
+        let orbits = match tracer.at_parameter(&branch, f) {
+            Ok(o) => o,
+            Err(e) => {
+                soft(e)?;
+                Vec::new()
+            }
+        };
+        for orbit in orbits {
             let inside = SteadyFailure::crossing(&orbit.margins, orbit.amplitude).is_none();
             // The grid's own orbit at f, found again on the branch (both carry the grid's
             // frequency exactly).
@@ -101,8 +115,10 @@ pub fn response_through_folds(
             .total_cmp(&q.frequency)
             .then(p.amplitude.total_cmp(&q.amplitude))
     });
-    if let Some(peak) = tracer.resonance(&branch)? {
-        response.resonance = peak;
+    match tracer.resonance(&branch) {
+        Ok(Some(peak)) => response.resonance = peak,
+        Ok(None) => {}
+        Err(e) => soft(e)?,
     }
     Ok(response)
 }
