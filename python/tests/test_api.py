@@ -124,3 +124,30 @@ def test_a_viscoelastic_films_creep_and_modes_as_the_cli(cli):
         cli("creep", v, "--voltage", "3000", "--duration", "20", "--sample-rate", "5"),
     )
     same(scene.modes(1000.0), cli("modes", v, "--bias", "1000"))
+
+
+def test_six_maxwell_branches_answer_from_python(cli, tmp_path):
+    """Six branches (the most a scene takes) once overflowed the stack of the flow map."""
+    import dea_toolkit as dea
+    from conftest import ROOT
+
+    design = (ROOT / "scenes" / "paper.toml").read_text().split("[[study]]")[0]
+    branches = "".join(
+        f"[[material.branch]]\nshear_modulus = 300e3\nrelaxation_time = {10.0 ** (i - 3)}\n"
+        for i in range(6)
+    )
+    text = design.replace("[damping]", branches + "\n[damping]")
+    path = tmp_path / "six.toml"
+    path.write_text(text)
+    scene = dea.Scene.from_toml(text)
+    p = str(path)
+    modes = scene.modes(0.0)
+    assert len(modes["real_modes"]) == 24
+    same(modes, cli("modes", p))
+    same(
+        scene.creep(3000.0, 2.0, 10.0),
+        cli("creep", p, "--voltage", "3000", "--duration", "2", "--sample-rate", "10"),
+    )
+    for method in ("harmonic-balance", "shooting"):
+        r = scene.response(2000.0, [20.0, 30.0], 0.0, method)
+        assert all(len(q["multipliers"]) == 26 for q in r["points"]), r

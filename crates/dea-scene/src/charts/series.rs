@@ -126,12 +126,13 @@ pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<S
 type Line = Vec<(f64, f64)>;
 
 /// The stable orbits of a response as lines, split where a frequency carries two of them
-/// (a folded curve): the lower line takes the smaller amplitude at each frequency, the upper
-/// the larger, and a frequency with one joins the line whose last amplitude is nearer.
+/// (a folded curve). Each frequency's stable orbits continue the lines that the frequency
+/// before it extended, each the line whose last amplitude is nearest; an orbit left over
+/// starts a line, and a line that a frequency does not extend ends (so the lower branch ends
+/// at its fold instead of reaching across to where the upper one comes down).
 // The orbits of one grid frequency carry it exactly.
 #[allow(clippy::float_cmp)]
-fn stable_lines(c: &ResponseCurve) -> (Line, Line) {
-    let (mut lower, mut upper): (Line, Line) = (Vec::new(), Vec::new());
+fn stable_lines(c: &ResponseCurve) -> Vec<Line> {
     let stable: Vec<(f64, f64)> = c
         .points
         .iter()
@@ -140,29 +141,33 @@ fn stable_lines(c: &ResponseCurve) -> (Line, Line) {
             Some((*f, p.amplitude * MM))
         })
         .collect();
+    let mut lines: Vec<Line> = Vec::new();
+    let mut alive: Vec<usize> = Vec::new();
     let mut i = 0;
     while i < stable.len() {
         let f = stable[i].0;
-        let at: Vec<(f64, f64)> = stable[i..]
-            .iter()
-            .take_while(|p| p.0 == f)
-            .copied()
-            .collect();
-        i += at.len();
-        if at.len() > 1 {
-            lower.push(at[0]);
-            upper.push(at[at.len() - 1]);
-            continue;
+        let n = stable[i..].iter().take_while(|p| p.0 == f).count();
+        let mut extended = Vec::with_capacity(n);
+        for &point in &stable[i..i + n] {
+            let nearest = alive
+                .iter()
+                .copied()
+                .filter(|l| !extended.contains(l))
+                .min_by(|&a, &b| {
+                    let gap = |l: usize| (lines[l][lines[l].len() - 1].1 - point.1).abs();
+                    gap(a).total_cmp(&gap(b))
+                });
+            let line = nearest.unwrap_or_else(|| {
+                lines.push(Vec::new());
+                lines.len() - 1
+            });
+            lines[line].push(point);
+            extended.push(line);
         }
-        let gap =
-            |line: &[(f64, f64)]| line.last().map_or(f64::INFINITY, |q| (q.1 - at[0].1).abs());
-        if upper.is_empty() || gap(&lower) <= gap(&upper) {
-            lower.push(at[0]);
-        } else {
-            upper.push(at[0]);
-        }
+        alive = extended;
+        i += n;
     }
-    (lower, upper)
+    lines
 }
 
 pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
@@ -176,10 +181,16 @@ pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
                 .map(|p| (*f, p.amplitude * MM))
         })
         .collect();
-    let (lower, upper) = stable_lines(c);
-    let mut s = vec![Series::line(format!("{label}steady amplitude"), lower)];
-    if !upper.is_empty() {
-        s.push(Series::line(format!("{label}upper stable branch"), upper));
+    let mut lines = stable_lines(c).into_iter();
+    let mut s = vec![Series::line(
+        format!("{label}steady amplitude"),
+        lines.next().unwrap_or_default(),
+    )];
+    for (k, line) in lines.enumerate() {
+        s.push(Series::line(
+            format!("{label}stable branch {}", k + 2),
+            line,
+        ));
     }
     if !unstable.is_empty() {
         // Solid where stable, dashed where not (the middle of a fold); a lone unstable orbit
