@@ -180,12 +180,15 @@ fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::envelope::{envelope, EnvelopeOptions};
+/// use dea_analysis::envelope::{envelope, EnvelopeOptions, Limit};
 /// use dea_dynamics::Model;
-/// let e = envelope(&Model::paper(), 0.0, &[24.0], &EnvelopeOptions::default())?;
-/// // Near the 2f resonance the dynamic limit is below the static 12.51 kV.
-/// let p = e[0].as_ref().unwrap();
-/// assert!(p.amplitude_limit > 0.0 && p.amplitude_limit < 12.51e3);
+/// let e = envelope(&Model::paper(), 0.0, &[23.0, 30.0], &EnvelopeOptions::default())?;
+/// // Just below the 2f resonance the block reaches the upper frame well below the static
+/// // failure voltage, 12.51 kV; above it the orbit stays inside past that voltage.
+/// let (below, above) = (e[0].as_ref().unwrap(), e[1].as_ref().unwrap());
+/// assert_eq!(below.limit, Limit::UpperFrame);
+/// assert!(below.amplitude_limit > 0.0 && below.amplitude_limit < 12.51e3);
+/// assert!(above.amplitude_limit > 12.51e3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn envelope(
