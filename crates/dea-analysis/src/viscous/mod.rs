@@ -56,14 +56,16 @@ pub fn instantaneous_equilibrium(
         |d: f64| -> Result<f64, AnalysisError> { Ok(viscous.restoring_force(d, phi, &zero)?) };
     let d0 = a.reference_position();
     let f0 = force(d0)?;
-    if f0 == 0.0 {
+    // R ≤ 0 at D0 under a voltage (the Maxwell stress pulls the block up): the root lies
+    // above, where the frozen springs and the passive film pull it back. A positive R at D0
+    // is the round-off of the films' tensions there, which the voltage's pull is below (a
+    // soak drew a film failing at 0.04 V, driven at half of it): the equilibrium is D0.
+    if f0 >= 0.0 {
         return Ok(d0);
     }
-    // R ≤ 0 at D0 under a voltage (the Maxwell stress pulls the block up): the root lies
-    // above, where the frozen springs and the passive film pull it back.
     let (_, hi) = a.evaluable_travel();
     let f_hi = force(hi)?;
-    if f0 > 0.0 || f_hi <= 0.0 {
+    if f_hi <= 0.0 {
         return Err(AnalysisError::NoInstantaneousEquilibrium { voltage: phi });
     }
     // bisect keeps g > 0 at the low end: g = −R.
