@@ -18,12 +18,14 @@ pub fn soak(root: &Path, cases: u32) -> Result<(), String> {
         .as_nanos()
         % u128::from(u64::MAX);
     eprintln!(
-        "soak: PROPTEST_CASES={cases} PROPTEST_RNG_SEED={seed} cargo test --workspace \
+        "soak: PROPTEST_CASES={cases} PROPTEST_RNG_SEED={seed} cargo test --workspace --no-fail-fast \
          (repeat a failure with the same two variables)"
     );
     let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
     let status = Command::new(cargo)
-        .args(["test", "--workspace"])
+        // Every test binary, so that one soak finds every failing property (cargo test stops
+        // at the first failing binary otherwise).
+        .args(["test", "--workspace", "--no-fail-fast"])
         .current_dir(root)
         .env("PROPTEST_CASES", cases.to_string())
         .env("PROPTEST_RNG_SEED", seed.to_string())

@@ -492,7 +492,11 @@ proptest! {
         ..ProptestConfig::default()
     })]
     /// Harmonic balance with 8 harmonics agrees with shooting on the amplitude, and its error
-    /// estimate is honest (the true difference lies within it, plus shooting's own tolerance).
+    /// estimate is honest (the true difference lies within it, plus shooting's own error).
+    /// Shooting integrates to rtol 1e-10 of the position D itself, not of the vibration about
+    /// it: for a response of micrometres about a mean of millimetres its error is some
+    /// 1e-10 of the mean (a soak drew an amplitude of 8.4 µm, where the two differ by 1.6e-13 m,
+    /// twice what 1e-8 of the amplitude allowed).
     #[test]
     fn harmonic_balance_agrees_with_shooting(f in 10.0..40.0_f64, zeta in 0.1..2.0_f64, amp in 0.5e3..3e3_f64, bias in 0.0..2e3_f64) {
         use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
@@ -501,7 +505,8 @@ proptest! {
         let s = periodic_orbit(&model, &drive, None, &ShootingOptions::default()).unwrap();
         let h = harmonic_balance(&model, &drive, None, &HarmonicOptions::default()).unwrap();
         let diff = (h.amplitude - s.amplitude).abs();
-        prop_assert!(diff <= 2.0 * h.error_estimate + 1e-8 * s.amplitude, "HB {} vs shooting {} (estimate {:e})", h.amplitude, s.amplitude, h.error_estimate);
+        let shooting_error = 1e-8 * s.amplitude + 1e-10 * s.mean;
+        prop_assert!(diff <= 2.0 * h.error_estimate + shooting_error, "HB {} vs shooting {} (estimate {:e})", h.amplitude, s.amplitude, h.error_estimate);
         prop_assert!((h.mean - s.mean).abs() <= 1e-8 * s.mean);
     }
 }
