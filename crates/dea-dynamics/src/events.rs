@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::stepper::UNSEEN;
 use crate::{Actuator, Events};
+use dea_ode::UNSEEN;
 
 /// What stopped a run early.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]

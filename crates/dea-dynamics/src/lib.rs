@@ -11,10 +11,9 @@
 //! - [`model`]: the [`Model`], an actuator with its block mass and damping law.
 //! - [`options`]: the ODE method the user chooses (Tsit45, DOP853, BDF, ESDIRK34, TR-BDF2),
 //!   its tolerances, and which events stop a run.
-//! - [`ode`]: the equation of motion (Eq. 7, Eq. 11) on diffsol: [`simulate`] and the flow map
-//!   with its Jacobian for shooting ([`flow_map`]); the right-hand sides live in a private
-//!   `system` module, and the explicit 8(5,3) pair, which diffsol does not offer, in a private
-//!   `rk8` module.
+//! - [`ode`]: the equation of motion (Eq. 7, Eq. 11): [`simulate`] and the flow map with its
+//!   Jacobian for shooting ([`flow_map`]), by the integrators of dea-ode (DOP853 and the
+//!   switch) or by diffsol's; the right-hand sides live in a private `system` module.
 //! - [`trajectory`]: sample times, the sampled trajectory and the run's cost.
 //! - [`events`]: failure of the film or a block that reaches a frame, as root functions.
 //! - [`fit`]: the least-squares polynomial fit of ζ against f behind Eq. 12.
@@ -22,7 +21,8 @@
 //!   with the branches' internal stretches ([`simulate_viscous`]); elastic models never meet it.
 //!
 //! **dea-dynamics knows nothing of failure maps, resonance curves or figures**; it depends only
-//! on dea-material and dea-geometry below it, and on diffsol and faer.
+//! on dea-material and dea-geometry below it, on dea-ode (the integrators it implements
+//! [`dea_ode::Ode`] for), and on diffsol and faer.
 //!
 //! ```
 //! use dea_dynamics::{simulate, Drive, Method, Model, Sampling, SimulationOptions, SolverOptions};
@@ -45,7 +45,6 @@
 //!   actuators (and extreme ones); enables the same feature of dea-material and dea-geometry.
 
 pub mod actuator;
-mod bdf;
 pub mod drive;
 mod error;
 pub mod events;
@@ -53,11 +52,8 @@ pub mod fit;
 pub mod model;
 pub mod ode;
 pub mod options;
-mod rk8;
-mod stepper;
 #[cfg(feature = "proptest")]
 pub mod strategies;
-mod switch;
 mod system;
 pub mod trajectory;
 pub mod viscous;

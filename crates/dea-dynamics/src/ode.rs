@@ -1,5 +1,5 @@
-//! The equation of motion (Eq. 7, Eq. 11) integrated by the crate's DOP853 (`rk8`) or its switch
-//! between DOP853 and BDF (`switch`), or by diffsol.
+//! The equation of motion (Eq. 7, Eq. 11) integrated by dea-ode's DOP853 ([`dea_ode::rk8`]) or
+//! its switch between DOP853 and BDF ([`dea_ode::switch`]), or by diffsol.
 //!
 //! With the state x = (D, Ḋ), the restoring force R = M G of [`crate::actuator`], a damping law
 //! ζ and a drive Φ(t),

@@ -149,7 +149,7 @@ impl<'a> ForceField<'a> {
 
     /// [`ForceField::roots`], with the failure margins given as `UNSEEN` where
     /// `Actuator::holds` shows the film far from both failures
-    /// (`crate::stepper::Ode::screened_roots`).
+    /// (`dea_ode::Ode::screened_roots`).
     pub(crate) fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         self.root_functions(x, t, events, true, g);
     }
@@ -174,7 +174,7 @@ impl<'a> ForceField<'a> {
 pub(crate) trait System {
     const N: usize;
     /// The leading states whose block of the Jacobian holds its whole spectrum
-    /// (`crate::stepper::Ode::spectral_states`): all of them, or the base system's for a
+    /// (`dea_ode::Ode::spectral_states`): all of them, or the base system's for a
     /// variational extension, whose Jacobian is block triangular with the base Jacobian on its
     /// diagonal.
     const SPECTRAL_STATES: usize = Self::N;
@@ -186,7 +186,7 @@ pub(crate) trait System {
         self.field().roots(x, t, events, g);
     }
     /// The root functions where one may have reached zero; the others may be `UNSEEN`
-    /// (`crate::stepper::Ode::screened_roots`). By default [`System::roots`].
+    /// (`dea_ode::Ode::screened_roots`). By default [`System::roots`].
     fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         self.roots(x, t, events, g);
     }

@@ -97,6 +97,6 @@ pub struct Trajectory {
     pub stats: RunStats,
 }
 
-/// A sampler, as the integrators call it: after each step, with the time reached and an
-/// interpolant valid over the step up to it.
-pub(crate) type Sampler<'s, const N: usize> = dyn FnMut(f64, &mut dyn FnMut(f64) -> [f64; N]) + 's;
+/// A sampler, as the integrators call it ([`dea_ode::Sampler`]); the diffsol path hands its
+/// steps to the same protocol.
+pub(crate) use dea_ode::Sampler;

@@ -1,15 +1,14 @@
-//! The crate's own integrators ([`crate::rk8`] and the switch, [`crate::switch`]) on a
+//! The integrators of dea-ode ([`dea_ode::rk8`] and the switch, [`dea_ode::switch`]) on a
 //! [`System`]: the adapter that shows them the system as an [`Ode`], and the run that hands
 //! them the same sampler protocol, events and statistics as the diffsol path of
 //! [`super::run`].
 
 use super::{event, event_at_start};
 use crate::events::ROOTS;
-use crate::stepper::{Counts, End, Ode, Settings};
 use crate::system::System;
 use crate::trajectory::Sampler;
 use crate::{DynamicsError, Event, Events, Method, RunStats, SimulationOptions};
-use crate::{rk8, switch};
+use dea_ode::{Counts, End, Ode, Settings, rk8, switch};
 
 /// A [`System`] as the crate's own integrators see it.
 struct Own<'s, S> {
@@ -60,8 +59,8 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     }
 }
 
-/// [`super::run`] by the crate's own DOP853 ([`crate::rk8`]) or the switch between it and
-/// the crate's BDF ([`crate::switch`]): the same sampler protocol, events and statistics as
+/// [`super::run`] by dea-ode's DOP853 ([`dea_ode::rk8`]) or its switch between DOP853 and
+/// BDF ([`dea_ode::switch`]): the same sampler protocol, events and statistics as
 /// the diffsol path.
 pub(super) fn run_own<S: System, const N: usize>(
     sys: &S,
@@ -108,8 +107,8 @@ pub(super) fn run_own<S: System, const N: usize>(
     };
     let (end, counts) = result.map_err(|e| DynamicsError::Solver {
         solver: so.method.name(),
-        time: e.time,
-        message: e.message,
+        time: e.time().unwrap_or(t0),
+        message: e.to_string(),
     })?;
     if let Some(e) = field.failure.take() {
         return Err(e);

@@ -1,12 +1,16 @@
-//! What the crate's own integrators ([`crate::rk8`], [`crate::bdf`]) share: the system they
-//! integrate, their settings and results, the first step, and events located on a step's
-//! interpolant.
+//! What the crate's integrators ([`crate::rk8`], [`crate::bdf`], [`crate::switch`]) share:
+//! the system they integrate ([`Ode`]), their settings and results, the sampler protocol, the
+//! first step, and events located on a step's interpolant.
 
-use crate::trajectory::Sampler;
+/// A sampler, as the integrators call it: after each accepted step, with the time reached and
+/// an interpolant valid over the step up to it. The integrators do not call it at the start:
+/// the caller has the initial state. A sampler that wants a value at some time τ in the step calls
+/// the interpolant at τ; the dense output is built only in the steps where it is called.
+pub type Sampler<'s, const N: usize> = dyn FnMut(f64, &mut dyn FnMut(f64) -> [f64; N]) + 's;
 
 /// A system that the crate's integrators solve: x′ = f(t, x), with root functions that stop a
 /// run where one of them reaches zero from above.
-pub(crate) trait Ode<const N: usize> {
+pub trait Ode<const N: usize> {
     /// f(t, x).
     fn derivative(&self, t: f64, x: &[f64; N], dx: &mut [f64; N]);
     /// The root functions at (t, x), `g.len()` of them, each positive while the run may go on.
@@ -14,7 +18,7 @@ pub(crate) trait Ode<const N: usize> {
     /// [`Ode::roots`], except that a root function the system can show to be positive at
     /// (t, x) more cheaply than it can evaluate it may be given as [`UNSEEN`]. The
     /// integrators watch each step's end with this, and work an unseen value out only in a
-    /// step at whose end that root function has reached zero (see [`after_step`]).
+    /// step at whose end that root function has reached zero (see `after_step`).
     fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
         self.roots(t, x, g);
     }
@@ -42,7 +46,7 @@ pub(crate) trait Ode<const N: usize> {
 /// `k` zeroed columns of N entries on the heap: Jacobians and iteration matrices, whose N × N
 /// entries grow with the model (a variational system of six Maxwell branches has N = 702, a
 /// 3.9 MB matrix that a 2 MiB thread's stack cannot hold).
-pub(crate) fn columns<const N: usize>(k: usize) -> Vec<[f64; N]> {
+pub fn columns<const N: usize>(k: usize) -> Vec<[f64; N]> {
     vec![[0.0; N]; k]
 }
 
@@ -55,77 +59,168 @@ pub(crate) fn leading<const N: usize>(j: &mut [[f64; N]], all: [[f64; N]; N]) {
 }
 
 /// An integrator's settings.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Settings {
-    pub(crate) rtol: f64,
-    pub(crate) atol: f64,
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Settings {
+    /// The relative tolerance of the local error, per state.
+    pub rtol: f64,
+    /// The absolute tolerance of the local error, per state.
+    pub atol: f64,
     /// The largest number of steps, accepted and rejected.
-    pub(crate) max_steps: usize,
+    pub max_steps: usize,
     /// How many of [`Ode::roots`] to watch (at most [`MAX_ROOTS`]); 0 watches none.
-    pub(crate) roots: usize,
+    pub roots: usize,
     /// The run pauses ([`End::Paused`]) after this many accepted steps; `usize::MAX` runs
     /// to the end.
-    pub(crate) pause_after: usize,
+    pub pause_after: usize,
+}
+
+impl Default for Settings {
+    /// rtol 10⁻⁶, atol 10⁻⁹, 10⁶ steps, no roots watched, no pause.
+    fn default() -> Self {
+        Self {
+            rtol: 1e-6,
+            atol: 1e-9,
+            max_steps: 1_000_000,
+            roots: 0,
+            pause_after: usize::MAX,
+        }
+    }
+}
+
+impl Settings {
+    /// Checks the settings and the span of a run from `t0` to `t_end`.
+    ///
+    /// # Errors
+    /// [`StepError::Invalid`] naming the first setting that is out of range: a tolerance
+    /// that is not positive and finite (rtol may not reach 1), more roots than
+    /// [`MAX_ROOTS`], or a span that is not finite and forward.
+    pub fn check(&self, t0: f64, t_end: f64) -> Result<(), StepError> {
+        let invalid = |name, value| Err(StepError::Invalid { name, value });
+        if !(self.rtol > 0.0 && self.rtol < 1.0) {
+            return invalid("rtol", self.rtol);
+        }
+        if !(self.atol > 0.0 && self.atol.is_finite()) {
+            return invalid("atol", self.atol);
+        }
+        #[allow(clippy::cast_precision_loss, reason = "a count, named in a message")]
+        if self.roots > MAX_ROOTS {
+            return invalid("roots", self.roots as f64);
+        }
+        if !t0.is_finite() {
+            return invalid("t0", t0);
+        }
+        if !(t_end.is_finite() && t_end > t0) {
+            return invalid("t_end", t_end);
+        }
+        Ok(())
+    }
 }
 
 /// The most root functions one run watches.
-pub(crate) const MAX_ROOTS: usize = 8;
+pub const MAX_ROOTS: usize = 8;
 
 /// A root function's value from [`Ode::screened_roots`] where it is positive but was not
 /// evaluated.
-pub(crate) const UNSEEN: f64 = f64::INFINITY;
+pub const UNSEEN: f64 = f64::INFINITY;
 
 /// How a run ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) enum End<const N: usize> {
+pub enum End<const N: usize> {
     /// It reached t_end.
     Reached,
-    /// Root function `index` reached zero at `time`, in the state `state`.
+    /// A watched root function reached zero.
     Root {
+        /// Where, located on the step's interpolant to a few units of round-off.
         time: f64,
+        /// Which root function (the earliest in the step where several did).
         index: usize,
+        /// The state there, from the interpolant.
         state: [f64; N],
     },
-    /// The run took [`Settings::pause_after`] steps and stopped at `time` in `state`, every
-    /// step up to there handed to the sampler.
-    Paused { time: f64, state: [f64; N] },
-    /// A derivative (or BDF's Jacobian) failed in the step that ended at `time`.
-    Failed { time: f64 },
+    /// The run took [`Settings::pause_after`] steps, every step up to there handed to the
+    /// sampler.
+    Paused {
+        /// Where it stopped.
+        time: f64,
+        /// The state there.
+        state: [f64; N],
+    },
+    /// A derivative (or BDF's Jacobian) failed ([`Ode::failed`]).
+    Failed {
+        /// The end of the step in which it failed.
+        time: f64,
+    },
 }
 
 /// The cost of a run.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub(crate) struct Counts {
-    pub(crate) accepted: usize,
-    pub(crate) rejected: usize,
+pub struct Counts {
+    /// Accepted steps.
+    pub accepted: usize,
+    /// Rejected steps (error too large, or BDF's Newton iteration did not converge).
+    pub rejected: usize,
     /// Newton iterations (BDF).
-    pub(crate) newton_iterations: usize,
+    pub newton_iterations: usize,
     /// LU factorisations of the iteration matrix (BDF).
-    pub(crate) factorisations: usize,
+    pub factorisations: usize,
 }
 
 /// Why a run could not go on.
-#[derive(Debug, Clone, PartialEq)]
-pub(crate) struct StepError {
-    pub(crate) time: f64,
-    pub(crate) message: String,
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+pub enum StepError {
+    /// A setting or the span is out of range ([`Settings::check`]): `name` is `rtol`, `atol`,
+    /// `roots`, `t0` or `t_end`.
+    #[error("{name} = {value:e} is out of range")]
+    Invalid {
+        /// The setting.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// The run took [`Settings::max_steps`] steps, accepted and rejected, before t_end.
+    #[error("more than max_steps = {max_steps} steps")]
+    TooManySteps {
+        /// Where the run stood.
+        time: f64,
+        /// The budget it spent.
+        max_steps: usize,
+    },
+    /// The step fell below what moves t in floating point (a tenth of a step at t is under
+    /// the round-off of t): the solution is not smooth there, or the tolerances cannot be met.
+    #[error("step size {step:e} s too small")]
+    StepTooSmall {
+        /// Where the run stood.
+        time: f64,
+        /// The step it could not take.
+        step: f64,
+    },
 }
 
 impl StepError {
+    /// The time at which the run stopped; none for settings refused before it started.
+    #[must_use]
+    pub fn time(&self) -> Option<f64> {
+        match *self {
+            Self::TooManySteps { time, .. } | Self::StepTooSmall { time, .. } => Some(time),
+            Self::Invalid { .. } => None,
+        }
+    }
+
     /// The checks at the top of every step: the step budget, and a step that no longer moves
     /// t.
-    pub(crate) fn check(counts: &Counts, settings: &Settings, t: f64, h: f64) -> Result<(), Self> {
+    ///
+    /// # Errors
+    /// [`StepError::TooManySteps`] once `counts` has spent the budget of `settings`;
+    /// [`StepError::StepTooSmall`] where a tenth of `h` is under the round-off of `t`.
+    pub fn check(counts: &Counts, settings: &Settings, t: f64, h: f64) -> Result<(), Self> {
         if counts.accepted + counts.rejected >= settings.max_steps {
-            return Err(StepError {
+            return Err(Self::TooManySteps {
                 time: t,
-                message: format!("more than max_steps = {} steps", settings.max_steps),
+                max_steps: settings.max_steps,
             });
         }
         if 0.1 * h.abs() <= t.abs() * f64::EPSILON {
-            return Err(StepError {
-                time: t,
-                message: format!("step size {h:e} s too small"),
-            });
+            return Err(Self::StepTooSmall { time: t, step: h });
         }
         Ok(())
     }

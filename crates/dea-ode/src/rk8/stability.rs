@@ -9,12 +9,12 @@
 //! half-plane (5.96 on the imaginary axis, 6.39 on the negative real axis: tested below), so a
 //! step with h ρ ≤ 0.9 [`RADIUS`], ρ the Jacobian's spectral radius, is stable for every
 //! eigenvalue with Re λ ≤ 0. ρ is worked out from the Jacobian where the step comes near that
-//! cap or a step was rejected, at most every [`REFRESH`] accepted steps: where accuracy sets
+//! cap or a step was rejected, at most every `REFRESH` accepted steps: where accuracy sets
 //! the step (a forced vibration, a sweep) it costs one Jacobian in the whole run.
 
 /// The smallest radius at which the pair's stability function |R(z)| first exceeds one, over
 /// the rays z = r e^{iθ}, π/2 ≤ θ ≤ π (to within 0.005, below the true 5.96).
-pub(crate) const RADIUS: f64 = 5.9;
+pub const RADIUS: f64 = 5.9;
 /// The fraction of [`RADIUS`] that a step may use.
 const SAFETY: f64 = 0.9;
 /// The fewest accepted steps between two refreshes of ρ.
@@ -22,7 +22,7 @@ const REFRESH: usize = 16;
 
 /// The largest |λ| over the eigenvalues of the matrix whose columns are `j`, or None where an
 /// entry is not finite.
-pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
+pub fn spectral_radius<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
     largest(
         j,
         |half, disc, det| {
@@ -39,7 +39,7 @@ pub(crate) fn spectral_radius<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
 /// The largest |Re λ| over the eigenvalues of the matrix whose columns are `j` (the fastest
 /// decay, the stiffness that an oscillation's imaginary part is not), or None where an entry
 /// is not finite.
-pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
+pub fn largest_decay_rate<const N: usize>(j: &[[f64; N]]) -> Option<f64> {
     largest(
         j,
         |half, disc, _| {
@@ -57,7 +57,7 @@ pub(crate) fn largest_decay_rate<const N: usize>(j: &[[f64; N]]) -> Option<f64> 
 /// the sector |Im λ| ≤ `tan` (−Re λ) about the negative real axis (0 where all lie inside), or
 /// None where an entry is not finite: what bounds the step of a formula that is stable
 /// within that sector only near the origin (BDF6, [`crate::bdf`]).
-pub(crate) fn outside_sector<const N: usize>(j: &[[f64; N]], tan: f64) -> Option<f64> {
+pub fn outside_sector<const N: usize>(j: &[[f64; N]], tan: f64) -> Option<f64> {
     largest(
         j,
         |half, disc, det| {
@@ -120,7 +120,7 @@ fn largest<const N: usize>(
 /// min(‖B‖₁, ‖B‖∞) of the leading k × k block B of the matrix whose leading k = `j.len()`
 /// columns are `j`: a bound on every |λ| of B that needs no decomposition (each induced norm
 /// bounds the spectral radius).
-pub(crate) fn norm_bound<const N: usize>(j: &[[f64; N]]) -> f64 {
+pub fn norm_bound<const N: usize>(j: &[[f64; N]]) -> f64 {
     let k = j.len();
     let one = j
         .iter()

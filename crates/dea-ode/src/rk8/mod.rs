@@ -15,14 +15,14 @@
 //! step and of the dense output, the event time, a hold at rest) before the actuator's tests
 //! run it.
 
-pub(crate) mod stability;
-mod tableau;
+pub mod stability;
+pub mod tableau;
 
 use tableau::{A, B, BHH, C, D, E5, STAGES, STEP_STAGES};
 
-pub(crate) use crate::stepper::{Counts, End, Ode, Settings, StepError};
+use crate::stepper::Sampler;
+use crate::stepper::{Counts, End, Ode, Settings, StepError};
 use crate::stepper::{MAX_ROOTS, after_step, initial_step, scaled_squares};
-use crate::trajectory::Sampler;
 
 const SAFETY: f64 = 0.9;
 /// The step grows by at most 1/FAC_MIN = 6 and shrinks by at most 1/FAC_MAX ≈ 1/3 a step.
@@ -134,10 +134,13 @@ fn blended_error<const N: usize>(err5: &[f64; N], err3: &[f64; N], sk: &[f64; N]
 }
 
 /// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
-/// with the time reached and the interpolant over the step, as the diffsol path does. Stops
-/// at the first root of the watched root functions (located to a few units of round-off in
-/// t) or when a derivative fails.
-pub(crate) fn integrate<const N: usize>(
+/// with the time reached and the interpolant over the step ([`Sampler`]). Stops at the first
+/// root of the watched root functions (located to a few units of round-off in t) or when a
+/// derivative fails ([`End`]).
+///
+/// # Errors
+/// As [`StepError`] says: settings out of range, the step budget spent, or a step too small.
+pub fn integrate<const N: usize>(
     ode: &impl Ode<N>,
     settings: &Settings,
     y0: [f64; N],
@@ -145,7 +148,7 @@ pub(crate) fn integrate<const N: usize>(
     t_end: f64,
     sampler: &mut Sampler<'_, N>,
 ) -> Result<(End<N>, Counts), StepError> {
-    debug_assert!(settings.roots <= MAX_ROOTS);
+    settings.check(t0, t_end)?;
     let nr = settings.roots;
     let mut counts = Counts::default();
     let h_max = t_end - t0;

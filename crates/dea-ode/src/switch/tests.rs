@@ -146,7 +146,7 @@ fn the_run_stops_at_the_root() {
     assert!((state[0] - 0.99).abs() < 1e-7, "{state:?}");
 }
 
-/// Where the run is nowhere stiff (c = 0.1 throughout, h ρ far below [`GATE`]) the switch
+/// Where the run is nowhere stiff (c = 0.1 throughout, h ρ far below `GATE`) the switch
 /// never tries BDF: DOP853 alone, restarted at each stretch, within a few per cent of its
 /// evaluations and with its accuracy.
 #[test]

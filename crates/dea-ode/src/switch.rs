@@ -11,11 +11,11 @@
 //!   started afresh from the state reached (DOP853 from an estimated first step, BDF from
 //!   order 1);
 //! - a stretch or trial's cost is its force evaluations plus a per-step overhead of each
-//!   method ([`STEP_COST`]), per second of simulated time it covered;
-//! - BDF is tried only where the run is stiff where it stands ([`GATE`]: DOP853's step times the
+//!   method (`STEP_COST`), per second of simulated time it covered;
+//! - BDF is tried only where the run is stiff where it stands (`GATE`: DOP853's step times the
 //!   Jacobian's fastest decay rate, not its oscillations); elsewhere DOP853 goes on;
 //! - after a trial the cheaper of the two takes the next stretch; each trial that loses
-//!   doubles the stretch before the next one (up to [`MAX_DOUBLINGS`] times), so a run that
+//!   doubles the stretch before the next one (up to `MAX_DOUBLINGS` times), so a run that
 //!   one method suits throughout spends a few per cent of its cost on trials.
 //!
 //! Every stretch meets the run's tolerances with its own method, so the choice changes the
@@ -25,8 +25,8 @@
 use std::cell::Cell;
 
 use crate::rk8::stability::largest_decay_rate;
+use crate::stepper::Sampler;
 use crate::stepper::{Counts, End, Ode, Settings, StepError, columns};
-use crate::trajectory::Sampler;
 use crate::{bdf, rk8};
 
 /// The crate's two integrators.
@@ -100,7 +100,10 @@ impl<O: Ode<N>, const N: usize> Ode<N> for Counting<'_, O> {
 /// Integrates `ode` from (t0, y0) to t_end (> t0) as [`rk8::integrate`] and
 /// [`bdf::integrate`] do, by stretches of each (module docs); it does not pause itself
 /// (`settings.pause_after` is not used). The counts are the sums over the stretches.
-pub(crate) fn integrate<const N: usize>(
+///
+/// # Errors
+/// As [`rk8::integrate`]; a spent budget names the run's `max_steps`, not a stretch's.
+pub fn integrate<const N: usize>(
     ode: &impl Ode<N>,
     settings: &Settings,
     y0: [f64; N],
@@ -108,6 +111,7 @@ pub(crate) fn integrate<const N: usize>(
     t_end: f64,
     sampler: &mut Sampler<'_, N>,
 ) -> Result<(End<N>, Counts), StepError> {
+    settings.check(t0, t_end)?;
     let ode = Counting {
         ode,
         evaluations: Cell::new(0),
@@ -133,16 +137,24 @@ pub(crate) fn integrate<const N: usize>(
             ..*settings
         };
         if part.max_steps == 0 {
-            return Err(StepError {
+            return Err(StepError::TooManySteps {
                 time: t,
-                message: format!("more than max_steps = {} steps", settings.max_steps),
+                max_steps: settings.max_steps,
             });
         }
         let before = ode.evaluations.get();
         let (end, counts) = match choice {
-            Choice::Dop853 => rk8::integrate(&ode, &part, y, t, t_end, sampler)?,
-            Choice::Bdf => bdf::integrate(&ode, &part, y, t, t_end, sampler)?,
-        };
+            Choice::Dop853 => rk8::integrate(&ode, &part, y, t, t_end, sampler),
+            Choice::Bdf => bdf::integrate(&ode, &part, y, t, t_end, sampler),
+        }
+        .map_err(|e| match e {
+            // A stretch spends what is left of the run's budget: the error names the run's.
+            StepError::TooManySteps { time, .. } => StepError::TooManySteps {
+                time,
+                max_steps: settings.max_steps,
+            },
+            e => e,
+        })?;
         total.accepted += counts.accepted;
         total.rejected += counts.rejected;
         total.newton_iterations += counts.newton_iterations;
@@ -177,7 +189,7 @@ pub(crate) fn integrate<const N: usize>(
 }
 
 /// Whether the run is stiff enough at (t, y), for DOP853's mean step `h`, for BDF to be
-/// worth a trial ([`GATE`]); a system without a Jacobian stays with DOP853 (BDF needs one).
+/// worth a trial (`GATE`); a system without a Jacobian stays with DOP853 (BDF needs one).
 fn stiff<const N: usize>(ode: &impl Ode<N>, t: f64, y: &[f64; N], h: f64) -> bool {
     let mut j = columns::<N>(ode.spectral_states());
     if !ode.jacobian(t, y, &mut j) {

@@ -7,7 +7,7 @@
 #![allow(clippy::needless_range_loop)]
 
 /// P A = L U, L unit lower triangular and U upper, stored together row by row.
-pub(crate) struct Lu<const N: usize> {
+pub struct Lu<const N: usize> {
     factors: Vec<[f64; N]>,
     /// Row i of P A is row `pivots[i]` of A.
     pivots: [usize; N],
@@ -18,7 +18,7 @@ pub(crate) struct Lu<const N: usize> {
 impl<const N: usize> Lu<N> {
     /// The factors of `a` (its N rows), or None where a pivot is zero, not finite or too small
     /// to invert.
-    pub(crate) fn factor(a: &[[f64; N]]) -> Option<Self> {
+    pub fn factor(a: &[[f64; N]]) -> Option<Self> {
         debug_assert_eq!(a.len(), N);
         let mut f = a.to_vec();
         let mut pivots: [usize; N] = std::array::from_fn(|i| i);
@@ -51,7 +51,7 @@ impl<const N: usize> Lu<N> {
     }
 
     /// x with A x = b.
-    pub(crate) fn solve(&self, b: &[f64; N]) -> [f64; N] {
+    pub fn solve(&self, b: &[f64; N]) -> [f64; N] {
         let f = &self.factors;
         let mut x: [f64; N] = std::array::from_fn(|i| b[self.pivots[i]]);
         for i in 0..N {

@@ -4,17 +4,19 @@
 //!
 //! Source: E. Hairer, S. P. Nørsett and G. Wanner, *Solving Ordinary Differential Equations I*,
 //! 2nd ed., Springer 1993, Sect. II.10 (the method DOP853 and its dense output); the values are
-//! those published with it. Index j of each row is stage j + 1.
+//! those published with it. Index j of each row is stage j + 1. The order conditions of the
+//! step (8), the embedded solutions (5 and 3) and the dense output (7) are checked, over every
+//! rooted tree, by the crate's test `order_conditions`.
 
 #![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
 /// Stages of the step proper (the twelfth is at t + h).
-pub(crate) const STEP_STAGES: usize = 12;
+pub const STEP_STAGES: usize = 12;
 /// All stages, the dense output's included.
-pub(crate) const STAGES: usize = 16;
+pub const STAGES: usize = 16;
 
 /// The nodes cᵢ.
-pub(crate) const C: [f64; STAGES] = [
+pub const C: [f64; STAGES] = [
     0.0,
     0.526001519587677318785587544488e-01,
     0.789002279381515978178381316732e-01,
@@ -35,7 +37,7 @@ pub(crate) const C: [f64; STAGES] = [
 
 /// The coupling coefficients aᵢⱼ (row i, column j < i); row 12 (stage 13) is the new point,
 /// whose derivative uses no combination.
-pub(crate) const A: [[f64; STAGES]; STAGES] = {
+pub const A: [[f64; STAGES]; STAGES] = {
     let mut a = [[0.0; STAGES]; STAGES];
     a[1][0] = 5.26001519587677318785587544488e-2;
     a[2][0] = 1.97250569845378994544595329183e-2;
@@ -115,7 +117,7 @@ pub(crate) const A: [[f64; STAGES]; STAGES] = {
 };
 
 /// The weights bⱼ of the eighth-order solution (over the first twelve stages).
-pub(crate) const B: [f64; STEP_STAGES] = [
+pub const B: [f64; STEP_STAGES] = [
     5.42937341165687622380535766363e-2,
     0.0,
     0.0,
@@ -131,7 +133,7 @@ pub(crate) const B: [f64; STEP_STAGES] = [
 ];
 
 /// The fifth-order error estimate: Σ Eⱼ kⱼ.
-pub(crate) const E5: [f64; STEP_STAGES] = [
+pub const E5: [f64; STEP_STAGES] = [
     0.1312004499419488073250102996e-01,
     0.0,
     0.0,
@@ -148,7 +150,7 @@ pub(crate) const E5: [f64; STEP_STAGES] = [
 
 /// The third-order embedded solution's weights, on stages 1, 9 and 12: its error estimate is
 /// Σ bⱼ kⱼ − (BHH₁ k₁ + BHH₂ k₉ + BHH₃ k₁₂).
-pub(crate) const BHH: [f64; 3] = [
+pub const BHH: [f64; 3] = [
     0.244094488188976377952755905512e+00,
     0.733846688281611857341361741547e+00,
     0.220588235294117647058823529412e-01,
@@ -156,7 +158,7 @@ pub(crate) const BHH: [f64; 3] = [
 
 /// The dense output's four higher coefficients (rows 4 to 7 of Hairer's CONTD8), over all
 /// sixteen stages.
-pub(crate) const D: [[f64; STAGES]; 4] = [
+pub const D: [[f64; STAGES]; 4] = [
     [
         -0.84289382761090128651353491142e+01,
         0.0,
@@ -230,46 +232,3 @@ pub(crate) const D: [[f64; STAGES]; 4] = [
         -0.14972683625798562581422125276e+03,
     ],
 ];
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Each row's coefficients sum to its node (the consistency of every stage), and the
-    /// weights of the solution sum to one: a check on the transcription.
-    #[test]
-    fn rows_sum_to_their_nodes() {
-        for (i, row) in A.iter().enumerate() {
-            if i == STEP_STAGES {
-                continue;
-            }
-            let s: f64 = row.iter().sum();
-            assert!(
-                (s - C[i]).abs() < 1e-14,
-                "row {i}: {s} against c = {}",
-                C[i]
-            );
-        }
-        assert!((B.iter().sum::<f64>() - 1.0).abs() < 1e-14);
-        assert!((BHH.iter().sum::<f64>() - 1.0).abs() < 1e-14);
-        // An error estimate vanishes on a constant derivative.
-        assert!(E5.iter().sum::<f64>().abs() < 1e-14);
-    }
-
-    /// The quadrature conditions of order 8, Σ bⱼ cⱼᵏ = 1/(k + 1) for k < 8, and the first
-    /// tree conditions through the coupling matrix, Σ bᵢ aᵢⱼ cⱼ = 1/6 and Σ bᵢ aᵢⱼ cⱼ² = 1/12.
-    #[test]
-    fn order_conditions_hold() {
-        for k in 0..8 {
-            let s: f64 = (0..STEP_STAGES).map(|j| B[j] * C[j].powi(k)).sum();
-            let want = 1.0 / f64::from(k + 1);
-            assert!((s - want).abs() < 1e-13, "k = {k}: {s} against {want}");
-        }
-        for (p, want) in [(1, 1.0 / 6.0), (2, 1.0 / 12.0)] {
-            let s: f64 = (0..STEP_STAGES)
-                .map(|i| B[i] * (0..i).map(|j| A[i][j] * C[j].powi(p)).sum::<f64>())
-                .sum();
-            assert!((s - want).abs() < 1e-13, "power {p}: {s} against {want}");
-        }
-    }
-}

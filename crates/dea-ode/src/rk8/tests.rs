@@ -181,7 +181,17 @@ fn the_step_cap_is_an_error() {
     let mut s = settings(1e-10, 0);
     s.max_steps = 10;
     let e = integrate(&ode, &s, [1.0, 0.0], 0.0, 10.0, &mut |_, _| {}).unwrap_err();
-    assert!(e.message.contains("max_steps = 10"), "{}", e.message);
+    let Some(time) = e.time() else {
+        panic!("{e:?} has no time")
+    };
+    assert_eq!(
+        e,
+        StepError::TooManySteps {
+            time,
+            max_steps: 10
+        }
+    );
+    assert!(time > 0.0 && time < 10.0, "{e:?}");
 }
 
 /// x″ = −ω² x − 2γ x′, with or without its Jacobian.

@@ -22,7 +22,7 @@
 //!   differences are rescaled for a new step by ode15s's matrix), to the order of k − 1, k,
 //!   k + 1 that allows the longest step;
 //! - order 6 is taken only where its step keeps every eigenvalue of the Jacobian inside the
-//!   region where BDF6 is stable ([`SIXTH_TAN`], [`SIXTH_RADIUS`]). ode15s stops at 5 because
+//!   region where BDF6 is stable (`SIXTH_TAN`, `SIXTH_RADIUS`). ode15s stops at 5 because
 //!   BDF6 is stable only within 17.8° of the negative real axis (and near the origin); the
 //!   overdamped film's eigenvalues are real, and there order 6 takes a third fewer steps than
 //!   order 5 (the end of the Fig. 7c sweep, docs/performance.md);
@@ -38,14 +38,16 @@
 // One index runs over the states of several arrays at once.
 #![allow(clippy::needless_range_loop)]
 
+mod differences;
 mod lu;
 
+use differences::{Square, change_matrix, interpolate, rescale};
 use lu::Lu;
 
+use crate::stepper::Sampler;
 use crate::stepper::{
     Counts, End, MAX_ROOTS, Ode, Settings, StepError, after_step, columns, initial_step,
 };
-use crate::trajectory::Sampler;
 
 /// The highest order.
 const MAX_ORDER: usize = 6;
@@ -54,7 +56,7 @@ const MAX_ORDER: usize = 6;
 const SIXTH_TAN: f64 = 0.3057;
 /// BDF6 is stable for |h λ| up to 0.72 at every angle of the left half-plane (tested below);
 /// order 6 is used only where h |λ| is at most this for every eigenvalue λ outside the sector
-/// of [`SIXTH_TAN`].
+/// of `SIXTH_TAN`.
 const SIXTH_RADIUS: f64 = 0.5;
 /// Backward differences kept: orders 0 to k, and two more for the order change.
 const ROWS: usize = MAX_ORDER + 3;
@@ -125,67 +127,6 @@ fn larger<const N: usize>(a: &[f64; N], b: &[f64; N]) -> [f64; N] {
 /// path of each Newton iteration).
 fn per_scale_of<const N: usize>(y: &[f64; N], settings: &Settings) -> [f64; N] {
     std::array::from_fn(|i| 1.0 / (settings.atol + settings.rtol * y[i].abs()))
-}
-
-/// A matrix of the backward differences' rescaling, orders 0..=k by 0..=k.
-type Square = [[f64; MAX_ORDER + 1]; MAX_ORDER + 1];
-
-/// ode15s's matrix R(k, ρ): R_ij = Π_{m=1..i} (m − 1 − ρ j) / m, with R_0j = 1.
-fn change_matrix(order: usize, factor: f64) -> Square {
-    let mut r = [[0.0; MAX_ORDER + 1]; MAX_ORDER + 1];
-    r[0][..=order].fill(1.0);
-    for i in 1..order + 1 {
-        let m = order_f64(i);
-        let inverse = 1.0 / m;
-        for j in 1..order + 1 {
-            r[i][j] = r[i - 1][j] * (m - 1.0 - factor * order_f64(j)) * inverse;
-        }
-    }
-    r
-}
-
-/// Rescales the differences `d` of order `order` for a step `factor` times as long: the new
-/// differences are (R(k, ρ) U_k)ᵀ times the old, U_k = R(k, 1) ([`Coefficients::unit`]),
-/// applied as Uᵀ (Rᵀ d): for the few states of this crate's systems two products with the
-/// differences cost less than the matrix product R U.
-/// (Its loops, like the step's, run over `0..order + 1`: the inclusive range's iterator is
-/// slower in loops this short.)
-fn rescale<const N: usize>(d: &mut [[f64; N]; ROWS], order: usize, factor: f64, unit: &Square) {
-    let r = change_matrix(order, factor);
-    let apply = |m: &Square, d: &[[f64; N]]| {
-        let mut out = [[0.0; N]; MAX_ORDER + 1];
-        for i in 0..order + 1 {
-            for k in 0..order + 1 {
-                for n in 0..N {
-                    out[k][n] += m[i][k] * d[i][n];
-                }
-            }
-        }
-        out
-    };
-    let rd = apply(&r, &d[..=order]);
-    let new = apply(unit, &rd[..=order]);
-    d[..=order].copy_from_slice(&new[..=order]);
-}
-
-/// The interpolant of the step that ended at `t` with step `h`: the polynomial of degree
-/// `order` through the backward differences `d`.
-fn interpolate<const N: usize>(
-    d: &[[f64; N]; ROWS],
-    order: usize,
-    t: f64,
-    h: f64,
-    tau: f64,
-) -> [f64; N] {
-    let mut y = d[0];
-    let mut p = 1.0;
-    for j in 0..order {
-        p *= (tau - (t - h * order_f64(j))) / (h * order_f64(j + 1));
-        for n in 0..N {
-            y[n] += p * d[j + 1][n];
-        }
-    }
-    y
 }
 
 /// The outcome of the Newton iteration of one step.
@@ -259,7 +200,7 @@ fn newton<const N: usize>(
 }
 
 /// Whether a step `h` at order 6 keeps every eigenvalue of the Jacobian `jac` inside BDF6's
-/// region of stability: within the sector of [`SIXTH_TAN`], or of |h λ| ≤ [`SIXTH_RADIUS`].
+/// region of stability: within the sector of `SIXTH_TAN`, or of |h λ| ≤ `SIXTH_RADIUS`.
 /// `outside` remembers the largest |λ| outside the sector for this Jacobian (None: not yet
 /// worked out; infinite where the eigenvalues are not finite).
 fn sixth_fits<const N: usize>(
@@ -284,8 +225,11 @@ fn iteration_matrix<const N: usize>(jac: &[[f64; N]], c: f64) -> Vec<[f64; N]> {
 /// Integrates `ode` from (t0, y0) to t_end (> t0), handing each accepted step to `sampler`
 /// with the time reached and the interpolant over the step, as [`crate::rk8::integrate`]
 /// does. Stops at the first root of the watched root functions or when a derivative or the
-/// Jacobian fails.
-pub(crate) fn integrate<const N: usize>(
+/// Jacobian fails. The order goes up to 6 ([`integrate_up_to`] caps it lower).
+///
+/// # Errors
+/// As [`StepError`] says: settings out of range, the step budget spent, or a step too small.
+pub fn integrate<const N: usize>(
     ode: &impl Ode<N>,
     settings: &Settings,
     y0: [f64; N],
@@ -293,7 +237,34 @@ pub(crate) fn integrate<const N: usize>(
     t_end: f64,
     sampler: &mut Sampler<'_, N>,
 ) -> Result<(End<N>, Counts), StepError> {
-    debug_assert!(settings.roots <= MAX_ROOTS);
+    integrate_up_to(ode, settings, MAX_ORDER, y0, t0, t_end, sampler)
+}
+
+/// [`integrate`] with the order held at or below `max_order` (1 to 6): for a method of one
+/// order (its convergence measured alone), or where higher orders are not wanted.
+///
+/// # Errors
+/// As [`integrate`]; [`StepError::Invalid`] names `max_order` outside 1 to 6.
+pub fn integrate_up_to<const N: usize>(
+    ode: &impl Ode<N>,
+    settings: &Settings,
+    max_order: usize,
+    y0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(End<N>, Counts), StepError> {
+    settings.check(t0, t_end)?;
+    if !(1..=MAX_ORDER).contains(&max_order) {
+        #[allow(
+            clippy::cast_precision_loss,
+            reason = "a small count, named in a message"
+        )]
+        return Err(StepError::Invalid {
+            name: "max_order",
+            value: max_order as f64,
+        });
+    }
     let co = Coefficients::new();
     let nr = settings.roots;
     let mut counts = Counts::default();
@@ -458,7 +429,7 @@ pub(crate) fn integrate<const N: usize>(
             0.0
         };
         let same = err.powf(-1.0 / order_f64(order + 1));
-        let higher = if order < MAX_ORDER {
+        let higher = if order < max_order {
             norm_at(order + 1, order + 2).powf(-1.0 / order_f64(order + 2))
         } else {
             0.0
