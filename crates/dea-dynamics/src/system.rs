@@ -138,8 +138,13 @@ impl<'a> ForceField<'a> {
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
         self.jacobians.set(self.jacobians.get() + 1);
         let (_, k) = self.force(self.origin + x[0], t);
+        self.product(k, self.damping(t), v, y);
+    }
+
+    /// J v, with the stiffness k and the damping z where J is taken.
+    fn product(&self, k: f64, z: f64, v: &[f64], y: &mut [f64]) {
         y[0] = v[1];
-        y[1] = -(k * v[0] + self.damping(t) * v[1]) * self.per_mass;
+        y[1] = -(k * v[0] + z * v[1]) * self.per_mass;
     }
 
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
@@ -181,6 +186,13 @@ pub(crate) trait System {
     fn field(&self) -> &ForceField<'_>;
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);
+    /// The leading `columns.len() / N` columns of the Jacobian at (x, t), column c (J e_c) in
+    /// `columns[c N..(c + 1) N]`, from one evaluation of the force, and true; or false where
+    /// the system builds them only as products [`System::jacobian`] (the default).
+    fn jacobian_columns(&self, x: &[f64], t: f64, columns: &mut [f64]) -> bool {
+        let _ = (x, t, columns);
+        false
+    }
     /// The event functions of `crate::events::ROOTS`, each positive while the run may go on.
     fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         self.field().roots(x, t, events, g);
@@ -202,6 +214,17 @@ impl<'a> System for ForceField<'a> {
     }
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
         ForceField::jacobian(self, x, t, v, y);
+    }
+    fn jacobian_columns(&self, x: &[f64], t: f64, columns: &mut [f64]) -> bool {
+        self.jacobians.set(self.jacobians.get() + 1);
+        let (_, k) = self.force(self.origin + x[0], t);
+        let z = self.damping(t);
+        for (c, y) in columns.chunks_exact_mut(2).enumerate() {
+            let mut e = [0.0; 2];
+            e[c] = 1.0;
+            self.product(k, z, &e, y);
+        }
+        true
     }
     fn screened_roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
         ForceField::screened_roots(self, x, t, events, g);

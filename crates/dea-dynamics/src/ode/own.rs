@@ -39,18 +39,23 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     fn failed(&self) -> bool {
         self.sys.field().has_failed()
     }
-    /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton. A
-    /// Jacobian that fails at a state whose force was evaluated is reported as none: its error
-    /// is not the run's, and is dropped (DOP853's step is left uncapped; BDF stops).
+    /// The columns J e_c, for DOP853's cap, the switch's stiffness test and BDF's Newton: built
+    /// at once where the system can ([`System::jacobian_columns`]: the elastic and viscous
+    /// systems, from one evaluation of the force), else as products J e_c (the variational
+    /// systems). A Jacobian that fails at a state whose force was evaluated is reported as
+    /// none: its error is not the run's, and is dropped (DOP853's step is left uncapped; BDF
+    /// stops).
     fn jacobian(&self, t: f64, x: &[f64; N], j: &mut [[f64; N]]) -> bool {
         let field = self.sys.field();
         if field.has_failed() {
             return false;
         }
-        for (c, column) in j.iter_mut().enumerate() {
-            let mut e = [0.0; N];
-            e[c] = 1.0;
-            self.sys.jacobian(x, t, &e, column);
+        if !self.sys.jacobian_columns(x, t, j.as_flattened_mut()) {
+            for (c, column) in j.iter_mut().enumerate() {
+                let mut e = [0.0; N];
+                e[c] = 1.0;
+                self.sys.jacobian(x, t, &e, column);
+            }
         }
         field.failure.take().is_none()
     }

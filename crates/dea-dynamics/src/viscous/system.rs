@@ -31,6 +31,21 @@ impl<const N: usize> ViscousField<'_, '_, N> {
     }
 }
 
+impl<const N: usize> ViscousField<'_, '_, N> {
+    /// J v, with the branches `b`, the elastic stiffness k and the damping z where J is taken.
+    fn product(&self, b: &super::BranchForces, k: f64, z: f64, v: &[f64], y: &mut [f64]) {
+        let coupling: f64 = (0..N - 2).map(|i| b.d_internal[i] * v[2 + i]).sum();
+        y[0] = v[1];
+        y[1] = -((k + b.d_position) * v[0] + coupling + z * v[1]) / self.field.model.mass();
+        for i in 0..N - 2 {
+            // The pair (i even, i + 1) of one film's branch.
+            let first = i - i % 2;
+            let [a, c] = b.rates_d_internal[i];
+            y[2 + i] = b.rates_d_position[i] * v[0] + a * v[2 + first] + c * v[3 + first];
+        }
+    }
+}
+
 impl<const N: usize> System for ViscousField<'_, '_, N> {
     const N: usize = N;
 
@@ -59,15 +74,26 @@ impl<const N: usize> System for ViscousField<'_, '_, N> {
             y.fill(0.0);
             return;
         };
-        let coupling: f64 = (0..N - 2).map(|i| b.d_internal[i] * v[2 + i]).sum();
-        y[0] = v[1];
-        y[1] = -((k + b.d_position) * v[0] + coupling + f.damping(t) * v[1]) / f.model.mass();
-        for i in 0..N - 2 {
-            // The pair (i even, i + 1) of one film's branch.
-            let first = i - i % 2;
-            let [a, c] = b.rates_d_internal[i];
-            y[2 + i] = b.rates_d_position[i] * v[0] + a * v[2 + first] + c * v[3 + first];
+        self.product(&b, k, f.damping(t), v, y);
+    }
+
+    /// The N columns (or the leading ones asked for) from one evaluation of the force and the
+    /// branches: J e_c by [`ViscousField::product`], as [`System::jacobian`] gives it.
+    fn jacobian_columns(&self, x: &[f64], t: f64, columns: &mut [f64]) -> bool {
+        let f = self.field;
+        f.jacobians.set(f.jacobians.get() + 1);
+        let (_, k) = f.force(f.origin + x[0], t);
+        let Some(b) = self.branches(x) else {
+            columns.fill(0.0);
+            return true;
+        };
+        let z = f.damping(t);
+        for (c, y) in columns.chunks_exact_mut(N).enumerate() {
+            let mut e = [0.0; N];
+            e[c] = 1.0;
+            self.product(&b, k, z, &e, y);
         }
+        true
     }
 
     fn roots(&self, x: &[f64], t: f64, events: Events, g: &mut [f64]) {
