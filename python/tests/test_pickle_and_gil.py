@@ -1,6 +1,7 @@
 """Scenes pickle as their TOML and the keys set since; long work releases the GIL."""
 
 import pickle
+import sys
 import threading
 import time
 
@@ -16,26 +17,32 @@ def test_a_pickled_scene_answers_as_the_original(paper):
     assert t.response(2000.0, [23.0, 24.0])["amplitude"].tolist() == s.response(2000.0, [23.0, 24.0])["amplitude"].tolist()
 
 
-def _response(scene):
-    scene.response(2000.0, [20.0 + 0.05 * i for i in range(160)], method="shooting")
+def test_a_long_call_releases_the_gil(paper):
+    """The main thread runs Python while another thread is inside a long call, which it can
+    only do if the call released the GIL. No timing: the interpreter's switch interval is set
+    far beyond the call, so a call that held the GIL would keep the main thread out until the
+    worker's thread ended, and the main thread would never see the call under way."""
+    started, inside, seen = threading.Event(), [False], [0]
 
+    def work():
+        started.set()
+        inside[0] = True
+        paper.response(2000.0, [20.0 + 0.05 * i for i in range(40)], method="shooting")
+        inside[0] = False
 
-def _timed(target, scene, threads):
-    ts = [threading.Thread(target=target, args=(scene,)) for _ in range(threads)]
-    t0 = time.perf_counter()
-    for t in ts:
-        t.start()
-    for t in ts:
-        t.join()
-    return time.perf_counter() - t0
-
-
-def test_two_threads_take_about_the_time_of_one(paper):
-    """A ratio, not a timed assertion: with the GIL held, two threads would take twice as long
-    as one; released, about as long on two cores. The best of three runs of each, so that
-    another process on the machine does not decide it."""
-    _response(paper)  # warm up
-    one = min(_timed(_response, paper, 1) for _ in range(3))
-    two = min(_timed(_response, paper, 2) for _ in range(3))
-    print(f"one thread {one:.3f} s, two threads {two:.3f} s, ratio {two / one:.2f}")
-    assert two / one < 1.6
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(100.0)
+    try:
+        worker = threading.Thread(target=work)
+        worker.start()
+        started.wait()
+        while worker.is_alive():
+            if inside[0]:
+                seen[0] += 1
+            # Sleeping releases the GIL, so that the worker takes it back when its call
+            # returns (the long switch interval would otherwise keep it waiting).
+            time.sleep(1e-4)
+        worker.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert seen[0] > 0

@@ -1,5 +1,6 @@
-//! The corrected Eq. 8 of the paper, written out literally in its closed Gent form, against the
-//! workspace's general force balance (material trait + cone kinematics), over the design space.
+//! The corrected Eq. 8 of the paper, written out literally in its closed Gent form (and its
+//! neo-Hookean limit, J → ∞), against the workspace's general force balance (material trait +
+//! cone kinematics), over the design space.
 
 #![allow(
     clippy::unwrap_used,
@@ -22,13 +23,17 @@ fn f(lr: f64, lc: f64, j: f64) -> f64 {
 proptest! {
     #[test]
     fn general_force_balance_is_eq8(a in actuator(), u in 0.05..0.95_f64, v in 0.0..1.0_f64) {
-        let ElasticModel::Gent(gent) = *a.material().elastic() else { return Ok(()) };
+        // Eq. 8 is Gent's; a neo-Hookean film is its limit J → ∞, where the Gent factor is 1.
+        let (mu, j) = match *a.material().elastic() {
+            ElasticModel::Gent(gent) => (gent.shear_modulus(), gent.limiting_stretch()),
+            ElasticModel::NeoHookean(n) => (n.shear_modulus(), f64::INFINITY),
+        };
         let g = a.geometry();
         let (lo, hi) = a.travel();
         let d = lo + u * (hi - lo);
         let (big_a, w, l0, h0) = (g.block_radius(), g.film_width(), g.support_length(), g.thickness());
         let (la, lp) = (g.active_prestretch(), g.passive_prestretch());
-        let (mu, j, eps) = (gent.shear_modulus(), gent.limiting_stretch(), a.material().permittivity());
+        let eps = a.material().permittivity();
         let phi = v * h0 * (mu / eps).sqrt();
         // Eqs. 5-6 and 8 exactly as corrected, times M.
         let lar = la * (1.0 + d * d / (w * w)).sqrt();

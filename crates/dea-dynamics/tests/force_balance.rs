@@ -125,10 +125,14 @@ proptest! {
         p.active_prestretch = pre;
         p.passive_prestretch = pre;
         let g = Geometry::new(p).unwrap();
-        if let Ok(sym) = Actuator::new(g, *a.material()) {
-            let l0 = g.support_length();
-            prop_assert!((sym.reference_position() - 0.5 * l0).abs() <= 1e-12 * l0);
-        }
+        // A pre-stretch the material cannot hold (past its lock-up) has no actuator: a draw
+        // that proptest sets aside and counts, not one that passes unseen.
+        let sym = match Actuator::new(g, *a.material()) {
+            Ok(sym) => sym,
+            Err(e) => return Err(proptest::test_runner::TestCaseError::reject(format!("{e}"))),
+        };
+        let l0 = g.support_length();
+        prop_assert!((sym.reference_position() - 0.5 * l0).abs() <= 1e-12 * l0);
     }
 
     /// At the extremes of the design space (pre-stretch 1 or 10, steep or flat cones) the force

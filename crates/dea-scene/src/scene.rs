@@ -114,7 +114,7 @@ pub struct MaterialTable {
     pub breakdown_exponent: Option<f64>,
     /// Maxwell branches (`[[material.branch]]`): a viscoelastic film. They replace a preset's.
     #[serde(default, rename = "branch", skip_serializing_if = "Vec::is_empty")]
-    pub branches: Vec<crate::viscous::BranchTable>,
+    pub branches: Vec<BranchTable>,
 }
 
 /// The `[damping]` table: exactly one of its keys.
@@ -466,4 +466,19 @@ impl Scene {
             )
         })
     }
+}
+
+/// One `[[material.branch]]` table: a Maxwell branch of both films.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BranchTable {
+    /// μβ, in Pa.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shear_modulus: Option<f64>,
+    /// Jβ of a Gent spring; absent for a neo-Hookean one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limiting_stretch: Option<f64>,
+    /// τβ = ηβ/μβ, in s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub relaxation_time: Option<f64>,
 }

@@ -4,26 +4,12 @@
 
 use dea_dynamics::{Model, ViscousActuator, ViscousModel};
 use dea_material::{ElasticModel, Gent, MaxwellBranch, NeoHookean, StrainEnergy};
-use serde::{Deserialize, Serialize};
 
 use crate::SceneError;
 use crate::error::dynamics_error;
+/// The `[[material.branch]]` table, a table of the scene file ([`crate::scene`]).
+pub use crate::scene::BranchTable;
 use crate::scene::Scene;
-
-/// One `[[material.branch]]` table: a Maxwell branch of both films.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct BranchTable {
-    /// μβ, in Pa.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shear_modulus: Option<f64>,
-    /// Jβ of a Gent spring; absent for a neo-Hookean one.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub limiting_stretch: Option<f64>,
-    /// τβ = ηβ/μβ, in s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub relaxation_time: Option<f64>,
-}
 
 impl Scene {
     /// The film's Maxwell branches: the `[[material.branch]]` tables, or the preset's where

@@ -74,11 +74,17 @@ fn static_curve_is_the_library_equilibrium_and_failure() {
         panic!("kind")
     };
     let a = paper();
+    assert_eq!(points.len(), 4);
     for (v, e) in &points {
         match equilibrium(&a, *v, &EquilibriumOptions::default()) {
             Ok(direct) => assert_eq!(e.as_ref().unwrap(), &direct),
-            // Past failure: the point says so, and the study completes.
-            Err(_) => assert!(e.is_err()),
+            // Past failure: the point says so with the library's own error, and the study
+            // completes.
+            Err(direct) => assert_eq!(
+                e.as_ref().unwrap_err().to_string(),
+                direct.to_string(),
+                "at {v} V"
+            ),
         }
     }
     assert_eq!(f.unwrap(), failure(&a, &FailureOptions::default()).unwrap());
@@ -487,6 +493,7 @@ fn envelope_study_is_the_library_envelope() {
         panic!("kind")
     };
     let direct = envelope(&model(), 0.0, &[15.0, 23.0], &EnvelopeOptions::default()).unwrap();
+    assert_eq!((points.len(), direct.len()), (2, 2));
     for ((_, p), d) in points.iter().zip(&direct) {
         assert_eq!(p.as_ref().unwrap(), d.as_ref().unwrap());
     }
@@ -511,6 +518,7 @@ fn bifurcation_study_is_the_library_diagram() {
         ..BifurcationOptions::default()
     };
     let direct = bifurcation_diagram(&model(), 0.0, 24.1, &[1000.0, 3000.0], &options).unwrap();
+    assert_eq!((slices.len(), direct.len()), (2, 2));
     for ((_, s), d) in slices.iter().zip(&direct) {
         assert_eq!(s.as_ref().unwrap(), d.as_ref().unwrap());
     }

@@ -5,7 +5,10 @@
 
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::SteadyMethod;
-use dea_analysis::viscous::{creep, dynamic_stiffness, viscous_modes, viscous_response};
+use dea_analysis::viscous::{
+    ViscousResponseOptions, ViscousShootingOptions, creep, dynamic_stiffness, viscous_modes,
+    viscous_response,
+};
 use dea_scene::engine::{Outcome, ViscousOutcome, prepare};
 use dea_scene::{Scene, SceneError};
 
@@ -60,15 +63,24 @@ fn each_viscous_kind_is_its_library_call() {
     let ViscousOutcome::Response { points, .. } = v else {
         panic!()
     };
-    let options = s
-        .viscous_response_options(SteadyMethod::HarmonicBalance(8))
-        .unwrap();
+    // The expectation from the library's documented defaults, not from the engine's own
+    // options: the paper's scene sets no solver, and one branch of 50 ms is far slower than
+    // the period, so the scene's viscous solver is the default one.
+    assert_eq!(
+        s.viscous_solver().unwrap(),
+        dea_dynamics::SolverOptions::default()
+    );
+    let options = ViscousResponseOptions {
+        method: SteadyMethod::HarmonicBalance(8),
+        ..ViscousResponseOptions::default()
+    };
     let direct = viscous_response(
         &vm,
         &SineDrive::new(0.0, 2000.0).unwrap(),
         &[23.0, 24.0],
         &options,
     );
+    assert_eq!((points.len(), direct.len()), (2, 2));
     for ((f, o), (g, p)) in points.iter().zip(&direct) {
         assert_eq!(f, g);
         assert_eq!(o.as_ref().unwrap(), p.as_ref().unwrap());
@@ -83,13 +95,24 @@ fn each_viscous_kind_is_its_library_call() {
         panic!()
     };
     let fn_ = viscous_modes(&vm, 0.0).unwrap().frequency;
-    let shooting = s.viscous_response_options(SteadyMethod::Shooting).unwrap();
+    // Shooting integrates with the scene's solver (`Scene::viscous_solver`: the paper's scene
+    // sets none, so the default one), not with the shooting options' own tighter default as
+    // an elastic film's response does: a difference of the two paths that issue 31 is about.
+    let shooting = ViscousResponseOptions {
+        method: SteadyMethod::Shooting,
+        shooting: ViscousShootingOptions {
+            solver: dea_dynamics::SolverOptions::default(),
+            ..ViscousShootingOptions::default()
+        },
+        ..ViscousResponseOptions::default()
+    };
     let direct = viscous_response(
         &vm,
         &SineDrive::new(0.0, 2000.0).unwrap(),
         &[0.45 * fn_, 0.55 * fn_],
         &shooting,
     );
+    assert_eq!((points.len(), direct.len()), (2, 2));
     for ((f, o), (g, p)) in points.iter().zip(&direct) {
         assert!((f / g - 1.0).abs() < 1e-15, "{f} against {g}");
         assert_eq!(o.as_ref().unwrap(), p.as_ref().unwrap());

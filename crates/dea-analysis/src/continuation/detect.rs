@@ -1,6 +1,6 @@
 //! The test functions of a branch's special points and their location between two points.
 
-use super::arclength::Tracer;
+use super::tracer::Tracer;
 use super::{BranchPoint, BranchProblem, SpecialKind};
 use crate::floquet::Multiplier;
 

@@ -36,6 +36,7 @@ pub mod detect;
 pub mod harmonic;
 pub mod shooting;
 mod switch;
+mod tracer;
 
 use dea_numerics::check;
 use faer::Mat;

@@ -5,7 +5,8 @@ use dea_numerics::ParameterError;
 use faer::Mat;
 use faer::linalg::solvers::Solve;
 
-use super::arclength::{Tracer, check_range, predictor};
+use super::arclength::check_range;
+use super::tracer::{Tracer, predictor};
 use super::{Branch, BranchPoint, ContinuationOptions, PeriodMap, SpecialKind, SpecialPoint};
 use crate::error::AnalysisError;
 

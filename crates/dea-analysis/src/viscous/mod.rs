@@ -380,3 +380,17 @@ pub fn instantaneous_failure(
 ) -> Result<crate::failure::Failure, AnalysisError> {
     crate::failure::first_failure(&InstantaneousPath(viscous), options)
 }
+
+/// The moduli of the eigenvalues of a monodromy matrix (rows), largest first.
+pub(crate) fn monodromy_moduli(jacobian: &[Vec<f64>]) -> Result<Vec<f64>, AnalysisError> {
+    let n = jacobian.len();
+    let monodromy = Mat::<f64>::from_fn(n, n, |r, c| jacobian[r][c]);
+    let mut moduli: Vec<f64> = monodromy
+        .eigenvalues()
+        .map_err(|_| AnalysisError::ViscousEigenvalues { size: n })?
+        .iter()
+        .map(|c| c.re.hypot(c.im))
+        .collect();
+    moduli.sort_by(|p, q| q.total_cmp(p));
+    Ok(moduli)
+}

@@ -20,6 +20,7 @@ use faer::linalg::solvers::Solve;
 use serde::{Deserialize, Serialize};
 
 use super::harmonic::ViscousHarmonicOrbit;
+use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::extremes::sampled_extremes;
 use crate::failure::{FailureOptions, check_below_failure};
@@ -186,20 +187,6 @@ pub fn viscous_orbit(
         iterations: options.max_iterations,
         residual,
     })
-}
-
-/// The moduli of the eigenvalues of a monodromy matrix (rows), largest first.
-pub(super) fn monodromy_moduli(jacobian: &[Vec<f64>]) -> Result<Vec<f64>, AnalysisError> {
-    let n = jacobian.len();
-    let monodromy = Mat::<f64>::from_fn(n, n, |r, c| jacobian[r][c]);
-    let mut moduli: Vec<f64> = monodromy
-        .eigenvalues()
-        .map_err(|_| AnalysisError::ViscousEigenvalues { size: n })?
-        .iter()
-        .map(|c| c.re.hypot(c.im))
-        .collect();
-    moduli.sort_by(|p, q| q.total_cmp(p));
-    Ok(moduli)
 }
 
 /// Amplitude and mean of the orbit from `x` over one period.

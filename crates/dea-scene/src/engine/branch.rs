@@ -7,7 +7,7 @@ use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_dynamics::Model;
 
-use super::dynamics::{bias, steady_method, with_drive};
+use super::drive::{bias, steady_method, with_drive};
 use super::{Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;

@@ -16,7 +16,8 @@ use dea_analysis::traced::response_through_folds;
 use dea_dynamics::{Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate};
 use rayon::prelude::*;
 
-use super::dynamics::{DynamicsPlan, FrequencyPlan, Timing, amplitude, bias};
+use super::drive::{amplitude, bias};
+use super::dynamics::{DynamicsPlan, FrequencyPlan, Timing};
 use super::{Answer, Outcome, PointError, ResponseCurve, TransientRun, with_value};
 use crate::scene::Scene;
 
@@ -225,7 +226,7 @@ impl DynamicsPlan {
                     .map(|&v| {
                         let c = with_value(scene, key, v).and_then(|s| {
                             let options = ResponseOptions {
-                                method: super::dynamics::steady_method(None, None, s.tolerance()?)?,
+                                method: super::drive::steady_method(None, None, s.tolerance()?)?,
                                 ..ResponseOptions::default()
                             };
                             curve_of(&s, frequencies, &options, tick)

@@ -4,18 +4,19 @@
 //! the plans.
 
 use dea_analysis::forcing::{SineDrive, SineForcing};
-use dea_analysis::response::{ResponseOptions, SteadyMethod};
+use dea_analysis::response::ResponseOptions;
 use dea_analysis::spectrum::{Sweep, SweepOptions};
 use dea_dynamics::{Damping, Model, SimulationOptions};
 
 use super::branch::{self, BranchPlan};
+use super::drive::{amplitude, bias, invalid, steady_method, with_drive};
 pub(crate) use super::frequencies::FrequencyPlan;
 use super::frequencies::frequencies;
 use super::{MAX_CELLS, axis};
 use crate::SceneError;
 use crate::data::read_amplitudes;
 use crate::scene::Scene;
-use crate::study::{Data, SteadyChoice, StudyKind};
+use crate::study::{Data, StudyKind};
 
 /// The most samples a transient or a swept sine may record.
 pub const MAX_SAMPLES: usize = 2_000_000;
@@ -78,52 +79,6 @@ pub(crate) enum Timing {
     },
 }
 
-/// The scene with the study's own drive fields written into `[drive]`, so that a sweep of
-/// `drive.bias` starts from them.
-pub(crate) fn with_drive(
-    scene: &Scene,
-    fields: [(&str, Option<f64>); 3],
-) -> Result<Scene, SceneError> {
-    let mut s = scene.clone();
-    for (key, v) in fields {
-        if let Some(v) = v {
-            s.set(&format!("drive.{key}"), v)?;
-        }
-    }
-    s.validate().map_err(|e| match e {
-        SceneError::Invalid {
-            key,
-            value,
-            requirement,
-        } => SceneError::Invalid {
-            key: key.trim_start_matches("drive.").to_string(),
-            value,
-            requirement,
-        },
-        other => other,
-    })?;
-    Ok(s)
-}
-
-pub(crate) fn bias(s: &Scene) -> f64 {
-    s.drive.and_then(|d| d.bias).unwrap_or(0.0)
-}
-
-pub(crate) fn amplitude(s: &Scene, why: &str) -> Result<f64, SceneError> {
-    s.drive
-        .and_then(|d| d.amplitude)
-        .ok_or_else(|| SceneError::missing("amplitude", format!("{why} (or [drive] amplitude)")))
-}
-
-pub(crate) fn invalid(e: impl Into<dea_analysis::AnalysisError>) -> SceneError {
-    match e.into() {
-        dea_analysis::AnalysisError::InvalidParameter(p) => {
-            SceneError::invalid(p.name, p.value, p.requirement)
-        }
-        other => SceneError::Parse(other.to_string()),
-    }
-}
-
 /// The scene of a steady-state study: its drive fields written in, a model that builds, and
 /// Φac given (`why` says what needs it).
 fn steady_scene(
@@ -143,30 +98,6 @@ fn steady_scene(
     s.model()?;
     amplitude(&s, why)?;
     Ok(s)
-}
-
-/// A study's steady-state method: its `method` (harmonic balance by default) with its
-/// `harmonics` (8 by default, 1 to 256), or where it names neither the scene's `tolerance`.
-pub(crate) fn steady_method(
-    method: Option<SteadyChoice>,
-    harmonics: Option<usize>,
-    tolerance: Option<f64>,
-) -> Result<SteadyMethod, SceneError> {
-    if let (None, None, Some(t)) = (method, harmonics, tolerance) {
-        return Ok(SteadyMethod::Tolerance(t));
-    }
-    let harmonics = harmonics.unwrap_or(8);
-    if !(1..=256).contains(&harmonics) {
-        return Err(SceneError::invalid(
-            "harmonics",
-            harmonics,
-            "between 1 and 256",
-        ));
-    }
-    Ok(match method.unwrap_or(SteadyChoice::HarmonicBalance) {
-        SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
-        SteadyChoice::Shooting => SteadyMethod::Shooting,
-    })
 }
 
 /// The transient studies' solver: the scene's, or from `solver.tolerance` t the first run of

@@ -13,6 +13,7 @@
 mod branch;
 mod compute;
 mod design;
+mod drive;
 mod dynamics;
 mod frequencies;
 mod statics;

@@ -12,7 +12,7 @@ use dea_analysis::viscous::{
 use dea_dynamics::{SolverOptions, ViscousModel};
 use rayon::prelude::*;
 
-use super::dynamics::{amplitude, bias, invalid, steady_method, with_drive};
+use super::drive::{amplitude, bias, invalid, steady_method, with_drive};
 use super::frequencies::{FrequencyPlan, frequencies};
 use super::{Answer, MAX_CELLS, Outcome, PointError};
 use crate::SceneError;

@@ -36,7 +36,7 @@ use dea_numerics::{ParameterError, check};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
-use super::orbit::monodromy_moduli;
+use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
 use crate::harmonic::{HarmonicWorkspace, series_extremes};
