@@ -223,3 +223,104 @@ fn a_bad_order_or_tolerance_is_named() {
         }
     }
 }
+
+/// What a run by `method` gives at `times` (sorted, inside the span) from each step's
+/// interpolant, the steps' end times and states, and the largest gap between a step's
+/// interpolant at its start and the state the step before ended in.
+struct Dense<const N: usize> {
+    at_times: Vec<[f64; N]>,
+    ends: Vec<(f64, [f64; N])>,
+    gap: f64,
+}
+
+fn dense_at<const N: usize, S: Ode<N>>(
+    problem: &Problem<N, S>,
+    method: Method,
+    tol: f64,
+    times: &[f64],
+) -> Dense<N> {
+    let settings = Settings {
+        rtol: tol,
+        atol: tol,
+        max_steps: 10_000_000,
+        ..Settings::default()
+    };
+    let mut out = Vec::with_capacity(times.len());
+    let mut ends: Vec<(f64, [f64; N])> = Vec::new();
+    let mut gap: f64 = 0.0;
+    let mut sampler = |t: f64, at: &mut dyn FnMut(f64) -> [f64; N]| {
+        if let Some(&(start, end)) = ends.last() {
+            gap = gap.max(relative_error(&at(start), &end, 1.0));
+        }
+        ends.push((t, at(t)));
+        while out.len() < times.len() && times[out.len()] <= t {
+            out.push(at(times[out.len()]));
+        }
+    };
+    let (s, y0, t1) = (&problem.system, problem.start, problem.t_end);
+    match method {
+        Method::Dop853 => rk8::integrate(s, &settings, y0, 0.0, t1, &mut sampler),
+        Method::Bdf(k) => bdf::integrate_up_to(s, &settings, k, y0, 0.0, t1, &mut sampler),
+        Method::Switch => switch::integrate(s, &settings, y0, 0.0, t1, &mut sampler),
+    }
+    .expect("solves");
+    Dense {
+        at_times: out,
+        ends,
+        gap,
+    }
+}
+
+/// The largest error of `got` against `reference`, pairwise.
+fn worst<const N: usize>(got: &[[f64; N]], reference: &[[f64; N]]) -> f64 {
+    assert_eq!(got.len(), reference.len());
+    got.iter()
+        .zip(reference)
+        .map(|(g, r)| relative_error(g, r, 1.0))
+        .fold(0.0, f64::max)
+}
+
+/// Each method's dense output at 200 pseudo-random times over the Brusselator's span is as
+/// accurate as its steps: against DOP853 at rtol 1e-13 at the same times, its error is within
+/// twice the largest error at the steps' own ends (plus 10 tol). The steps' error is the run's
+/// global error, which for BDF5 peaks mid-run at 1.7e-5 at tol 1e-8 (the oscillation's phase
+/// error), above its 1.5e-6 at the end. And each step's interpolant starts at the end values
+/// of the step before.
+#[test]
+fn the_dense_output_is_as_accurate_as_the_steps() {
+    let p = problems::brusselator();
+    // A linear congruential sequence: the same times on every run.
+    let mut seed: u64 = 20_261_221;
+    let mut times: Vec<f64> = (0..200)
+        .map(|_| {
+            seed = seed
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            #[allow(clippy::cast_precision_loss)]
+            let u = (seed >> 11) as f64 / (1u64 << 53) as f64;
+            p.t_end * u
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let reference = dense_at(&p, Method::Dop853, 1e-13, &times).at_times;
+    assert_eq!(reference.len(), times.len());
+    let tol = 1e-8;
+    for method in [Method::Dop853, Method::Switch, Method::Bdf(5)] {
+        let run = dense_at(&p, method, tol, &times);
+        let end_times: Vec<f64> = run.ends.iter().map(|e| e.0).collect();
+        let at_ends = dense_at(&p, Method::Dop853, 1e-13, &end_times).at_times;
+        let ends: Vec<[f64; 2]> = run.ends.iter().map(|e| e.1).collect();
+        let steps = worst(&ends, &at_ends);
+        let dense = worst(&run.at_times, &reference);
+        assert!(
+            dense <= 2.0 * steps + 10.0 * tol,
+            "{method:?}: dense output {dense:e}, steps {steps:e}"
+        );
+        // Each step's interpolant starts where the step before ended, to round-off.
+        assert!(
+            run.gap <= 1e-13,
+            "{method:?}: a gap of {:e} between steps",
+            run.gap
+        );
+    }
+}
