@@ -7,7 +7,7 @@
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
-use dea_analysis::harmonic::{HarmonicOptions, HarmonicWorkspace, harmonic_balance_in};
+use dea_analysis::harmonic::{HarmonicOptions, HarmonicWorkspace, Harmonics, harmonic_balance_in};
 use dea_analysis::maps::{frame_support_grid, map_designs};
 use dea_analysis::response::{ResponseOptions, frequency_response, frequency_responses};
 use dea_dynamics::{Damping, Drive, Model, Sampling, SimulationOptions, simulate};
@@ -135,9 +135,10 @@ fn harmonics_growth() -> R<Growth> {
     let forcing = SineForcing::new(0.0, 2e3, 24.1).map_err(err)?;
     let mut points = Vec::new();
     for h in [2, 4, 8, 16, 32, 64] {
-        let mut ws = HarmonicWorkspace::new(h).map_err(err)?;
+        let harmonics = Harmonics::new(h).map_err(err)?;
+        let mut ws = HarmonicWorkspace::new(harmonics).map_err(err)?;
         let o = HarmonicOptions {
-            harmonics: h,
+            harmonics,
             ..HarmonicOptions::default()
         };
         let (t, ()) = timed(15, || {

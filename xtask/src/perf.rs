@@ -6,7 +6,7 @@ use std::time::Instant;
 
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::SineForcing;
-use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
 use dea_analysis::linear::small_signal_response;
 use dea_analysis::maps::{frame_support_grid, map_designs};
 use dea_analysis::settle::{SettleOptions, settled_amplitude};
@@ -150,7 +150,7 @@ fn task_t2() -> R<(Vec<Row>, String)> {
         &drive,
         None,
         &HarmonicOptions {
-            harmonics: 16,
+            harmonics: Harmonics::new(16).map_err(err)?,
             ..HarmonicOptions::default()
         },
     )
@@ -203,7 +203,7 @@ fn task_t2() -> R<(Vec<Row>, String)> {
     }
     for h in [1, 2, 4, 8, 16] {
         let opts = HarmonicOptions {
-            harmonics: h,
+            harmonics: Harmonics::new(h).map_err(err)?,
             ..HarmonicOptions::default()
         };
         let (secs, o) = timed(25, || {

@@ -10,7 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{
-    HarmonicOptions, HarmonicWorkspace, harmonic_balance, harmonic_balance_in,
+    HarmonicOptions, HarmonicWorkspace, Harmonics, harmonic_balance, harmonic_balance_in,
 };
 use dea_analysis::maps::{frame_support_grid, map_designs};
 use dea_analysis::response::{ResponseOptions, frequency_response};
@@ -97,7 +97,7 @@ fn dynamics(c: &mut Criterion) {
     });
     // Target ≤ 0.1 ms, at 1e-6 relative error.
     let hb = HarmonicOptions {
-        harmonics: 4,
+        harmonics: Harmonics::new(4).unwrap(),
         ..HarmonicOptions::default()
     };
     c.bench_function(

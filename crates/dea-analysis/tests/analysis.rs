@@ -514,7 +514,7 @@ proptest! {
 /// More harmonics, smaller error estimate (until rounding), and bad input is an error.
 #[test]
 fn harmonic_balance_converges_with_harmonics() {
-    use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+    use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let drive = SineForcing::new(0.0, 2e3, 23.59).unwrap();
     let est: Vec<f64> = [1, 2, 4, 8]
@@ -525,7 +525,7 @@ fn harmonic_balance_converges_with_harmonics() {
                 &drive,
                 None,
                 &HarmonicOptions {
-                    harmonics: h,
+                    harmonics: Harmonics::new(h).unwrap(),
                     ..HarmonicOptions::default()
                 },
             )
@@ -534,21 +534,10 @@ fn harmonic_balance_converges_with_harmonics() {
         })
         .collect();
     assert!(est.windows(2).all(|w| w[1] < w[0]), "{est:?}");
-    assert!(matches!(
-        harmonic_balance(
-            &model,
-            &drive,
-            None,
-            &HarmonicOptions {
-                harmonics: 0,
-                ..HarmonicOptions::default()
-            }
-        ),
-        Err(AnalysisError::InvalidParameter(ParameterError {
-            name: "harmonics",
-            ..
-        }))
-    ));
+    // No harmonics, or more than 256, are refused where the number is made.
+    for bad in [0, 257] {
+        assert_eq!(Harmonics::new(bad).unwrap_err().name, "harmonics");
+    }
     // A guess with the wrong number of coefficients is refused, not silently replaced.
     assert!(matches!(
         harmonic_balance(

@@ -7,10 +7,10 @@
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
 use dea_analysis::forcing::{SineDrive, SineForcing};
-use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::poincare::{PoincareOptions, poincare_section};
-use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response};
+use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::settle::{SettleOptions, settled_amplitude};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
@@ -134,8 +134,12 @@ proptest! {
     #[test]
     fn harmonic_options(harmonics in prop_oneof![Just(0_usize), 257..100_000_usize], bad in not_positive(), which in 0..3_usize) {
         let d = HarmonicOptions::default();
+        if which == 0 {
+            // The harmonics are refused where the number is made, by name.
+            prop_assert_eq!(Harmonics::new(harmonics).map_err(|p| p.name), Err("harmonics"));
+            return Ok(());
+        }
         let (o, want) = match which {
-            0 => (HarmonicOptions { harmonics, ..d }, "harmonics"),
             1 => (HarmonicOptions { tolerance: bad, ..d }, "tolerance"),
             _ => (HarmonicOptions { max_iterations: 0, ..d }, "max_iterations"),
         };
@@ -156,11 +160,15 @@ proptest! {
             "atol" => "stability_solver.atol",
             _ => "stability_solver.max_steps",
         };
+        if which == 3 {
+            // The harmonics are refused where the number is made, by name.
+            prop_assert_eq!(Harmonics::new(harmonics).map_err(|p| p.name), Err("harmonics"));
+            return Ok(());
+        }
         let (o, want) = match which {
             0 => (ResponseOptions { shooting, ..d }, shooting_name),
             1 => (ResponseOptions { stability_solver: solver, ..d }, stability),
-            2 => (ResponseOptions { resonance_tolerance: tolerance, ..d }, "resonance_tolerance"),
-            _ => (ResponseOptions { method: SteadyMethod::HarmonicBalance(harmonics), ..d }, "harmonics"),
+            _ => (ResponseOptions { resonance_tolerance: tolerance, ..d }, "resonance_tolerance"),
         };
         let drive = SineDrive::new(0.0, 2e3).unwrap();
         prop_assert_eq!(refused(frequency_response(&Model::paper(), &drive, &[20.0, 21.0], &o)), want);

@@ -9,6 +9,7 @@
 use std::f64::consts::TAU;
 
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::harmonic::Harmonics;
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_analysis::viscous::{creep, instantaneous_equilibrium, viscous_modes};
@@ -391,7 +392,7 @@ fn six_branches_answer_on_a_two_mebibyte_stack() {
             };
             viscous_response(&v, &drive, &at, &options)
         };
-        let hb = by(SteadyMethod::HarmonicBalance(8));
+        let hb = by(SteadyMethod::HarmonicBalance(Harmonics::DEFAULT));
         let shot = by(SteadyMethod::Shooting);
         for ((_, p), (_, q)) in hb.iter().zip(&shot) {
             let (p, q) = (p.as_ref().unwrap(), q.as_ref().unwrap());

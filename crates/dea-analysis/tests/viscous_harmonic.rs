@@ -7,7 +7,7 @@
 use std::f64::consts::TAU;
 
 use dea_analysis::forcing::SineForcing;
-use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_analysis::viscous::{
     ViscousHarmonicOptions, ViscousShootingOptions, complex_stiffness, viscous_harmonic_balance,
@@ -50,7 +50,7 @@ fn harmonic_balance_agrees_with_shooting_on_strong_branches() {
             &forcing,
             None,
             &ViscousHarmonicOptions {
-                harmonics: 12,
+                harmonics: Harmonics::new(12).unwrap(),
                 ..ViscousHarmonicOptions::default()
             },
         )
@@ -107,7 +107,7 @@ fn fewer_harmonics_give_larger_errors_and_estimates_that_see_them() {
     let forcing = SineForcing::new(0.0, 2500.0, 24.0).unwrap();
     let at = |h: usize| {
         let options = ViscousHarmonicOptions {
-            harmonics: h,
+            harmonics: Harmonics::new(h).unwrap(),
             ..ViscousHarmonicOptions::default()
         };
         viscous_harmonic_balance(&v, &forcing, None, &options).unwrap()
@@ -202,15 +202,7 @@ fn bad_calls_are_refused_naming_the_argument() {
     )
     .unwrap_err();
     assert!(e.to_string().contains("guess"), "{e}");
-    let e = viscous_harmonic_balance(
-        &v,
-        &forcing,
-        None,
-        &ViscousHarmonicOptions {
-            harmonics: 0,
-            ..ViscousHarmonicOptions::default()
-        },
-    )
-    .unwrap_err();
-    assert!(e.to_string().contains("harmonics"), "{e}");
+    // No harmonics are refused where the number is made, by name.
+    let e = Harmonics::new(0).unwrap_err();
+    assert_eq!(e.name, "harmonics");
 }

@@ -339,12 +339,14 @@ impl MethodArg {
         self,
         harmonics: usize,
     ) -> Result<dea_analysis::response::SteadyMethod, CliError> {
+        use dea_analysis::harmonic::Harmonics;
         use dea_analysis::response::SteadyMethod;
-        if !(1..=256).contains(&harmonics) {
-            return Err(CliError::Input(format!(
-                "invalid --harmonics {harmonics}: must be between 1 and 256"
-            )));
-        }
+        let harmonics = Harmonics::new(harmonics).map_err(|p| {
+            CliError::Input(format!(
+                "invalid --harmonics {harmonics}: must be {}",
+                p.requirement
+            ))
+        })?;
         Ok(match self {
             Self::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
             Self::Shooting => SteadyMethod::Shooting,
@@ -378,7 +380,7 @@ pub fn response_method(
         Some(t) => Ok(SteadyMethod::Tolerance(t)),
         None => method
             .unwrap_or(MethodArg::HarmonicBalance)
-            .steady_method(harmonics.unwrap_or(8)),
+            .steady_method(harmonics.unwrap_or(dea_analysis::harmonic::Harmonics::DEFAULT.get())),
     }
 }
 

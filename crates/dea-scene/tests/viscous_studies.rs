@@ -71,7 +71,7 @@ fn each_viscous_kind_is_its_library_call() {
         dea_dynamics::SolverOptions::default()
     );
     let options = ViscousResponseOptions {
-        method: SteadyMethod::HarmonicBalance(8),
+        method: SteadyMethod::HarmonicBalance(dea_analysis::harmonic::Harmonics::DEFAULT),
         ..ViscousResponseOptions::default()
     };
     let direct = viscous_response(

@@ -11,8 +11,8 @@ use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
 use crate::forcing::SineForcing;
 use crate::harmonic::{
-    HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Terms, balance, harmonic_balance_in,
-    jacobian,
+    HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, Terms, balance,
+    harmonic_balance_in, jacobian,
 };
 use crate::hill::hill_multipliers;
 
@@ -31,11 +31,11 @@ pub struct HarmonicBranch<'m> {
 }
 
 impl<'m> HarmonicBranch<'m> {
-    /// The balance of `model` under the drive `family` with `harmonics` harmonics (1 to 256).
+    /// The balance of `model` under the drive `family` with `harmonics` harmonics.
     pub fn new(
         model: &'m Model,
         family: DriveFamily,
-        harmonics: usize,
+        harmonics: Harmonics,
     ) -> Result<Self, AnalysisError> {
         dea_numerics::check::positive("scale", family.scale)?;
         let a = model.actuator();

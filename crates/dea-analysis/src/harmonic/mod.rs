@@ -42,12 +42,78 @@ pub(crate) use workspace::Basis;
 pub use workspace::HarmonicWorkspace;
 pub(crate) use workspace::default_samples;
 
+/// H, a number of harmonics for harmonic balance: 1 to [`Harmonics::MAX`], checked once where
+/// it is made ([`Harmonics::new`], or when read from a file), so that every analysis that takes
+/// one takes it as it is. It reads and writes as the bare number.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(try_from = "usize", into = "usize")]
+pub struct Harmonics(usize);
+
+impl Harmonics {
+    /// The most harmonics a balance takes.
+    pub const MAX: usize = 256;
+    /// The harmonics of every analysis that is not told otherwise: 8.
+    pub const DEFAULT: Self = Self(8);
+
+    /// `n` harmonics.
+    ///
+    /// # Errors
+    /// [`ParameterError`] naming `harmonics` where `n` is not between 1 and [`Harmonics::MAX`].
+    ///
+    /// ```
+    /// use dea_analysis::harmonic::Harmonics;
+    /// assert_eq!(Harmonics::new(32).unwrap().get(), 32);
+    /// assert_eq!(Harmonics::new(0).unwrap_err().name, "harmonics");
+    /// ```
+    pub fn new(n: usize) -> Result<Self, ParameterError> {
+        check::count("harmonics", n, 1, Self::MAX, "between 1 and 256").map(Self)
+    }
+
+    /// The number.
+    #[must_use]
+    pub fn get(self) -> usize {
+        self.0
+    }
+
+    /// `n` harmonics that the crate has already checked: a rung of its ladder (where a
+    /// constant out of range does not compile) or a method's harmonics passed on as a number.
+    pub(crate) const fn trusted(n: usize) -> Self {
+        assert!(n >= 1 && n <= Self::MAX, "harmonics between 1 and 256");
+        Self(n)
+    }
+}
+
+impl Default for Harmonics {
+    fn default() -> Self {
+        Self::DEFAULT
+    }
+}
+
+impl TryFrom<usize> for Harmonics {
+    type Error = ParameterError;
+    fn try_from(n: usize) -> Result<Self, ParameterError> {
+        Self::new(n)
+    }
+}
+
+impl From<Harmonics> for usize {
+    fn from(h: Harmonics) -> usize {
+        h.0
+    }
+}
+
+impl std::fmt::Display for Harmonics {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        self.0.fmt(f)
+    }
+}
+
 /// Options of harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct HarmonicOptions {
-    /// H, the number of harmonics (≥ 1).
-    pub harmonics: usize,
+    /// H, the number of harmonics.
+    pub harmonics: Harmonics,
     /// Newton stops when the largest Fourier coefficient of the residual is below this
     /// fraction of k0 L0 (k0 the stiffness at D0, L0 the support length).
     pub tolerance: f64,
@@ -56,9 +122,9 @@ pub struct HarmonicOptions {
 }
 
 impl HarmonicOptions {
-    /// Checks every option: 1 to 256 harmonics, a positive tolerance, at least one iteration.
+    /// Checks every option: a positive tolerance, at least one iteration (the harmonics are
+    /// checked where they were made).
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
         check::positive("tolerance", self.tolerance)?;
         check::at_least_one("max_iterations", self.max_iterations)?;
         Ok(())
@@ -68,7 +134,7 @@ impl HarmonicOptions {
 impl Default for HarmonicOptions {
     fn default() -> Self {
         Self {
-            harmonics: 8,
+            harmonics: Harmonics::DEFAULT,
             tolerance: 1e-12,
             max_iterations: 40,
         }
@@ -188,10 +254,10 @@ pub(crate) fn converge_in(
     options: &HarmonicOptions,
 ) -> Result<Converged, AnalysisError> {
     options.validate()?;
-    if ws.harmonics() != options.harmonics {
+    if ws.harmonics() != options.harmonics.get() {
         return Err(ParameterError::count(
             "harmonics",
-            options.harmonics,
+            options.harmonics.get(),
             "equal to the workspace's number of harmonics",
         )
         .into());
@@ -199,7 +265,7 @@ pub(crate) fn converge_in(
     forcing.check_below_failure(model)?;
     let (frequency, period) = (forcing.frequency(), forcing.period());
     let drive = forcing.to_drive();
-    let h = options.harmonics;
+    let h = options.harmonics.get();
     let a = model.actuator();
     let dim = 2 * h + 1;
     let mut c = match guess {

@@ -3,10 +3,11 @@
 
 use std::f64::consts::TAU;
 
-use dea_numerics::{ParameterError, check};
+use dea_numerics::ParameterError;
 use rustfft::num_complex::Complex;
 use rustfft::{Fft, FftPlanner};
 
+use super::Harmonics;
 use crate::error::AnalysisError;
 
 /// The basis cos(kωτ_j), sin(kωτ_j) for k = 1..H on N equally spaced samples of a period,
@@ -71,19 +72,18 @@ impl std::fmt::Debug for HarmonicWorkspace {
 }
 
 impl HarmonicWorkspace {
-    /// The workspace for `harmonics` harmonics (1 to 256). N is the smallest power of two at
-    /// least 4H and 16.
-    pub fn new(harmonics: usize) -> Result<Self, AnalysisError> {
-        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
-        Self::with_samples(h, default_samples(h))
+    /// The workspace for `harmonics` harmonics. N is the smallest power of two at least 4H
+    /// and 16.
+    pub fn new(harmonics: Harmonics) -> Result<Self, AnalysisError> {
+        Self::with_samples(harmonics, default_samples(harmonics.get()))
     }
 
-    /// The workspace for `harmonics` harmonics (1 to 256) on `samples` samples of the period
+    /// The workspace for `harmonics` harmonics on `samples` samples of the period
     /// (a power of two, at least 4H and 16): more samples than [`HarmonicWorkspace::new`]'s
     /// change the aliasing of the force's higher harmonics, which is how an error estimate
     /// sees it. The error-estimate grid stays eight times the default N.
-    pub fn with_samples(harmonics: usize, samples: usize) -> Result<Self, AnalysisError> {
-        let h = check::count("harmonics", harmonics, 1, 256, "between 1 and 256")?;
+    pub fn with_samples(harmonics: Harmonics, samples: usize) -> Result<Self, AnalysisError> {
+        let h = harmonics.get();
         let n = default_samples(h);
         if samples < n || !samples.is_power_of_two() {
             return Err(ParameterError::count(

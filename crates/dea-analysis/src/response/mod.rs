@@ -16,7 +16,9 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::{SineDrive, SineForcing};
-use crate::harmonic::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, harmonic_balance_in};
+use crate::harmonic::{
+    HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, harmonic_balance_in,
+};
 use crate::margins::{OrbitMargins, orbit_margins};
 pub use crate::reasons::{FailedPoint, SteadyFailure};
 use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
@@ -87,7 +89,7 @@ pub enum SteadyMethod {
     /// 256); the stability comes from one monodromy integration with
     /// [`ResponseOptions::stability_solver`], and a point where harmonic balance does not
     /// converge falls back to shooting.
-    HarmonicBalance(usize),
+    HarmonicBalance(Harmonics),
     /// A target relative error on each orbit's amplitude and mean, from
     /// [`STEADY_TOLERANCE_FLOOR`] to below 1: harmonic balance with the harmonics raised until
     /// its error estimate meets it, shooting where harmonic balance cannot
@@ -127,18 +129,15 @@ pub struct ResponseOptions {
 }
 
 impl ResponseOptions {
-    /// Checks every option: the shooting options, the number of harmonics, the resonance
-    /// tolerance in (0, 1) and the stability solver.
+    /// Checks every option: the shooting options, the resonance tolerance in (0, 1) and the
+    /// stability solver (a number of harmonics is checked where it is made).
     pub fn validate(&self) -> Result<(), AnalysisError> {
         self.shooting.validate()?;
         match self.method {
-            SteadyMethod::HarmonicBalance(h) => {
-                check::count("harmonics", h, 1, 256, "between 1 and 256")?;
-            }
             SteadyMethod::Tolerance(t) => {
                 tolerance::check_tolerance(t)?;
             }
-            SteadyMethod::Shooting => {}
+            SteadyMethod::HarmonicBalance(_) | SteadyMethod::Shooting => {}
         }
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
         // The stability solver's errors name it, to tell them from the shooting solver's.
@@ -161,7 +160,7 @@ impl ResponseOptions {
 impl Default for ResponseOptions {
     fn default() -> Self {
         Self {
-            method: SteadyMethod::HarmonicBalance(8),
+            method: SteadyMethod::HarmonicBalance(Harmonics::DEFAULT),
             shooting: ShootingOptions::default(),
             resonance_tolerance: 1e-7,
             stability_solver: SolverOptions {

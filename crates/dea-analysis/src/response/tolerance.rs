@@ -38,8 +38,8 @@ use crate::accuracy::refine;
 use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
 use crate::harmonic::{
-    Converged, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, converge_in, default_samples,
-    orbit_of, sampled_amplitude,
+    Converged, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, converge_in,
+    default_samples, orbit_of, sampled_amplitude,
 };
 use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
 
@@ -201,7 +201,10 @@ impl ToleranceSolver {
         let h = LADDER[level];
         Ok(match &mut self.workspaces[level] {
             Some(ws) => ws,
-            slot => slot.insert(HarmonicWorkspace::with_samples(h, 2 * default_samples(h))?),
+            slot => slot.insert(HarmonicWorkspace::with_samples(
+                Harmonics::trusted(h),
+                2 * default_samples(h),
+            )?),
         })
     }
 
@@ -225,7 +228,7 @@ impl ToleranceSolver {
         let h = LADDER[level];
         let ws = self.workspace(level)?;
         let newton = |amplitude: Option<f64>| HarmonicOptions {
-            harmonics: h,
+            harmonics: Harmonics::trusted(h),
             tolerance: newton_tolerance(tol, amplitude, l0),
             ..HarmonicOptions::default()
         };

@@ -20,6 +20,7 @@ use crate::error::AnalysisError;
 use crate::failure::{FailureOptions, failure};
 use crate::floquet::Multiplier;
 use crate::forcing::SineDrive;
+use crate::harmonic::Harmonics;
 use crate::reasons::SteadyFailure;
 use crate::response::{Resonance, ResponsePoint, SteadyMethod};
 use crate::shooting::ShootingOptions;
@@ -49,7 +50,7 @@ pub struct TraceOptions {
 impl Default for TraceOptions {
     fn default() -> Self {
         Self {
-            method: SteadyMethod::HarmonicBalance(8),
+            method: SteadyMethod::HarmonicBalance(Harmonics::DEFAULT),
             shooting: ShootingOptions::default(),
             continuation: ContinuationOptions::default(),
             resonance_tolerance: 1e-7,
@@ -63,9 +64,6 @@ impl TraceOptions {
         self.shooting.validate()?;
         self.continuation.validate()?;
         match self.method {
-            SteadyMethod::HarmonicBalance(h) => {
-                check::count("harmonics", h, 1, 256, "between 1 and 256")?;
-            }
             SteadyMethod::Tolerance(t) => {
                 return Err(ParameterError {
                     name: "tolerance",
@@ -74,7 +72,7 @@ impl TraceOptions {
                 }
                 .into());
             }
-            SteadyMethod::Shooting => {}
+            SteadyMethod::HarmonicBalance(_) | SteadyMethod::Shooting => {}
         }
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
         Ok(())

@@ -19,7 +19,7 @@ use super::harmonic::{ViscousHarmonicOptions, converge, orbit_of};
 use super::orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit};
 use crate::AnalysisError;
 use crate::forcing::{SineDrive, SineForcing};
-use crate::harmonic::{HarmonicWorkspace, default_samples, sampled_amplitude};
+use crate::harmonic::{HarmonicWorkspace, Harmonics, default_samples, sampled_amplitude};
 use crate::response::SteadyMethod;
 use crate::response::tolerance::{
     ChosenMethod, LADDER, SteadyAccuracy, check_tolerance, coefficient_difference,
@@ -42,7 +42,7 @@ pub struct ViscousResponseOptions {
 impl Default for ViscousResponseOptions {
     fn default() -> Self {
         Self {
-            method: SteadyMethod::HarmonicBalance(8),
+            method: SteadyMethod::HarmonicBalance(Harmonics::DEFAULT),
             shooting: ViscousShootingOptions::default(),
             harmonic: ViscousHarmonicOptions::default(),
         }
@@ -135,8 +135,10 @@ impl<'v> Solver<'v> {
         {
             Some(i) => i,
             None => {
-                self.workspaces
-                    .push((h, HarmonicWorkspace::with_samples(h, samples)?));
+                self.workspaces.push((
+                    h,
+                    HarmonicWorkspace::with_samples(Harmonics::trusted(h), samples)?,
+                ));
                 self.workspaces.len() - 1
             }
         };
@@ -158,8 +160,8 @@ impl<'v> Solver<'v> {
     fn steady(&mut self, forcing: &SineForcing) -> Result<ViscousOrbit, AnalysisError> {
         let (orbit, coefficients) = match self.options.method {
             SteadyMethod::Shooting => (self.shoot(forcing, &self.options.shooting.clone())?, None),
-            SteadyMethod::HarmonicBalance(h) => match self.harmonic(forcing, h) {
-                Ok((o, c)) => (o, Some((c, h))),
+            SteadyMethod::HarmonicBalance(h) => match self.harmonic(forcing, h.get()) {
+                Ok((o, c)) => (o, Some((c, h.get()))),
                 // Where Newton finds no orbit shooting may: the fallback.
                 Err(AnalysisError::NoPeriodicOrbit { .. }) => {
                     (self.shoot(forcing, &self.options.shooting.clone())?, None)
@@ -193,7 +195,7 @@ impl<'v> Solver<'v> {
         h: usize,
     ) -> Result<(ViscousOrbit, Vec<f64>), AnalysisError> {
         let options = ViscousHarmonicOptions {
-            harmonics: h,
+            harmonics: Harmonics::trusted(h),
             ..self.options.harmonic
         };
         let guess = self.guess(h);
@@ -278,7 +280,7 @@ impl<'v> Solver<'v> {
     ) -> ViscousHarmonicOptions {
         let l0 = self.viscous.model().actuator().geometry().support_length();
         ViscousHarmonicOptions {
-            harmonics: h,
+            harmonics: Harmonics::trusted(h),
             tolerance: newton_tolerance(tolerance, amplitude, l0),
             ..self.options.harmonic
         }

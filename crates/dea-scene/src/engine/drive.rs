@@ -2,6 +2,7 @@
 //! bias and Φac it then has, the steady-state method a study names, and an analysis error as
 //! the scene's. The dynamic, branch and viscous plans all use them.
 
+use dea_analysis::harmonic::Harmonics;
 use dea_analysis::response::SteadyMethod;
 
 use crate::SceneError;
@@ -55,7 +56,8 @@ pub(crate) fn invalid(e: impl Into<dea_analysis::AnalysisError>) -> SceneError {
 }
 
 /// A study's steady-state method: its `method` (harmonic balance by default) with its
-/// `harmonics` (8 by default, 1 to 256), or where it names neither the scene's `tolerance`.
+/// `harmonics` (8 by default, 1 to 256: [`Harmonics`]), or where it names neither the scene's
+/// `tolerance`.
 pub(crate) fn steady_method(
     method: Option<SteadyChoice>,
     harmonics: Option<usize>,
@@ -64,14 +66,10 @@ pub(crate) fn steady_method(
     if let (None, None, Some(t)) = (method, harmonics, tolerance) {
         return Ok(SteadyMethod::Tolerance(t));
     }
-    let harmonics = harmonics.unwrap_or(8);
-    if !(1..=256).contains(&harmonics) {
-        return Err(SceneError::invalid(
-            "harmonics",
-            harmonics,
-            "between 1 and 256",
-        ));
-    }
+    let harmonics = match harmonics {
+        None => Harmonics::DEFAULT,
+        Some(h) => Harmonics::new(h).map_err(|p| SceneError::invalid(p.name, h, p.requirement))?,
+    };
     Ok(match method.unwrap_or(SteadyChoice::HarmonicBalance) {
         SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
         SteadyChoice::Shooting => SteadyMethod::Shooting,

@@ -209,6 +209,7 @@ pub(super) fn solve_by_pairs(jac: &Mat<f64>, rhs: &Mat<f64>, dim: usize) -> Mat<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::harmonic::Harmonics;
 
     /// The elimination by pairs solves the balance's Jacobian as the dense LU does.
     #[test]
@@ -217,7 +218,7 @@ mod tests {
         let v =
             ViscousModel::new(Model::paper(), dea_material::viscous::vhb_4910_branches()).unwrap();
         let forcing = SineForcing::new(500.0, 2000.0, 30.0).unwrap();
-        let mut ws = HarmonicWorkspace::new(4).unwrap();
+        let mut ws = HarmonicWorkspace::new(Harmonics::new(4).unwrap()).unwrap();
         let p = balance_of(&v, &forcing).unwrap();
         let dim = 9;
         let size = 13 * dim;
@@ -250,7 +251,7 @@ mod tests {
     /// The projection from g's Fourier coefficients equals the direct sums over the grid.
     #[test]
     fn projection_equals_the_direct_sums() {
-        let mut ws = HarmonicWorkspace::new(5).unwrap();
+        let mut ws = HarmonicWorkspace::new(Harmonics::new(5).unwrap()).unwrap();
         let n = ws.coarse.n;
         #[allow(clippy::cast_precision_loss)]
         let g: Vec<f64> = (0..n)

@@ -39,7 +39,7 @@ use serde::{Deserialize, Serialize};
 use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{HarmonicWorkspace, series_extremes};
+use crate::harmonic::{HarmonicWorkspace, Harmonics, series_extremes};
 use crate::statics::{EquilibriumOptions, equilibrium};
 use balance::{Samples, balance_of, coefficients_of, solve_by_pairs};
 
@@ -48,7 +48,7 @@ use balance::{Samples, balance_of, coefficients_of, solve_by_pairs};
 #[serde(default, deny_unknown_fields)]
 pub struct ViscousHarmonicOptions {
     /// H, the number of harmonics of every state (1 to 256).
-    pub harmonics: usize,
+    pub harmonics: Harmonics,
     /// Newton stops when the largest force coefficient of the residual is below this fraction
     /// of k0 L0 and the largest flow coefficient below it (dimensionless).
     pub tolerance: f64,
@@ -63,7 +63,7 @@ pub struct ViscousHarmonicOptions {
 impl Default for ViscousHarmonicOptions {
     fn default() -> Self {
         Self {
-            harmonics: 8,
+            harmonics: Harmonics::DEFAULT,
             tolerance: 1e-12,
             max_iterations: 40,
             stability_solver: SolverOptions {
@@ -76,10 +76,9 @@ impl Default for ViscousHarmonicOptions {
 }
 
 impl ViscousHarmonicOptions {
-    /// Checks every option: 1 to 256 harmonics, a positive tolerance, at least one iteration,
-    /// the stability solver.
+    /// Checks every option: a positive tolerance, at least one iteration, the stability
+    /// solver (the harmonics are checked where they were made).
     pub fn validate(&self) -> Result<(), AnalysisError> {
-        check::count("harmonics", self.harmonics, 1, 256, "between 1 and 256")?;
         check::positive("tolerance", self.tolerance)?;
         check::at_least_one("max_iterations", self.max_iterations)?;
         self.stability_solver.validate()?;
@@ -178,10 +177,10 @@ pub(super) fn converge(
     options: &ViscousHarmonicOptions,
 ) -> Result<(Vec<f64>, usize, u64), AnalysisError> {
     options.validate()?;
-    if ws.harmonics() != options.harmonics {
+    if ws.harmonics() != options.harmonics.get() {
         return Err(ParameterError::count(
             "harmonics",
-            options.harmonics,
+            options.harmonics.get(),
             "equal to the workspace's number of harmonics",
         )
         .into());
@@ -190,7 +189,7 @@ pub(super) fn converge(
     let p = balance_of(viscous, forcing)?;
     let a = viscous.model().actuator();
     let nz = viscous.internal_states();
-    let dim = 2 * options.harmonics + 1;
+    let dim = 2 * options.harmonics.get() + 1;
     let size = (1 + nz) * dim;
     let mut c = match guess {
         Some(g) if g.len() == size => g.to_vec(),
