@@ -11,7 +11,7 @@
 
 mod problems;
 
-use dea_ode::{Counts, Ode, Settings, StepError, bdf, rk8, switch};
+use dea_ode::{Counts, Ode, Sampler, Settings, StepError, bdf, rk8, switch};
 use problems::{Problem, relative_error};
 
 /// A method of the crate, as one signature.
@@ -22,6 +22,32 @@ enum Method {
     Switch,
 }
 
+/// A run of `problem` by `method` with `settings`, each step handed to `sampler`.
+fn run<const N: usize, S: Ode<N>>(
+    problem: &Problem<N, S>,
+    method: Method,
+    settings: &Settings,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<Counts, StepError> {
+    let (s, y0, t1) = (&problem.system, problem.start, problem.t_end);
+    let (_, counts) = match method {
+        Method::Dop853 => rk8::integrate(s, settings, y0, 0.0, t1, sampler)?,
+        Method::Bdf(k) => bdf::integrate_up_to(s, settings, k, y0, 0.0, t1, sampler)?,
+        Method::Switch => switch::integrate(s, settings, y0, 0.0, t1, sampler)?,
+    };
+    Ok(counts)
+}
+
+/// Settings of rtol `tol` and atol `tol` × `atol_scale`, with a budget no case reaches.
+fn settings(tol: f64, atol_scale: f64) -> Settings {
+    Settings {
+        rtol: tol,
+        atol: tol * atol_scale,
+        max_steps: 10_000_000,
+        ..Settings::default()
+    }
+}
+
 /// The end state of `problem` by `method` at rtol = `tol`, atol = `tol` × `atol_scale`.
 fn solve<const N: usize, S: Ode<N>>(
     problem: &Problem<N, S>,
@@ -29,20 +55,9 @@ fn solve<const N: usize, S: Ode<N>>(
     tol: f64,
     atol_scale: f64,
 ) -> Result<([f64; N], Counts), StepError> {
-    let settings = Settings {
-        rtol: tol,
-        atol: tol * atol_scale,
-        max_steps: 10_000_000,
-        ..Settings::default()
-    };
     let mut end = problem.start;
     let mut sampler = |t: f64, at: &mut dyn FnMut(f64) -> [f64; N]| end = at(t);
-    let (s, y0, t1) = (&problem.system, problem.start, problem.t_end);
-    let (_, counts) = match method {
-        Method::Dop853 => rk8::integrate(s, &settings, y0, 0.0, t1, &mut sampler)?,
-        Method::Bdf(k) => bdf::integrate_up_to(s, &settings, k, y0, 0.0, t1, &mut sampler)?,
-        Method::Switch => switch::integrate(s, &settings, y0, 0.0, t1, &mut sampler)?,
-    };
+    let counts = run(problem, method, &settings(tol, atol_scale), &mut sampler)?;
     Ok((end, counts))
 }
 
@@ -239,12 +254,6 @@ fn dense_at<const N: usize, S: Ode<N>>(
     tol: f64,
     times: &[f64],
 ) -> Dense<N> {
-    let settings = Settings {
-        rtol: tol,
-        atol: tol,
-        max_steps: 10_000_000,
-        ..Settings::default()
-    };
     let mut out = Vec::with_capacity(times.len());
     let mut ends: Vec<(f64, [f64; N])> = Vec::new();
     let mut gap: f64 = 0.0;
@@ -257,13 +266,7 @@ fn dense_at<const N: usize, S: Ode<N>>(
             out.push(at(times[out.len()]));
         }
     };
-    let (s, y0, t1) = (&problem.system, problem.start, problem.t_end);
-    match method {
-        Method::Dop853 => rk8::integrate(s, &settings, y0, 0.0, t1, &mut sampler),
-        Method::Bdf(k) => bdf::integrate_up_to(s, &settings, k, y0, 0.0, t1, &mut sampler),
-        Method::Switch => switch::integrate(s, &settings, y0, 0.0, t1, &mut sampler),
-    }
-    .expect("solves");
+    run(problem, method, &settings(tol, 1.0), &mut sampler).expect("solves");
     Dense {
         at_times: out,
         ends,
