@@ -18,8 +18,10 @@ pub enum Method {
     /// third of its force evaluations (docs/performance.md has the measured trade).
     #[default]
     Dop853,
-    /// Variable-order BDF (NDF), implicit (diffsol's), for stiff cases (large ζ/M, fast
-    /// viscous branches).
+    /// Variable-order BDF, implicit: dea-ode's NDFs of orders 1–5 and BDF6
+    /// ([`dea_ode::bdf`]), for stiff cases (large ζ/M, fast viscous branches). It replaced
+    /// diffsol's BDF, which took more steps for the same error on the standard stiff problems
+    /// and the actuator's work–precision tables (docs/performance.md).
     Bdf,
     /// DOP853 and this crate's own variable-order BDF by turns, each stretch of the run by
     /// whichever has lately cost less (measured on the run), BDF tried only where the run is

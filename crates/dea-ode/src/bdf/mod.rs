@@ -30,10 +30,10 @@
 //!   method's order, and events are located on it as in [`crate::rk8`].
 //!
 //! It is tested on problems with closed forms (a stiff Prothero–Robinson equation, a heavily
-//! damped oscillator, a root's time) before the actuator's tests run it. It serves the switch
-//! ([`crate::switch`], `Method::Auto`); `Method::Bdf` stays diffsol's, whose looser Newton
-//! test runs viscous branches that relax in 10⁻⁷ of a period, where this one's cannot
-//! certify a correction at the absolute tolerance's floor (docs/performance.md).
+//! damped oscillator, a root's time, a motion at the absolute tolerance's floor whose force
+//! has round-off) and on the standard stiff problems (`tests/standard_problems.rs`) before
+//! the actuator's tests run it. It is the toolkit's one BDF: dea-dynamics' `Method::Bdf`, and
+//! the stiff half of the switch ([`crate::switch`], `Method::Auto`).
 
 // One index runs over the states of several arrays at once.
 #![allow(clippy::needless_range_loop)]
@@ -70,6 +70,18 @@ const KAPPA: [f64; MAX_ORDER + 1] = [0.0, -0.1850, -1.0 / 9.0, -0.0823, -0.0415,
 /// The Newton iteration has converged when its remaining error, estimated from its rate of
 /// convergence, is below this fraction of the tolerance.
 const NEWTON_TOL: f64 = 0.03;
+/// A correction, after the first, below this fraction of the tolerance ends the iteration
+/// as converged whatever its rate. There the iterates wander in the round-off of f, not
+/// towards a solution: the damped film's force is a difference of films' tensions, so its
+/// round-off is ε times a tension. Take a stroke of picometres held to atol 1e-14 m. The
+/// correction of a step of 1e-12 s is then some 1e-7 of the tolerance, and its rate is 1.02.
+/// The rate test alone rejects that step, and then every shorter one, down to a step of
+/// 1e-18 s (`tests::a_motion_at_the_tolerance_floor_ends_despite_the_force_round_off`).
+/// At a tenth of `NEWTON_TOL` the floor is no looser than the rate test at any rate up to
+/// 0.9: the remaining error that the rate test estimates, rate/(1 − rate) times the
+/// correction, is then below `NEWTON_TOL`. It leaves every step of the standard problems and
+/// of T2 and T3 as it was, bit for bit.
+const NEWTON_NOISE: f64 = 0.1 * NEWTON_TOL;
 /// Accepted steps after which the Jacobian is evaluated again (CVODE's default), so that a
 /// Jacobian that drifts with the run (a damping law of the drive frequency in a sweep) keeps
 /// the iteration converging in two or three iterations.
@@ -169,7 +181,9 @@ fn newton<const N: usize>(
         let dy = lu.solve(&rhs);
         let norm = rms(&dy, per_scale);
         let rate = last_norm.map(|old| norm / old);
-        if let Some(rate) = rate {
+        // A second correction this small is the round-off of f, not a diverging iteration.
+        let noise = rate.is_some() && norm <= NEWTON_NOISE;
+        if let Some(rate) = rate.filter(|_| !noise) {
             let left = i32::try_from(NEWTON_MAXITER - k).unwrap_or(i32::MAX);
             if rate >= 1.0 || rate.powi(left) / (1.0 - rate) * norm > NEWTON_TOL {
                 return Newton {
@@ -183,7 +197,7 @@ fn newton<const N: usize>(
             y[i] += dy[i];
             d[i] += dy[i];
         }
-        if norm == 0.0 || rate.is_some_and(|r| r / (1.0 - r) * norm < NEWTON_TOL) {
+        if norm == 0.0 || noise || rate.is_some_and(|r| r / (1.0 - r) * norm < NEWTON_TOL) {
             return Newton {
                 converged: true,
                 iterations: k + 1,

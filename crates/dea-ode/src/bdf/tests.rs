@@ -297,3 +297,73 @@ fn bdf6_is_stable_where_order_six_is_taken() {
     assert!(ray(20.0, 1.6) > 1.0);
     assert!(ray(70.0, 0.75) > 1.0);
 }
+
+/// x″ + 2 β x′ + ω² x = 0, lightly damped, with the round-off of a force evaluated at an
+/// absolute position X0 + x: a deterministic pseudo-random error of ε X0 ω² in x″, which
+/// changes with every bit of the state, as round-off does.
+struct Noisy {
+    beta: f64,
+    omega: f64,
+    origin: f64,
+}
+
+impl Noisy {
+    /// The closed form from (x0, 0): x = x0 e^{−βt} (cos ω_d t + β/ω_d sin ω_d t).
+    fn exact(&self, x0: f64, t: f64) -> f64 {
+        let wd = (self.omega * self.omega - self.beta * self.beta).sqrt();
+        x0 * (-self.beta * t).exp() * ((wd * t).cos() + self.beta / wd * (wd * t).sin())
+    }
+}
+
+impl Ode<2> for Noisy {
+    fn derivative(&self, _t: f64, x: &[f64; 2], dx: &mut [f64; 2]) {
+        // A hash of the state's bits, mapped to [−1, 1].
+        let bits = x[0].to_bits() ^ x[1].to_bits().rotate_left(29);
+        let hashed = bits.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 11;
+        #[allow(clippy::cast_precision_loss, reason = "53 bits, exact in f64")]
+        let unit = 2.0 * (hashed as f64) / (1u64 << 53) as f64 - 1.0;
+        let round_off = f64::EPSILON * self.origin * self.omega * self.omega * unit;
+        dx[0] = x[1];
+        dx[1] = -2.0 * self.beta * x[1] - self.omega * self.omega * x[0] + round_off;
+    }
+    fn roots(&self, _t: f64, _x: &[f64; 2], _g: &mut [f64]) {}
+    fn failed(&self) -> bool {
+        false
+    }
+    fn jacobian(&self, _t: f64, _x: &[f64; 2], j: &mut [[f64; 2]]) -> bool {
+        let w2 = self.omega * self.omega;
+        crate::stepper::leading(j, [[0.0, -w2], [1.0, -2.0 * self.beta]]);
+        true
+    }
+}
+
+/// A motion of femtometres held to an absolute tolerance of 1e-14 m (a film whose stroke is
+/// at the tolerance's floor, as a proptest of the viscous films drew): the Newton corrections
+/// are then the force's round-off, their rate is about one, and the iteration must still end.
+/// It follows the closed form to the tolerance.
+#[test]
+fn a_motion_at_the_tolerance_floor_ends_despite_the_force_round_off() {
+    let ode = Noisy {
+        beta: 30.0,
+        omega: 300.0,
+        origin: 0.5,
+    };
+    let x0 = 1e-15;
+    let s = Settings {
+        rtol: 1e-9,
+        atol: 1e-14,
+        ..settings(1e-9, 0)
+    };
+    let mut worst: f64 = 0.0;
+    let (end, counts) = integrate(&ode, &s, [x0, 0.0], 0.0, 0.1, &mut |upto, interp| {
+        let x = interp(upto)[0];
+        worst = worst.max((x - ode.exact(x0, upto)).abs());
+    })
+    .unwrap();
+    assert_eq!(end, End::Reached);
+    assert!(worst < 10.0 * s.atol, "error {worst:e}, {counts:?}");
+    // The round-off is a good part of the tolerance over a step of 1e-4 s, so the step stays
+    // near that and is often rejected: some 1900 steps over 0.1 s. A floor of 1e-3 of the
+    // tolerance took 6900, none took the step to 1e-18 s and failed.
+    assert!(counts.accepted < 4000, "{counts:?}");
+}
