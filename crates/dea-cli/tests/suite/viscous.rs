@@ -4,7 +4,7 @@
 //! refuse a viscous scene rather than drop its branches.
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
-mod common;
+use crate::common;
 
 use common::{PAPER, dea};
 

@@ -2,7 +2,7 @@
 //! for parameters the data cannot tell apart, naming them; exit 2 for bad data or keys).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
-mod common;
+use crate::common;
 
 use common::{PAPER, dea};
 

@@ -16,7 +16,7 @@ use dea_analysis::forcing::SineDrive;
 use dea_analysis::traced::{TraceOptions, traced_response};
 use dea_cli::Scene;
 
-mod common;
+use crate::common;
 
 use common::{PAPER, dea};
 

@@ -11,7 +11,7 @@ use std::time::Instant;
 
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 
 use common::dea;
 

@@ -12,7 +12,7 @@ use dea_analysis::viscous::{
 use dea_scene::engine::{Outcome, ViscousOutcome, prepare};
 use dea_scene::{Scene, SceneError};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 fn text(branches: &str, study: &str) -> String {
     let design = PAPER.split("[[study]]").next().unwrap();

@@ -2,7 +2,7 @@
 //! for a margin no design of the box meets).
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
 
-mod common;
+use crate::common;
 
 use common::dea;
 

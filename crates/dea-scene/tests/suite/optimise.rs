@@ -10,7 +10,7 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_scene::Scene;
 use dea_scene::optimise::{Objective, OptimiseError, Vary, optimise};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 fn paper() -> Scene {
     Scene::from_toml(PAPER).unwrap()

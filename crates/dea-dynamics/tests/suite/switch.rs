@@ -11,7 +11,7 @@ use dea_dynamics::strategies::actuator;
 use dea_dynamics::{Damping, Drive, Method, Model, Sampling, simulate};
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 use common::options;
 
 proptest! {

@@ -10,7 +10,7 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_scene::Scene;
 use dea_scene::fit::{FitError, Measured, fit};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 /// A seeded normal generator (xorshift64* and Box–Muller): the noise of the round trips.
 struct Noise(u64);

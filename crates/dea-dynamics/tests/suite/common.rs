@@ -1,4 +1,5 @@
 //! What the crate's test files share.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use dea_dynamics::{Method, SimulationOptions, SolverOptions};
 

@@ -17,7 +17,7 @@ use dea_scene::optimise::{Objective, Vary, optimise};
 use dea_scene::pareto::{Floors, pareto_front};
 use dea_scene::{Scene, SceneError, tables::tables};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 fn examples(file: &str) -> String {
     format!(

@@ -17,7 +17,7 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_cli::Scene;
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 
 use common::{PAPER, dea};
 

@@ -22,7 +22,7 @@ use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::{BreakdownLaw, Material};
 use proptest::prelude::*;
 
-mod common;
+use crate::common;
 use common::options;
 
 /// The largest relative change of ½MV² + Π over a run, as a fraction of the oscillation's

@@ -7,7 +7,7 @@ use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate_viscous};
 use dea_scene::Scene;
 use dea_scene::fit::{Measured, fit};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 fn scene(mu: f64, tau: f64) -> Scene {
     let design = PAPER.split("[[study]]").next().unwrap().replace(

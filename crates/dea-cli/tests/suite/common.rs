@@ -1,4 +1,5 @@
 //! What the binary's test files share.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::process::{Command, Output};
 

@@ -11,7 +11,7 @@ use dea_scene::optimise::{Objective, Vary};
 use dea_scene::pareto::{Floors, pareto_front};
 use dea_scene::{Scene, SceneError};
 
-const PAPER: &str = include_str!("../../../scenes/paper.toml");
+const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
 fn scene() -> Scene {
     let mut s = Scene::from_toml(PAPER).unwrap();
