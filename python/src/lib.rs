@@ -9,7 +9,8 @@ use std::path::PathBuf;
 
 use dea_cli::branch::{BranchArgs, branch};
 use dea_cli::{
-    CliError, MethodArg, ObjectiveArg, Output, ParameterArg, design, questions, viscous,
+    CliError, MethodArg, ObjectiveArg, Output, ParameterArg, Sine, SineVoltages, design, questions,
+    viscous,
 };
 use dea_scene::study::Setting;
 use numpy::IntoPyArray;
@@ -196,7 +197,7 @@ impl PyScene {
         let method = method.map(method_arg).transpose()?;
         self.ask(py, |s| {
             let m = dea_cli::response_method(method, harmonics, tolerance, s.tolerance()?)?;
-            questions::response(s, amplitude, &frequencies, bias, m)
+            questions::response(s, SineVoltages { bias, amplitude }, &frequencies, m)
         })
     }
 
@@ -217,15 +218,12 @@ impl PyScene {
         tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.ask(py, |s| {
-            questions::simulate(
-                s,
+            let sine = Sine {
+                bias,
                 amplitude,
                 frequency,
-                bias,
-                duration,
-                sample_rate,
-                tolerance,
-            )
+            };
+            questions::simulate(s, sine, duration, sample_rate, tolerance)
         })
     }
 
@@ -238,7 +236,7 @@ impl PyScene {
         frequencies: Vec<f64>,
         bias: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| questions::envelope(s, &frequencies, bias))
+        self.ask(py, |s| questions::envelope(s, bias, &frequencies))
     }
 
     /// A branch of periodic orbits traced by continuation through folds, in `parameter`

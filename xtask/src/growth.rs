@@ -15,6 +15,8 @@ use dea_geometry::Geometry;
 use dea_material::Material;
 
 use crate::perf::{err, human, timed};
+use dea_analysis::forcing::Sine;
+use dea_dynamics::SineVoltages;
 
 type R<T> = Result<T, String>;
 
@@ -64,7 +66,11 @@ fn spaced(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 
 fn response_growth() -> R<Growth> {
     let model = Model::paper();
-    let drive = SineDrive::new(0.0, 2e3).map_err(err)?;
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .map_err(err)?;
     let o = ResponseOptions::default();
     let mut points = Vec::new();
     for n in [25, 50, 100, 200, 400] {
@@ -132,7 +138,12 @@ fn map_growth() -> R<Growth> {
 
 fn harmonics_growth() -> R<Growth> {
     let model = Model::paper();
-    let forcing = SineForcing::new(0.0, 2e3, 24.1).map_err(err)?;
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .map_err(err)?;
     let mut points = Vec::new();
     for h in [2, 4, 8, 16, 32, 64] {
         let harmonics = Harmonics::new(h).map_err(err)?;
@@ -158,7 +169,11 @@ fn harmonics_growth() -> R<Growth> {
 
 fn transient_growth() -> R<Growth> {
     let model = Model::paper();
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
     let mut points = Vec::new();
     for periods in [10usize, 30, 100, 300, 1000] {
         #[allow(clippy::cast_precision_loss)]

@@ -17,6 +17,7 @@ use dea_dynamics::{
 use dea_geometry::Geometry;
 use dea_material::Material;
 
+use dea_analysis::forcing::Sine;
 use dea_scene::plot::{Mark, Series, chart};
 
 type R<T> = Result<T, String>;
@@ -76,7 +77,11 @@ fn options(method: Method, rtol: f64) -> SimulationOptions {
 /// T1: the Fig. 6 transient, 2 s at 1 kHz, for each solver and tolerance.
 fn task_t1() -> R<(Vec<Row>, String)> {
     let model = Model::paper();
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
     let sampling = Sampling::Rate {
         rate: 1e3,
         duration: 2.0,
@@ -131,7 +136,12 @@ fn task_t2() -> R<(Vec<Row>, String)> {
         .with_damping(Damping::paper_eq12())
         .map_err(err)?;
     let f = 23.59;
-    let drive = SineForcing::new(0.0, 2e3, f).map_err(err)?;
+    let drive = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: f,
+    })
+    .map_err(err)?;
     let tight = ShootingOptions {
         solver: SolverOptions {
             rtol: 1e-13,

@@ -8,6 +8,7 @@ use std::time::Duration;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{
     HarmonicOptions, HarmonicWorkspace, Harmonics, harmonic_balance, harmonic_balance_in,
@@ -16,6 +17,7 @@ use dea_analysis::maps::{frame_support_grid, map_designs};
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::statics::static_curve;
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{
     Actuator, Damping, Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, simulate,
 };
@@ -50,7 +52,11 @@ fn statics(c: &mut Criterion) {
 
 fn dynamics(c: &mut Criterion) {
     let model = Model::paper();
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
     let sampling = Sampling::Rate {
         rate: 1e3,
         duration: 2.0,
@@ -80,7 +86,12 @@ fn dynamics(c: &mut Criterion) {
         });
     }
     let m12 = model.with_damping(Damping::paper_eq12()).unwrap();
-    let res = SineForcing::new(0.0, 2e3, 23.59).unwrap();
+    let res = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 23.59,
+    })
+    .unwrap();
     // Target ≤ 1 ms, at 1e-6 relative error (see the T2 table for the settings' errors).
     let shoot = ShootingOptions {
         solver: SolverOptions {
@@ -121,7 +132,11 @@ fn dynamics(c: &mut Criterion) {
         |b| b.iter(|| harmonic_balance_in(&mut ws8, &m12, &res, None, &hb8).unwrap()),
     );
     // Target ≤ 50 ms.
-    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .unwrap();
     let f: Vec<f64> = (0..200)
         .map(|i| 15.0 + 20.0 * f64::from(i) / 199.0)
         .collect();
@@ -140,7 +155,11 @@ fn large_drives(c: &mut Criterion) {
         .unwrap();
     // Target ≤ 100 ms: the 5 kV response traced by continuation from 15 to 35 Hz, with its
     // stability (Hill) and fold detection, the resonance refined on the branch.
-    let drive = SineDrive::new(0.0, 5e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 5e3,
+    })
+    .unwrap();
     c.bench_function(
         "large drives: 5 kV response traced by continuation, 15-35 Hz, zeta 0.05",
         |b| {

@@ -5,11 +5,13 @@
 
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Damping, Model};
 
 fn main() -> Result<(), AnalysisError> {
@@ -24,7 +26,11 @@ fn main() -> Result<(), AnalysisError> {
     );
     let n = natural_frequency(&model.oscillator(), 0.0)?;
     println!("natural frequency at D0: {:.3} Hz", n.frequency);
-    let forcing = SineForcing::new(0.0, 2e3, 23.6)?;
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 23.6,
+    })?;
     let hb = harmonic_balance(&model, &forcing, None, &HarmonicOptions::default())?;
     let shot = periodic_orbit(&model, &forcing, None, &ShootingOptions::default())?;
     println!(
@@ -37,7 +43,10 @@ fn main() -> Result<(), AnalysisError> {
     let grid: Vec<f64> = (0..=40).map(|i| 20.0 + 0.2 * f64::from(i)).collect();
     let r = frequency_response(
         &model,
-        &SineDrive::new(0.0, 2e3)?,
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })?,
         &grid,
         &ResponseOptions::default(),
     )?;

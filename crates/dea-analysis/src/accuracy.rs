@@ -58,7 +58,7 @@ pub struct TransientAccuracy {
 /// ```
 /// use dea_analysis::accuracy::simulate_to_tolerance;
 /// use dea_dynamics::{Drive, Model, Sampling, SimulationOptions};
-/// let (model, drive) = (Model::paper(), Drive::sine(0.0, 2e3, 24.1));
+/// let (model, drive) = (Model::paper(), Drive::Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 });
 /// let sampling = Sampling::Rate { rate: 1e3, duration: 0.5 };
 /// let (run, acc) = simulate_to_tolerance(&model, &drive, &sampling, 1e-9, &SimulationOptions::default())?;
 /// assert!(acc.error_estimate <= 1e-9 && run.position.len() == 501);

@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::forcing::SineDrive;
 use crate::shooting::{ShootingOptions, nearby_stable_orbit};
+use dea_dynamics::SineVoltages;
 
 /// Periods integrated at a time while settling: a multiple of the short periods (1, 2, 4, 5,
 /// 10, 20) that a settled section repeats after.
@@ -115,7 +116,11 @@ pub fn bifurcation_diagram(
 ) -> Result<Vec<Result<BifurcationSlice, AnalysisError>>, AnalysisError> {
     options.validate()?;
     // The bias and the frequency are checked once, before any work.
-    SineDrive::new(bias, 0.0)?.at(frequency)?;
+    SineDrive::new(SineVoltages {
+        bias,
+        amplitude: 0.0,
+    })?
+    .at(frequency)?;
     for &a in amplitudes {
         check::finite("amplitudes", a)?;
     }
@@ -141,7 +146,7 @@ fn slice_at(
     start: [f64; 2],
     options: &BifurcationOptions,
 ) -> Result<(BifurcationSlice, [f64; 2]), AnalysisError> {
-    let forcing = SineDrive::new(bias, amplitude)?.at(frequency)?;
+    let forcing = SineDrive::new(SineVoltages { bias, amplitude })?.at(frequency)?;
     forcing.check_below_failure(model)?;
     let drive = forcing.to_drive();
     let period = forcing.period();

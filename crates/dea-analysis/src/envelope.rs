@@ -26,6 +26,7 @@ use crate::failure::{FailureOptions, failure};
 use crate::forcing::SineDrive;
 use crate::margins::OrbitMargins;
 use crate::shooting::{PeriodicOrbit, ShootingOptions, orbit_past_static_failure, periodic_orbit};
+use dea_dynamics::SineVoltages;
 
 /// The envelope's continuation stops at this multiple of the static failure voltage (less
 /// |Φdc|) with every limit still ahead: no design tried comes near it (the film breaks down on
@@ -226,7 +227,11 @@ fn envelope_at(
 ) -> Result<EnvelopePoint, AnalysisError> {
     let tol = options.tolerance * static_voltage;
     let orbit_at = |phi: f64, guess: Option<[f64; 2]>| -> Result<PeriodicOrbit, AnalysisError> {
-        let forcing = SineDrive::new(bias, phi)?.at(frequency)?;
+        let forcing = SineDrive::new(SineVoltages {
+            bias,
+            amplitude: phi,
+        })?
+        .at(frequency)?;
         match guess {
             // Continued from the last orbit: past the static failure voltage too.
             Some(g) => orbit_past_static_failure(model, &forcing, Some(g), &options.shooting),

@@ -5,8 +5,10 @@
 //! sweeps; [`SineForcing`] adds the frequency f > 0 and knows its period: 1/f, or 1/(2f)
 //! without bias, because the force goes with Φ². Every periodic analysis (shooting, harmonic
 //! balance, damping identification, Poincaré sections) takes a `SineForcing`, so a drive of
-//! the wrong kind, or a bias swapped with a frequency, does not compile.
+//! the wrong kind does not compile. Each is made from its values by name ([`Sine`],
+//! [`SineVoltages`]), so a bias cannot take a frequency's or an amplitude's place unseen.
 
+pub use dea_dynamics::SineVoltages;
 use dea_dynamics::{Drive, Model};
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
@@ -17,35 +19,38 @@ use crate::statics::{EquilibriumOptions, equilibrium};
 
 /// A sine drive without its frequency: the bias Φdc and the amplitude Φac, in V, both finite.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "SineDriveParameters")]
+#[serde(try_from = "SineVoltages")]
 pub struct SineDrive {
     bias: f64,
     amplitude: f64,
 }
 
-/// The fields of a [`SineDrive`], unvalidated.
+impl TryFrom<SineVoltages> for SineDrive {
+    type Error = AnalysisError;
+    fn try_from(v: SineVoltages) -> Result<Self, AnalysisError> {
+        Self::new(v)
+    }
+}
+
+/// The values of a [`SineForcing`] by name, unvalidated: Φdc (`bias`, V), Φac (`amplitude`,
+/// V) and f (`frequency`, Hz).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct SineDriveParameters {
+pub struct Sine {
     /// Φdc, in V.
     pub bias: f64,
     /// Φac, in V.
     pub amplitude: f64,
-}
-
-impl TryFrom<SineDriveParameters> for SineDrive {
-    type Error = AnalysisError;
-    fn try_from(p: SineDriveParameters) -> Result<Self, AnalysisError> {
-        Self::new(p.bias, p.amplitude)
-    }
+    /// f, in Hz.
+    pub frequency: f64,
 }
 
 impl SineDrive {
     /// Φdc (`bias`, V) and Φac (`amplitude`, V), each finite.
-    pub fn new(bias: f64, amplitude: f64) -> Result<Self, AnalysisError> {
+    pub fn new(voltages: SineVoltages) -> Result<Self, AnalysisError> {
         Ok(Self {
-            bias: check::finite("bias", bias)?,
-            amplitude: check::finite("amplitude", amplitude)?,
+            bias: check::finite("bias", voltages.bias)?,
+            amplitude: check::finite("amplitude", voltages.amplitude)?,
         })
     }
 
@@ -99,21 +104,26 @@ pub struct SineForcing {
 }
 
 impl SineForcing {
-    /// Φdc (`bias`, V), Φac (`amplitude`, V) and f (`frequency`, Hz): finite voltages and a
-    /// finite, positive frequency.
+    /// Φdc (`bias`, V), Φac (`amplitude`, V) and f (`frequency`, Hz), by name: finite
+    /// voltages and a finite, positive frequency.
     ///
     /// # Example
     /// ```
-    /// use dea_analysis::forcing::SineForcing;
+    /// use dea_analysis::forcing::{Sine, SineForcing};
     /// use approx::assert_relative_eq;
     /// // Without bias the force goes with sin², so the forcing period is 1/(2f).
-    /// let f = SineForcing::new(0.0, 2e3, 24.1)?;
+    /// let f = SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 })?;
     /// assert_relative_eq!(f.period(), 0.5 / 24.1);
-    /// assert!(SineForcing::new(0.0, 2e3, 0.0).is_err());
+    /// assert!(SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 0.0 }).is_err());
     /// # Ok::<(), dea_analysis::AnalysisError>(())
     /// ```
-    pub fn new(bias: f64, amplitude: f64, frequency: f64) -> Result<Self, AnalysisError> {
-        SineDrive::new(bias, amplitude)?.at(frequency)
+    pub fn new(sine: Sine) -> Result<Self, AnalysisError> {
+        let Sine {
+            bias,
+            amplitude,
+            frequency,
+        } = sine;
+        SineDrive::new(SineVoltages { bias, amplitude })?.at(frequency)
     }
 
     /// The drive without its frequency.
@@ -149,7 +159,11 @@ impl SineForcing {
     /// The drive as the ODE layer takes it.
     #[must_use]
     pub fn to_drive(&self) -> Drive {
-        Drive::sine(self.drive.bias, self.drive.amplitude, self.frequency)
+        Drive::Sine {
+            bias: self.drive.bias,
+            amplitude: self.drive.amplitude,
+            frequency: self.frequency,
+        }
     }
 
     /// Fails with `PastFailure` when the peak voltage reaches the static failure voltage of

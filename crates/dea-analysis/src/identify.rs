@@ -61,11 +61,11 @@ impl IdentifyOptions {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::identify::{identify_damping, IdentifyOptions};
 /// use dea_analysis::shooting::periodic_orbit;
 /// use dea_dynamics::{Damping, Model};
-/// let forcing = SineForcing::new(0.0, 2e3, 20.0)?;
+/// let forcing = SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 20.0 })?;
 /// let options = IdentifyOptions::default();
 /// // The amplitude of a model with ζ = 0.5 N s/m gives ζ = 0.5 back.
 /// let truth = Model::paper().with_damping(Damping::Constant(0.5))?;

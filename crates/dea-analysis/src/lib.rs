@@ -28,15 +28,15 @@
 //! **dea-analysis depends on dea-dynamics and the crates below it, never on a program.**
 //!
 //! ```
-//! use dea_analysis::forcing::SineForcing;
+//! use dea_analysis::forcing::{Sine, SineForcing};
 //! use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
 //! use dea_analysis::linear::natural_frequency;
 //! use dea_dynamics::Model;
 //! let m = Model::paper();
 //! let fr = natural_frequency(&m.oscillator(), 0.0)?.frequency;
 //! // Without bias the response is at twice the drive frequency: the peak is near fr / 2.
-//! let near = harmonic_balance(&m, &SineForcing::new(0.0, 2e3, 0.5 * fr)?, None, &HarmonicOptions::default())?;
-//! let far = harmonic_balance(&m, &SineForcing::new(0.0, 2e3, 0.2 * fr)?, None, &HarmonicOptions::default())?;
+//! let near = harmonic_balance(&m, &SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 0.5 * fr })?, None, &HarmonicOptions::default())?;
+//! let far = harmonic_balance(&m, &SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 0.2 * fr })?, None, &HarmonicOptions::default())?;
 //! assert!(near.amplitude > 3.0 * far.amplitude);
 //! # Ok::<(), dea_analysis::AnalysisError>(())
 //! ```

@@ -113,11 +113,11 @@ pub struct SmallSignalResponse {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::linear::small_signal_response;
 /// use dea_dynamics::Oscillator;
 /// // Far below resonance the response is the static one: a pure second harmonic without bias.
-/// let r = small_signal_response(&Oscillator::paper(), 0.181, &SineForcing::new(0.0, 100.0, 0.01)?)?;
+/// let r = small_signal_response(&Oscillator::paper(), 0.181, &SineForcing::new(Sine { bias: 0.0, amplitude: 100.0, frequency: 0.01 })?)?;
 /// assert_eq!(r.first_harmonic, 0.0);
 /// assert!(r.amplitude > 0.0 && (r.amplitude / r.second_harmonic - 1.0).abs() < 1e-12);
 /// # Ok::<(), dea_analysis::AnalysisError>(())

@@ -60,11 +60,11 @@ impl Default for PoincareOptions {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::poincare::{poincare_section, PoincareOptions};
 /// use dea_dynamics::Model;
 /// let options = PoincareOptions { samples_per_period: 50, ..PoincareOptions::default() };
-/// let p = poincare_section(&Model::paper(), &SineForcing::new(0.0, 2e3, 24.1)?, &options)?;
+/// let p = poincare_section(&Model::paper(), &SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 })?, &options)?;
 /// // The section converges to the limit cycle's fixed point.
 /// assert!(p.distances[60] < 1e-3 * p.distances[1]);
 /// # Ok::<(), dea_analysis::AnalysisError>(())

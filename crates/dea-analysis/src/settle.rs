@@ -61,13 +61,13 @@ pub struct Settled {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::settle::{settled_amplitude, SettleOptions};
 /// use dea_dynamics::{Damping, Model};
 /// // Heavy damping settles in a few periods.
 /// let m = Model::paper().with_damping(Damping::Constant(5.0))?;
 /// let o = SettleOptions { change: 1e-6, ..SettleOptions::default() };
-/// let s = settled_amplitude(&m, &SineForcing::new(0.0, 2e3, 10.0)?, None, &o)?;
+/// let s = settled_amplitude(&m, &SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 10.0 })?, None, &o)?;
 /// assert!(s.amplitude > 0.0 && s.periods < 200);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -115,11 +115,11 @@ pub struct PeriodicOrbit {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::shooting::{periodic_orbit, ShootingOptions};
 /// use dea_dynamics::Model;
 /// // The paper's Fig. 6 case: a stable orbit.
-/// let forcing = SineForcing::new(0.0, 2e3, 24.1)?;
+/// let forcing = SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 })?;
 /// let orbit = periodic_orbit(&Model::paper(), &forcing, None, &ShootingOptions::default())?;
 /// assert!(orbit.stable);
 /// let det = orbit.multipliers[0].re * orbit.multipliers[1].re - orbit.multipliers[0].im * orbit.multipliers[1].im;

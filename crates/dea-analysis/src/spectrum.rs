@@ -7,7 +7,7 @@
 //! the resolution 1/duration; its peak is refined by a parabola through the largest bin and its
 //! neighbours.
 
-use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, SineVoltages, Trajectory, simulate};
 use dea_numerics::{ParameterError, check};
 use rustfft::FftPlanner;
 use rustfft::num_complex::Complex;
@@ -26,14 +26,30 @@ pub struct Sweep {
     rate: f64,
 }
 
+/// The values of a [`Sweep`] by name, unvalidated: Φdc (`bias`, V), Φac (`amplitude`, V), f0
+/// (`start_frequency`, Hz) and k (`rate`, Hz/s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepParameters {
+    /// Φdc, in V.
+    pub bias: f64,
+    /// Φac, in V.
+    pub amplitude: f64,
+    /// f0, in Hz.
+    pub start_frequency: f64,
+    /// k, in Hz/s (negative for a sweep down).
+    pub rate: f64,
+}
+
 impl Sweep {
-    /// Φdc (`bias`, V), Φac (`amplitude`, V), f0 (`start_frequency`, Hz) and k (`rate`, Hz/s).
-    pub fn new(
-        bias: f64,
-        amplitude: f64,
-        start_frequency: f64,
-        rate: f64,
-    ) -> Result<Self, AnalysisError> {
+    /// The sweep of `parameters`: finite voltages, f0 ≥ 0 and a finite, non-zero rate.
+    pub fn new(parameters: SweepParameters) -> Result<Self, AnalysisError> {
+        let SweepParameters {
+            bias,
+            amplitude,
+            start_frequency,
+            rate,
+        } = parameters;
         check::finite("bias", bias)?;
         check::finite("amplitude", amplitude)?;
         check::non_negative("start_frequency", start_frequency)?;
@@ -49,8 +65,13 @@ impl Sweep {
     }
 
     /// The paper's sweep of Fig. 7c: 0.1 Hz rising at 1 Hz/s.
-    pub fn paper(bias: f64, amplitude: f64) -> Result<Self, AnalysisError> {
-        Self::new(bias, amplitude, 0.1, 1.0)
+    pub fn paper(voltages: SineVoltages) -> Result<Self, AnalysisError> {
+        Self::new(SweepParameters {
+            bias: voltages.bias,
+            amplitude: voltages.amplitude,
+            start_frequency: 0.1,
+            rate: 1.0,
+        })
     }
 
     /// The instantaneous frequency f0 + k t at time t (`time`, s), in Hz.
@@ -117,11 +138,11 @@ impl Default for SweepOptions {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::spectrum::{swept_sine, Sweep, SweepOptions};
+/// use dea_analysis::spectrum::{Sweep, SweepOptions, SweepParameters, swept_sine};
 /// use dea_dynamics::{Damping, Model};
 /// let model = Model::paper().with_damping(Damping::paper_eq12())?;
 /// // A short, fast sweep through the resonance near 23.6 Hz.
-/// let sweep = Sweep::new(0.0, 2e3, 18.0, 4.0)?;
+/// let sweep = Sweep::new(SweepParameters { bias: 0.0, amplitude: 2e3, start_frequency: 18.0, rate: 4.0 })?;
 /// let s = swept_sine(&model, &sweep, &SweepOptions { duration: 3.0, ..SweepOptions::default() })?;
 /// assert!(s.peak_drive_frequency > 18.0 && s.peak_drive_frequency < 30.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())

@@ -10,6 +10,7 @@ use dea_scene::tables::branch_table;
 use crate::args::{MethodArg, ParameterArg, finite_arg};
 use crate::output::to_json;
 use crate::{CliError, Output, Scene};
+use dea_dynamics::SineVoltages;
 
 /// The arguments of `dea branch`.
 pub struct BranchArgs {
@@ -50,10 +51,10 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
         },
         ..TraceOptions::default()
     };
-    let drive = SineDrive::new(
-        finite_arg("bias", a.bias)?,
-        finite_arg("amplitude", a.amplitude)?,
-    )?;
+    let drive = SineDrive::new(SineVoltages {
+        bias: finite_arg("bias", a.bias)?,
+        amplitude: finite_arg("amplitude", a.amplitude)?,
+    })?;
     let (branch, resonance) = match a.parameter {
         ParameterArg::Frequency => {
             for (name, v) in [("from", from), ("to", to)] {

@@ -24,6 +24,10 @@ use std::io::Write;
 use std::path::Path;
 
 pub use args::{Cli, Command, MethodArg, ObjectiveArg, ParameterArg, parse_range, response_method};
+/// The drive's values by name, as the questions take them.
+pub use dea_analysis::forcing::{Sine, SineVoltages};
+/// A sweep's values by name, as [`questions::sweep`] takes them.
+pub use dea_analysis::spectrum::SweepParameters;
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
 pub use output::{Csv, Output, write_atomically};
@@ -83,13 +87,9 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             let s = read_scene(scene)?;
             let f = parse_range("frequencies", frequencies)?;
             let method = args::response_method(*method, *harmonics, *tolerance, s.tolerance()?)?;
-            questions::response(
-                &s,
-                drive_arg(&s, "amplitude", *amplitude, None)?,
-                &f,
-                drive_arg(&s, "bias", *bias, Some(0.0))?,
-                method,
-            )
+            let amplitude = drive_arg(&s, "amplitude", *amplitude, None)?;
+            let bias = drive_arg(&s, "bias", *bias, Some(0.0))?;
+            questions::response(&s, SineVoltages { bias, amplitude }, &f, method)
         }
         Command::Fit {
             scene,
@@ -141,14 +141,13 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             bias,
         } => {
             let s = read_scene(scene)?;
-            questions::sweep(
-                &s,
-                drive_arg(&s, "bias", *bias, Some(0.0))?,
-                drive_arg(&s, "amplitude", *amplitude, None)?,
-                (*start, *rate),
-                *duration,
-                *sample_rate,
-            )
+            let sweep = SweepParameters {
+                bias: drive_arg(&s, "bias", *bias, Some(0.0))?,
+                amplitude: drive_arg(&s, "amplitude", *amplitude, None)?,
+                start_frequency: *start,
+                rate: *rate,
+            };
+            questions::sweep(&s, sweep, *duration, *sample_rate)
         }
         Command::Bifurcation {
             scene,
@@ -160,14 +159,9 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         } => {
             let s = read_scene(scene)?;
             let a = parse_range("amplitudes", amplitudes)?;
-            questions::bifurcation(
-                &s,
-                drive_arg(&s, "frequency", *frequency, None)?,
-                &a,
-                drive_arg(&s, "bias", *bias, Some(0.0))?,
-                *points,
-                *settle_periods,
-            )
+            let frequency = drive_arg(&s, "frequency", *frequency, None)?;
+            let bias = drive_arg(&s, "bias", *bias, Some(0.0))?;
+            questions::bifurcation(&s, bias, frequency, &a, *points, *settle_periods)
         }
         Command::Branch {
             scene,
@@ -213,7 +207,7 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         } => {
             let s = read_scene(scene)?;
             let f = parse_range("frequencies", frequencies)?;
-            questions::envelope(&s, &f, drive_arg(&s, "bias", *bias, Some(0.0))?)
+            questions::envelope(&s, drive_arg(&s, "bias", *bias, Some(0.0))?, &f)
         }
         Command::Simulate {
             scene,
@@ -232,15 +226,12 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 )));
             }
             let s = read_scene(scene)?;
-            questions::simulate(
-                &s,
-                drive_arg(&s, "amplitude", *amplitude, None)?,
-                drive_arg(&s, "frequency", *frequency, None)?,
-                drive_arg(&s, "bias", *bias, Some(0.0))?,
-                *duration,
-                *sample_rate,
-                *tolerance,
-            )
+            let sine = Sine {
+                amplitude: drive_arg(&s, "amplitude", *amplitude, None)?,
+                frequency: drive_arg(&s, "frequency", *frequency, None)?,
+                bias: drive_arg(&s, "bias", *bias, Some(0.0))?,
+            };
+            questions::simulate(&s, sine, *duration, *sample_rate, *tolerance)
         }
     }
 }

@@ -19,6 +19,9 @@ use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
 use crate::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use crate::{CliError, Output, Scene};
+use dea_analysis::forcing::Sine;
+use dea_analysis::spectrum::SweepParameters;
+use dea_dynamics::SineVoltages;
 
 /// `dea equilibrium`: the static equilibrium at `voltage` (V).
 pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, CliError> {
@@ -105,21 +108,24 @@ pub fn natural_frequency(scene: &Scene, bias: f64) -> Result<Output, CliError> {
 }
 
 /// `dea response`: the steady amplitude at each of `frequencies` (Hz) under Φdc + Φac sin(2πft)
-/// (`bias`, `amplitude`, V) by `method` ([`crate::args::response_method`]), with a progress
-/// line on a terminal. To a tolerance, each point has its `error_estimate` and the method
-/// chosen (also as CSV columns).
+/// (`voltages`) by `method` ([`crate::args::response_method`]), with a progress line on a
+/// terminal. To a tolerance, each point has its `error_estimate` and the method chosen (also
+/// as CSV columns).
+///
+/// The questions take their arguments in one order: the scene, the drive's voltages, its
+/// frequency or frequencies, then the rest.
 pub fn response(
     scene: &Scene,
-    amplitude: f64,
+    voltages: SineVoltages,
     frequencies: &[f64],
-    bias: f64,
     method: SteadyMethod,
 ) -> Result<Output, CliError> {
     let s = scene;
     let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     if s.is_viscous() {
-        return crate::viscous::response(s, amplitude, frequencies, bias, method);
+        return crate::viscous::response(s, voltages, frequencies, method);
     }
+    let SineVoltages { bias, amplitude } = voltages;
     let model = s.model()?;
     let f = frequencies;
     let options = ResponseOptions {
@@ -139,7 +145,7 @@ pub fn response(
             }
         }
     };
-    let drive = SineDrive::new(bias, amplitude)?;
+    let drive = SineDrive::new(SineVoltages { bias, amplitude })?;
     // A curve whose every point fails is still a curve: each point says why.
     let (points, failures, resonance, stats) =
         match response_through_folds(&model, &drive, f, &options, &mut progress) {
@@ -198,7 +204,7 @@ pub fn response(
 }
 
 /// `dea envelope`: the safe operating envelope at `frequencies` (Hz) under a bias (V).
-pub fn envelope(scene: &Scene, frequencies: &[f64], bias: f64) -> Result<Output, CliError> {
+pub fn envelope(scene: &Scene, bias: f64, frequencies: &[f64]) -> Result<Output, CliError> {
     let model = scene.model()?;
     let f = frequencies;
     let e = envelope_of(&model, bias, f, &EnvelopeOptions::default())?;
@@ -239,9 +245,9 @@ pub fn envelope(scene: &Scene, frequencies: &[f64], bias: f64) -> Result<Output,
 /// `dea bifurcation`: the stroboscopic bifurcation diagram over `amplitudes` (V) at `frequency`.
 pub fn bifurcation(
     scene: &Scene,
+    bias: f64,
     frequency: f64,
     amplitudes: &[f64],
-    bias: f64,
     points: usize,
     settle_periods: usize,
 ) -> Result<Output, CliError> {
@@ -289,20 +295,19 @@ pub fn bifurcation(
     })
 }
 
-/// `dea sweep`: a swept-sine record from rest at D0 under a drive of `bias` and `amplitude` (V)
-/// whose frequency starts at `start` (Hz) and changes at `rate` (Hz/s), for `duration` (s) at
+/// `dea sweep`: a swept-sine record from rest at D0 under the drive of `sweep` (its bias and
+/// amplitude, V; a frequency that starts at `start_frequency`, Hz, and changes at `rate`,
+/// Hz/s), for `duration` (s) at
 /// `sample_rate` (Hz), with the scene's solver settings: the response's peak and the
 /// spectrum's; CSV: the record.
 pub fn sweep(
     scene: &Scene,
-    bias: f64,
-    amplitude: f64,
-    (start, rate): (f64, f64),
+    sweep: SweepParameters,
     duration: f64,
     sample_rate: f64,
 ) -> Result<Output, CliError> {
     let model = scene.model()?;
-    let sweep = Sweep::new(bias, amplitude, start, rate)?;
+    let sweep = Sweep::new(sweep)?;
     let options = SweepOptions {
         duration,
         sample_rate,
@@ -347,16 +352,23 @@ pub fn sweep(
 /// `solver.tolerance` times L0) with its `accuracy`.
 pub fn simulate(
     scene: &Scene,
-    amplitude: f64,
-    frequency: f64,
-    bias: f64,
+    sine: Sine,
     duration: f64,
     sample_rate: f64,
     tolerance: Option<f64>,
 ) -> Result<Output, CliError> {
     let s = scene;
     let model = s.model()?;
-    let drive = Drive::sine(bias, amplitude, frequency);
+    let Sine {
+        bias,
+        amplitude,
+        frequency,
+    } = sine;
+    let drive = Drive::Sine {
+        bias,
+        amplitude,
+        frequency,
+    };
     let options = SimulationOptions {
         solver: s.solver()?,
         ..SimulationOptions::default()

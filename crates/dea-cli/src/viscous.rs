@@ -7,6 +7,7 @@ use dea_analysis::viscous::{creep as creep_of, viscous_modes, viscous_response};
 
 use crate::output::{csv_table, to_json};
 use crate::{CliError, Output, Scene};
+use dea_dynamics::SineVoltages;
 
 /// `dea creep`: the step response to Φ (`voltage`, V) from rest at D0 with the branches
 /// relaxed there, for `duration` (s) at `sample_rate` (Hz): JSON `voltage`,
@@ -77,15 +78,14 @@ pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
 /// points. Each point also has its Floquet multipliers' moduli.
 pub fn response(
     scene: &Scene,
-    amplitude: f64,
+    voltages: SineVoltages,
     frequencies: &[f64],
-    bias: f64,
     method: SteadyMethod,
 ) -> Result<Output, CliError> {
     let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     let v = scene.viscous_model()?;
     let options = scene.viscous_response_options(method)?;
-    let drive = SineDrive::new(bias, amplitude)?;
+    let drive = SineDrive::new(voltages)?;
     let points = viscous_response(&v, &drive, frequencies, &options);
     let mut rows = Vec::new();
     let mut json = Vec::new();

@@ -97,24 +97,25 @@ impl fmt::Debug for Drive {
     }
 }
 
-impl Drive {
-    /// The sine drive Φdc + Φac sin(2π f t).
-    #[must_use]
-    pub fn sine(bias: f64, amplitude: f64, frequency: f64) -> Self {
-        Self::Sine {
-            bias,
-            amplitude,
-            frequency,
-        }
-    }
+/// The two voltages of a sine drive, by name: Φdc (`bias`) and Φac (`amplitude`), in V. The
+/// constructors that take both take this, so that neither can stand in the other's place.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SineVoltages {
+    /// Φdc, in V.
+    pub bias: f64,
+    /// Φac, in V.
+    pub amplitude: f64,
+}
 
+impl Drive {
     /// The paper's swept-sine test of Fig. 7c: 0.1 Hz rising at 1 Hz/s (to 50.1 Hz after 50 s),
     /// with the given bias and amplitude.
     #[must_use]
-    pub fn paper_sweep(bias: f64, amplitude: f64) -> Self {
+    pub fn paper_sweep(voltages: SineVoltages) -> Self {
         Self::Sweep {
-            bias,
-            amplitude,
+            bias: voltages.bias,
+            amplitude: voltages.amplitude,
             start_frequency: 0.1,
             rate: 1.0,
         }

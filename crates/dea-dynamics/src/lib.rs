@@ -59,7 +59,7 @@ pub mod trajectory;
 pub mod viscous;
 
 pub use actuator::{Actuator, CriticalVoltages, ForceSplit};
-pub use drive::{Damping, Drive};
+pub use drive::{Damping, Drive, SineVoltages};
 pub use error::DynamicsError;
 pub use events::{Event, EventKind};
 pub use fit::{PolynomialFit, fit_polynomial};

@@ -51,7 +51,7 @@ type Vec64 = NalgebraVec<f64>;
 /// // The paper's Fig. 6: 2 kV at 24.1 Hz, ζ = 0.181 N s/m, sampled at 1 kHz for 0.5 s.
 /// let run = simulate(
 ///     &Model::paper(),
-///     &Drive::sine(0.0, 2e3, 24.1),
+///     &Drive::Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 },
 ///     &Sampling::Rate { rate: 1e3, duration: 0.5 },
 ///     &SimulationOptions::default(),
 /// )?;

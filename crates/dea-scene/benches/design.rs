@@ -11,6 +11,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_dynamics::SineVoltages;
 use dea_scene::Scene;
 use dea_scene::fit::{Measured, fit};
 use dea_scene::optimise::{Objective, Vary, optimise};
@@ -51,7 +52,11 @@ fn design(c: &mut Criterion) {
     let model = with("damping.coefficient", 0.25).model().unwrap();
     let r = frequency_response(
         &model,
-        &SineDrive::new(0.0, 2e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         &f,
         &ResponseOptions::default(),
     )

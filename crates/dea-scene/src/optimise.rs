@@ -26,6 +26,7 @@ use serde::Serialize;
 use thiserror::Error;
 
 use crate::{Scene, SceneError};
+use dea_dynamics::SineVoltages;
 
 /// An objective by its name, as `dea optimise --objective` and a study's `objective` write it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]
@@ -232,7 +233,7 @@ fn judge(
             let f: Vec<f64> = (0..17)
                 .map(|i| centre * (0.8 + 0.025 * f64::from(i)))
                 .collect();
-            let drive = SineDrive::new(bias, amplitude).ok()?;
+            let drive = SineDrive::new(SineVoltages { bias, amplitude }).ok()?;
             let r = frequency_response(&model, &drive, &f, &ResponseOptions::default()).ok()?;
             r.resonance.amplitude
         }

@@ -16,6 +16,7 @@ use dea_scene::study::{Data, StudyKind};
 use dea_scene::{Scene, Study};
 
 use super::FigureError;
+use dea_analysis::forcing::Sine;
 
 type R<T> = Result<T, FigureError>;
 
@@ -169,7 +170,11 @@ pub fn fig6(scene: &Scene) -> R<Transient> {
     };
     Ok(Transient {
         reference_position,
-        forcing: SineForcing::new(bias, amplitude, frequency)?,
+        forcing: SineForcing::new(Sine {
+            bias,
+            amplitude,
+            frequency,
+        })?,
         section: *section,
         cycle,
     })
@@ -204,7 +209,11 @@ pub fn synthetic_amplitudes(scene: &Scene) -> R<Vec<[f64; 2]>> {
         .iter()
         .map(|&f| {
             let m = model.with_damping(Damping::Constant(law.at_frequency(f)))?;
-            let forcing = SineForcing::new(0.0, 2e3, f)?;
+            let forcing = SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: f,
+            })?;
             Ok([f, periodic_orbit(&m, &forcing, None, &shooting)?.amplitude])
         })
         .collect()

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 use super::{BranchProblem, Evaluation, PeriodMap};
 use crate::error::AnalysisError;
 use crate::floquet::{Multiplier, multipliers};
+use crate::forcing::Sine;
 use crate::forcing::{SineDrive, SineForcing};
 
 /// The drive parameter a branch is continued in.
@@ -60,7 +61,11 @@ impl DriveFamily {
             DriveParameter::Amplitude => (self.drive.bias(), v, self.frequency),
             DriveParameter::Bias => (v, self.drive.amplitude(), self.frequency),
         };
-        SineForcing::new(bias, amplitude, frequency)
+        SineForcing::new(Sine {
+            bias,
+            amplitude,
+            frequency,
+        })
     }
 
     /// The period of the branch's orbits at scaled p: the forcing's, except in Φdc, where it

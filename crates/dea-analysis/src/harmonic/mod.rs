@@ -188,10 +188,10 @@ impl HarmonicOrbit {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
 /// use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
-/// let forcing = SineForcing::new(0.0, 2e3, 24.1)?;
+/// let forcing = SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 24.1 })?;
 /// let o = harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default())?;
 /// assert!(o.error_estimate < 1e-6 * o.amplitude);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
@@ -210,12 +210,12 @@ pub fn harmonic_balance(
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::harmonic::{harmonic_balance_in, HarmonicOptions, HarmonicWorkspace};
 /// use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
 /// let options = HarmonicOptions::default();
 /// let mut ws = HarmonicWorkspace::new(options.harmonics)?;
-/// let drive = SineDrive::new(0.0, 2e3)?;
+/// let drive = SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 })?;
 /// let mut guess: Option<Vec<f64>> = None;
 /// for f in [23.0, 23.5, 24.0] {
 ///     let o = harmonic_balance_in(&mut ws, &Model::paper(), &drive.at(f)?, guess.as_deref(), &options)?;

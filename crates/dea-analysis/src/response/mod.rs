@@ -335,12 +335,12 @@ pub(crate) fn harmonic_margins(
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::response::{frequency_response, ResponseOptions};
 /// use dea_dynamics::{Damping, Model};
 /// let model = Model::paper().with_damping(Damping::paper_eq12())?;
 /// let f: Vec<f64> = (0..9).map(|i| 22.0 + 0.5 * f64::from(i)).collect();
-/// let r = frequency_response(&model, &SineDrive::new(0.0, 2e3)?, &f, &ResponseOptions::default())?;
+/// let r = frequency_response(&model, &SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 })?, &f, &ResponseOptions::default())?;
 /// assert!(r.resonance.bracketed);
 /// assert!(r.resonance.frequency > 22.0 && r.resonance.frequency < 26.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
@@ -358,11 +358,11 @@ pub fn frequency_response(
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::response::{frequency_response_observed, ResponseOptions};
 /// use dea_dynamics::Model;
 /// let mut calls = Vec::new();
-/// let drive = SineDrive::new(0.0, 1e3)?;
+/// let drive = SineDrive::new(SineVoltages { bias: 0.0, amplitude: 1e3 })?;
 /// frequency_response_observed(&Model::paper(), &drive, &[10.0, 12.0, 14.0], &ResponseOptions::default(),
 ///     &mut |done, total| calls.push((done, total)))?;
 /// assert_eq!(calls, [(1, 3), (2, 3), (3, 3)]);
@@ -474,11 +474,11 @@ fn refine_peak(
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::response::{frequency_response, frequency_responses, ResponseOptions};
 /// use dea_dynamics::{Damping, Model};
 /// let models = [Model::paper(), Model::paper().with_damping(Damping::Constant(1.0))?];
-/// let (drive, f, o) = (SineDrive::new(0.0, 2e3)?, [20.0, 24.0], ResponseOptions::default());
+/// let (drive, f, o) = (SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 })?, [20.0, 24.0], ResponseOptions::default());
 /// let rs = frequency_responses(&models, &drive, &f, &o);
 /// assert_eq!(rs[1], frequency_response(&models[1], &drive, &f, &o));
 /// // More damping, smaller amplitude.

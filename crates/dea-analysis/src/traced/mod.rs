@@ -163,10 +163,10 @@ pub struct TracedResponse {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::traced::{traced_response, TraceOptions};
 /// use dea_dynamics::Model;
-/// let r = traced_response(&Model::paper(), &SineDrive::new(0.0, 2e3)?, (20.0, 28.0), &TraceOptions::default())?;
+/// let r = traced_response(&Model::paper(), &SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 })?, (20.0, 28.0), &TraceOptions::default())?;
 /// let peak = r.resonance.unwrap();
 /// assert!(peak.bracketed && peak.frequency > 23.0 && peak.frequency < 25.0);
 /// // At the paper's drive the curve does not fold: the frequency only increases.
@@ -220,11 +220,11 @@ fn ordered((a, b): (f64, f64)) -> Result<(f64, f64), AnalysisError> {
 /// # Example
 /// ```
 /// use dea_analysis::continuation::shooting::DriveParameter;
-/// use dea_analysis::forcing::SineDrive;
+/// use dea_analysis::forcing::{SineDrive, SineVoltages};
 /// use dea_analysis::traced::{traced_branch, TraceOptions};
 /// use dea_dynamics::Model;
 /// // Φac from 0 to 3 kV at 20 Hz: the amplitude grows with the drive.
-/// let b = traced_branch(&Model::paper(), &SineDrive::new(0.0, 0.0)?, 20.0, DriveParameter::Amplitude, (0.0, 3e3), &TraceOptions::default())?;
+/// let b = traced_branch(&Model::paper(), &SineDrive::new(SineVoltages { bias: 0.0, amplitude: 0.0 })?, 20.0, DriveParameter::Amplitude, (0.0, 3e3), &TraceOptions::default())?;
 /// let amplitudes: Vec<f64> = b.points.iter().map(|(p, _)| p.orbit.amplitude).collect();
 /// assert!(amplitudes.windows(2).all(|w| w[1] >= w[0]));
 /// assert_eq!(b.points.last().unwrap().0.parameter, 3e3);

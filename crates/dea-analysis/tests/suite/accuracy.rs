@@ -41,7 +41,11 @@ fn case(
     let bias = bias_fraction * fail;
     let amplitude = drive_fraction * (fail - bias);
     let f = frequency_ratio * 0.5 * natural_frequency(&model.oscillator(), 0.0).ok()?.frequency;
-    let drive = Drive::sine(bias, amplitude, f);
+    let drive = Drive::Sine {
+        bias,
+        amplitude,
+        frequency: f,
+    };
     let sampling = Sampling::Rate {
         rate: 20.0 * f,
         duration: 10.0 / f,
@@ -163,7 +167,14 @@ fn the_answer_meets_the_tolerance_and_the_estimate_is_honest() {
 
 #[test]
 fn targets_that_cannot_be_met_are_refused_naming_the_floor() {
-    let (model, drive) = (Model::paper(), Drive::sine(0.0, 2e3, 24.1));
+    let (model, drive) = (
+        Model::paper(),
+        Drive::Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 24.1,
+        },
+    );
     let sampling = Sampling::Rate {
         rate: 1e3,
         duration: 0.1,

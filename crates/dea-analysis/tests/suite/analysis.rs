@@ -12,6 +12,7 @@ use dea_analysis::AnalysisError;
 use dea_analysis::failure::{
     FailureMode, FailureOptions, PathPoint, StaticPath, failure, first_failure,
 };
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
@@ -19,8 +20,10 @@ use dea_analysis::maps::{frame_support_grid, map_designs, prestretch_grid};
 use dea_analysis::poincare::{PoincareOptions, poincare_section};
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_analysis::spectrum::SweepParameters;
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{
     Actuator, Damping, Drive, Model, Sampling, SimulationOptions, fit_polynomial, simulate,
@@ -92,7 +95,7 @@ proptest! {
     #[test]
     fn floquet_product_is_liouville(f in 5.0..80.0_f64, zeta in 0.05..5.0_f64, amp in 0.5e3..3e3_f64) {
         let model = Model::paper().with_damping(Damping::Constant(zeta)).unwrap();
-        let o = periodic_orbit(&model, &SineForcing::new(0.0, amp, f).unwrap(), None, &ShootingOptions::default()).unwrap();
+        let o = periodic_orbit(&model, &SineForcing::new(Sine { bias: 0.0, amplitude: amp, frequency: f }).unwrap(), None, &ShootingOptions::default()).unwrap();
         let [m1, m2] = o.multipliers;
         let product = m1.re * m2.re - m1.im * m2.im;
         let expected = (-zeta * o.period / model.mass()).exp();
@@ -105,7 +108,12 @@ proptest! {
 #[test]
 fn shooting_equals_settled_transient() {
     let model = Model::paper();
-    let forcing = SineForcing::new(500.0, 2e3, 24.1).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 500.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .unwrap();
     let drive = forcing.to_drive();
     let o = periodic_orbit(&model, &forcing, None, &ShootingOptions::default()).unwrap();
     assert_eq!(o.period, 1.0 / 24.1);
@@ -140,7 +148,11 @@ fn static_curve_agrees_with_slow_dynamics() {
     let amp = 8e3;
     let run = simulate(
         &model,
-        &Drive::sine(0.0, amp, 0.01),
+        &Drive::Sine {
+            bias: 0.0,
+            amplitude: amp,
+            frequency: 0.01,
+        },
         &Sampling::Rate {
             rate: 2.0,
             duration: 50.0,
@@ -211,7 +223,11 @@ fn fold_detector_finds_a_built_fold() {
 fn papers_resonance_with_eq12() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let f: Vec<f64> = (0..21).map(|i| 20.0 + 0.4 * f64::from(i)).collect();
-    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .unwrap();
     let r = frequency_response(&model, &drive, &f, &ResponseOptions::default()).unwrap();
     assert!(r.resonance.bracketed);
     assert!(
@@ -230,7 +246,11 @@ fn papers_swept_spectrum() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let s = swept_sine(
         &model,
-        &Sweep::paper(0.0, 2e3).unwrap(),
+        &Sweep::paper(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         &SweepOptions::default(),
     )
     .unwrap();
@@ -248,7 +268,12 @@ fn papers_swept_spectrum() {
 fn poincare_section_converges_to_fixed_point() {
     let p = poincare_section(
         &Model::paper(),
-        &SineForcing::new(0.0, 2e3, 24.1).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 24.1,
+        })
+        .unwrap(),
         &PoincareOptions {
             periods: 120,
             samples_per_period: 20,
@@ -276,10 +301,25 @@ fn damping_identification_round_trip() {
     for &fi in &f {
         let z = law.at_frequency(fi);
         let m = Model::paper().with_damping(Damping::Constant(z)).unwrap();
-        let measured = periodic_orbit(&m, &SineForcing::new(0.0, 2e3, fi).unwrap(), None, &opts)
-            .unwrap()
-            .amplitude;
-        let forcing = SineForcing::new(0.0, 2e3, fi).unwrap();
+        let measured = periodic_orbit(
+            &m,
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: fi,
+            })
+            .unwrap(),
+            None,
+            &opts,
+        )
+        .unwrap()
+        .amplitude;
+        let forcing = SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: fi,
+        })
+        .unwrap();
         let back = identify_damping(&Model::paper(), &forcing, measured, &identify).unwrap();
         assert!((back / z - 1.0).abs() < 1e-6, "f = {fi}: {back} vs {z}");
         zetas.push(back);
@@ -380,7 +420,11 @@ fn bad_input_gives_typed_errors() {
     // A forcing is validated once, where it is built; a non-sine drive does not compile.
     for f in [0.0, -5.0, f64::NAN, f64::INFINITY] {
         assert!(matches!(
-            SineForcing::new(0.0, 2e3, f),
+            SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: f
+            }),
             Err(AnalysisError::InvalidParameter(ParameterError {
                 name: "frequency",
                 ..
@@ -388,33 +432,68 @@ fn bad_input_gives_typed_errors() {
         ));
     }
     assert!(matches!(
-        SineForcing::new(f64::NAN, 2e3, 5.0),
+        SineForcing::new(Sine {
+            bias: f64::NAN,
+            amplitude: 2e3,
+            frequency: 5.0
+        }),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "bias",
             ..
         }))
     ));
     assert!(matches!(
-        SineDrive::new(0.0, f64::INFINITY),
+        SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: f64::INFINITY
+        }),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "amplitude",
             ..
         }))
     ));
     assert!(matches!(
-        periodic_orbit(&m, &SineForcing::new(0.0, 3e4, 20.0).unwrap(), None, &o),
+        periodic_orbit(
+            &m,
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 3e4,
+                frequency: 20.0
+            })
+            .unwrap(),
+            None,
+            &o
+        ),
         Err(AnalysisError::PastFailure { .. })
     ));
     let r = ResponseOptions::default();
     assert!(matches!(
-        frequency_response(&m, &SineDrive::new(0.0, 1e3).unwrap(), &[20.0, 10.0], &r),
+        frequency_response(
+            &m,
+            &SineDrive::new(SineVoltages {
+                bias: 0.0,
+                amplitude: 1e3
+            })
+            .unwrap(),
+            &[20.0, 10.0],
+            &r
+        ),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "frequencies",
             ..
         }))
     ));
     assert!(matches!(
-        frequency_response(&m, &SineDrive::new(0.0, 1e3).unwrap(), &[], &r),
+        frequency_response(
+            &m,
+            &SineDrive::new(SineVoltages {
+                bias: 0.0,
+                amplitude: 1e3
+            })
+            .unwrap(),
+            &[],
+            &r
+        ),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "frequencies",
             ..
@@ -426,7 +505,13 @@ fn bad_input_gives_typed_errors() {
         Err(AnalysisError::NoEquilibrium { .. })
     ));
     // A sweep down that would pass 0 Hz, a rate of zero, a record too short for a spectrum.
-    let down = Sweep::new(0.0, 1e3, 5.0, -1.0).unwrap();
+    let down = Sweep::new(SweepParameters {
+        bias: 0.0,
+        amplitude: 1e3,
+        start_frequency: 5.0,
+        rate: -1.0,
+    })
+    .unwrap();
     assert!(matches!(
         swept_sine(
             &m,
@@ -442,7 +527,12 @@ fn bad_input_gives_typed_errors() {
         }))
     ));
     assert!(matches!(
-        Sweep::new(0.0, 1e3, 5.0, 0.0),
+        Sweep::new(SweepParameters {
+            bias: 0.0,
+            amplitude: 1e3,
+            start_frequency: 5.0,
+            rate: 0.0
+        }),
         Err(AnalysisError::InvalidParameter(ParameterError {
             name: "rate",
             ..
@@ -501,7 +591,7 @@ proptest! {
     fn harmonic_balance_agrees_with_shooting(f in 10.0..40.0_f64, zeta in 0.1..2.0_f64, amp in 0.5e3..3e3_f64, bias in 0.0..2e3_f64) {
         use dea_analysis::harmonic::{harmonic_balance, HarmonicOptions};
         let model = Model::paper().with_damping(Damping::Constant(zeta)).unwrap();
-        let drive = SineForcing::new(bias, amp, f).unwrap();
+        let drive = SineForcing::new(Sine { bias, amplitude: amp, frequency: f }).unwrap();
         let s = periodic_orbit(&model, &drive, None, &ShootingOptions::default()).unwrap();
         let h = harmonic_balance(&model, &drive, None, &HarmonicOptions::default()).unwrap();
         let diff = (h.amplitude - s.amplitude).abs();
@@ -516,7 +606,12 @@ proptest! {
 fn harmonic_balance_converges_with_harmonics() {
     use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
-    let drive = SineForcing::new(0.0, 2e3, 23.59).unwrap();
+    let drive = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 23.59,
+    })
+    .unwrap();
     let est: Vec<f64> = [1, 2, 4, 8]
         .iter()
         .map(|&h| {
@@ -555,7 +650,12 @@ fn harmonic_balance_converges_with_harmonics() {
     assert!(matches!(
         harmonic_balance(
             &model,
-            &SineForcing::new(0.0, 3e4, 20.0).unwrap(),
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 3e4,
+                frequency: 20.0
+            })
+            .unwrap(),
             None,
             &HarmonicOptions::default()
         ),

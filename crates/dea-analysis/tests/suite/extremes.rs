@@ -6,6 +6,7 @@
 
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineForcing;
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
 use dea_analysis::linear::natural_frequency;
@@ -41,7 +42,12 @@ fn just_below_and_just_above_failure() {
     assert!(matches!(
         periodic_orbit(
             &m,
-            &SineForcing::new(0.0, above, 10.0).unwrap(),
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: above,
+                frequency: 10.0
+            })
+            .unwrap(),
             None,
             &ShootingOptions::default()
         ),
@@ -50,7 +56,12 @@ fn just_below_and_just_above_failure() {
     assert!(matches!(
         harmonic_balance(
             &m,
-            &SineForcing::new(above, 0.0, 10.0).unwrap(),
+            &SineForcing::new(Sine {
+                bias: above,
+                amplitude: 0.0,
+                frequency: 10.0
+            })
+            .unwrap(),
             None,
             &HarmonicOptions::default()
         ),
@@ -71,7 +82,12 @@ fn undamped_and_barely_damped_orbits() {
             .unwrap();
         let o = periodic_orbit(
             &m,
-            &SineForcing::new(0.0, 2e3, 15.0).unwrap(),
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: 15.0,
+            })
+            .unwrap(),
             None,
             &ShootingOptions::default(),
         )
@@ -83,7 +99,12 @@ fn undamped_and_barely_damped_orbits() {
         // Harmonic balance finds the same orbit.
         let h = harmonic_balance(
             &m,
-            &SineForcing::new(0.0, 2e3, 15.0).unwrap(),
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: 15.0,
+            })
+            .unwrap(),
             None,
             &HarmonicOptions::default(),
         )
@@ -96,7 +117,12 @@ fn undamped_and_barely_damped_orbits() {
     let fr = natural_frequency(&m.oscillator(), 0.0).unwrap().frequency;
     match periodic_orbit(
         &m,
-        &SineForcing::new(0.0, 2e3, 0.5 * fr).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 0.5 * fr,
+        })
+        .unwrap(),
         None,
         &ShootingOptions::default(),
     ) {
@@ -134,7 +160,12 @@ fn very_high_drive_frequency() {
     let f = 2000.0;
     let o = harmonic_balance(
         &m,
-        &SineForcing::new(0.0, 2e3, f).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: f,
+        })
+        .unwrap(),
         None,
         &HarmonicOptions::default(),
     )
@@ -158,7 +189,12 @@ fn very_high_drive_frequency() {
 #[test]
 fn non_convergence_is_an_error_with_the_residual() {
     let m = Model::paper();
-    let drive = SineForcing::new(0.0, 2e3, 24.1).unwrap();
+    let drive = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .unwrap();
     let opts = ShootingOptions {
         max_iterations: 1,
         tolerance: 1e-300,
@@ -196,14 +232,24 @@ fn huge_damping() {
     let m = Model::paper().with_damping(Damping::Constant(1e3)).unwrap();
     let o = harmonic_balance(
         &m,
-        &SineForcing::new(0.0, 2e3, 5.0).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 5.0,
+        })
+        .unwrap(),
         None,
         &HarmonicOptions::default(),
     )
     .unwrap();
     let s = periodic_orbit(
         &m,
-        &SineForcing::new(0.0, 2e3, 5.0).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 5.0,
+        })
+        .unwrap(),
         None,
         &ShootingOptions {
             solver: dea_dynamics::SolverOptions {
@@ -255,7 +301,7 @@ mod any_design {
             let k0 = a.stiffness(a.reference_position(), 0.0).unwrap();
             let bound = 1e-9 * (phi * phi * s.electrical).abs() + 1e-12 * k0 * a.geometry().support_length();
             prop_assert!(s.restoring_force(phi).abs() <= bound, "R = {} > {bound}", s.restoring_force(phi));
-            let drive = SineForcing::new(0.0, phi, fr * n.frequency).unwrap();
+            let drive = SineForcing::new(Sine { bias: 0.0, amplitude: phi, frequency: fr * n.frequency }).unwrap();
             for result in [
                 harmonic_balance(&model, &drive, None, &HarmonicOptions::default()).map(|o| (o.amplitude, o.mean)),
                 periodic_orbit(&model, &drive, None, &ShootingOptions::default()).map(|o| (o.amplitude, o.mean)),

@@ -12,11 +12,13 @@
 )]
 
 use dea_analysis::AnalysisError;
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
 use dea_analysis::reasons::FailureKind;
 use dea_analysis::response::{ResponseOptions, SteadyMethod, frequency_response};
 use dea_analysis::shooting::{ShootingOptions, orbit_past_static_failure, periodic_orbit};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Damping, Model};
 
 fn light() -> Model {
@@ -31,7 +33,11 @@ fn a_frequency_where_the_block_reaches_a_frame_is_reported_and_the_curve_complet
     let f = [15.0, 20.0, 23.38, 30.0, 40.0];
     let r = frequency_response(
         &light(),
-        &SineDrive::new(0.0, 6e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 6e3,
+        })
+        .unwrap(),
         &f,
         &ResponseOptions::default(),
     )
@@ -61,7 +67,11 @@ fn a_drive_past_the_static_failure_names_the_mode_at_every_frequency() {
     // Phi_dc + Phi_ac = 13.5 kV, past the paper's static breakdown at 12.51 kV.
     let r = frequency_response(
         &Model::paper(),
-        &SineDrive::new(11.5e3, 2e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 11.5e3,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         &[20.0, 30.0],
         &ResponseOptions::default(),
     );
@@ -83,7 +93,12 @@ fn a_drive_past_the_static_failure_names_the_mode_at_every_frequency() {
 #[test]
 fn margins_are_the_orbit_extremes_and_the_critical_voltages_on_it() {
     let model = Model::paper();
-    let forcing = SineForcing::new(0.0, 2e3, 24.1).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .unwrap();
     let o = periodic_orbit(&model, &forcing, None, &ShootingOptions::default()).unwrap();
     let m = o.margins;
     let l0 = 0.028;
@@ -100,14 +115,22 @@ fn margins_are_the_orbit_extremes_and_the_critical_voltages_on_it() {
     // Harmonic balance samples its own cycle: the same margins to its accuracy.
     let hb = frequency_response(
         &model,
-        &SineDrive::new(0.0, 2e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         &[24.1],
         &ResponseOptions::default(),
     )
     .unwrap();
     let sh = frequency_response(
         &model,
-        &SineDrive::new(0.0, 2e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         &[24.1],
         &ResponseOptions {
             method: SteadyMethod::Shooting,
@@ -133,7 +156,12 @@ fn margins_are_the_orbit_extremes_and_the_critical_voltages_on_it() {
 
 #[test]
 fn the_harmonic_series_starts_where_the_orbit_starts() {
-    let forcing = SineForcing::new(500.0, 2e3, 40.0).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 500.0,
+        amplitude: 2e3,
+        frequency: 40.0,
+    })
+    .unwrap();
     let o = harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default()).unwrap();
     assert!((o.position_at(0.0) - o.start[0]).abs() < 1e-15);
     assert!((o.position_at(o.period) - o.start[0]).abs() < 1e-12);
@@ -162,7 +190,13 @@ fn the_envelope_limit_is_where_a_margin_crosses_zero() {
         );
         assert!(p.stroke > 0.0);
         let at = |phi: f64| {
-            let forcing = SineDrive::new(0.0, phi).unwrap().at(p.frequency).unwrap();
+            let forcing = SineDrive::new(SineVoltages {
+                bias: 0.0,
+                amplitude: phi,
+            })
+            .unwrap()
+            .at(p.frequency)
+            .unwrap();
             orbit_past_static_failure(&model, &forcing, None, &ShootingOptions::default())
         };
         // Just below: inside every limit.
@@ -212,7 +246,12 @@ fn the_lyapunov_exponent_of_a_periodic_orbit_is_the_log_of_its_multiplier_over_t
     for (amplitude, frequency) in [(2e3, 24.1), (4e3, 30.0)] {
         let o = periodic_orbit(
             &model,
-            &SineForcing::new(0.0, amplitude, frequency).unwrap(),
+            &SineForcing::new(Sine {
+                bias: 0.0,
+                amplitude,
+                frequency,
+            })
+            .unwrap(),
             None,
             &ShootingOptions::default(),
         )

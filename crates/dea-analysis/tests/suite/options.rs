@@ -6,6 +6,7 @@
 
 use dea_analysis::AnalysisError;
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
@@ -15,6 +16,7 @@ use dea_analysis::settle::{SettleOptions, settled_amplitude};
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Model, SolverOptions};
 use dea_numerics::ParameterError;
 use proptest::prelude::*;
@@ -89,7 +91,12 @@ fn bad_shooting() -> impl Strategy<Value = (ShootingOptions, &'static str)> {
 }
 
 fn forcing() -> SineForcing {
-    SineForcing::new(0.0, 2e3, 24.1).unwrap()
+    SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .unwrap()
 }
 
 proptest! {
@@ -170,7 +177,7 @@ proptest! {
             1 => (ResponseOptions { stability_solver: solver, ..d }, stability),
             _ => (ResponseOptions { resonance_tolerance: tolerance, ..d }, "resonance_tolerance"),
         };
-        let drive = SineDrive::new(0.0, 2e3).unwrap();
+        let drive = SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 }).unwrap();
         prop_assert_eq!(refused(frequency_response(&Model::paper(), &drive, &[20.0, 21.0], &o)), want);
     }
 
@@ -181,7 +188,7 @@ proptest! {
         if !f.is_empty() && f.windows(2).all(|w| w[1] > w[0]) && f[0] > 0.0 {
             f.push(bad);
         }
-        let drive = SineDrive::new(0.0, 2e3).unwrap();
+        let drive = SineDrive::new(SineVoltages { bias: 0.0, amplitude: 2e3 }).unwrap();
         prop_assert_eq!(refused(frequency_response(&Model::paper(), &drive, &f, &ResponseOptions::default())), "frequencies");
     }
 
@@ -218,7 +225,7 @@ proptest! {
 
     #[test]
     fn sweep_settings(bad in not_positive(), which in 0..2_usize) {
-        let sweep = Sweep::paper(0.0, 2e3).unwrap();
+        let sweep = Sweep::paper(SineVoltages { bias: 0.0, amplitude: 2e3 }).unwrap();
         let (duration, rate, want) = if which == 0 { (bad, 1e3, "duration") } else { (1.0, bad, "sample_rate") };
         let o = SweepOptions { duration, sample_rate: rate, ..SweepOptions::default() };
         prop_assert_eq!(refused(swept_sine(&Model::paper(), &sweep, &o)), want);

@@ -21,6 +21,7 @@ use dea_analysis::response::{
     ChosenMethod, ResponseOptions, ResponsePoint, SteadyMethod, frequency_response,
 };
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{Damping, Model, SolverOptions};
 
@@ -85,7 +86,11 @@ fn case(
         .unwrap()
         .voltage;
     let bias = bias_fraction * fail;
-    let drive = SineDrive::new(bias, drive_fraction * (fail - bias)).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias,
+        amplitude: drive_fraction * (fail - bias),
+    })
+    .unwrap();
     let fn0 = natural_frequency(&model.oscillator(), 0.0).ok()?.frequency;
     let f0 = frequency_ratio * fn0;
     let frequencies = [f0, 1.02 * f0, 1.04 * f0];
@@ -224,7 +229,11 @@ fn every_point_meets_the_tolerance_and_its_estimate_is_honest() {
 #[test]
 fn the_paper_response_meets_1e_minus_6() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
-    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .unwrap();
     let f: Vec<f64> = (0..50).map(|i| 15.0 + 20.0 * f64::from(i) / 49.0).collect();
     let options = ResponseOptions {
         method: SteadyMethod::Tolerance(1e-6),
@@ -250,7 +259,11 @@ fn the_paper_response_meets_1e_minus_6() {
 /// the floor.
 #[test]
 fn tolerances_out_of_range_are_refused() {
-    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .unwrap();
     for t in [0.0, -1e-6, f64::NAN, f64::INFINITY, 1e-11, 1.0] {
         let options = ResponseOptions {
             method: SteadyMethod::Tolerance(t),

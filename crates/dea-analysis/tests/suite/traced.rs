@@ -9,6 +9,7 @@ use dea_analysis::reasons::FailureKind;
 use dea_analysis::response::SteadyMethod;
 use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::traced::{TraceEnd, TraceOptions, TracedResponse, traced_response};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Damping, Model, Sampling, SimulationOptions, simulate};
 
 fn model(zeta: f64) -> Model {
@@ -19,7 +20,14 @@ fn model(zeta: f64) -> Model {
 
 /// ζ = 0.02 and Φac = 3 kV: the resonance folds (softening) between about 23.42 and 23.45 Hz.
 fn folded() -> (Model, SineDrive, TracedResponse) {
-    let (m, drive) = (model(0.02), SineDrive::new(0.0, 3e3).unwrap());
+    let (m, drive) = (
+        model(0.02),
+        SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 3e3,
+        })
+        .unwrap(),
+    );
     let r = traced_response(&m, &drive, (20.0, 27.0), &TraceOptions::default()).unwrap();
     (m, drive, r)
 }
@@ -184,7 +192,11 @@ fn a_branch_that_reaches_the_frame_ends_there_with_the_frame_named() {
     // Issue 12's case: 6 kV with ζ = 0.05; the block reaches the upper frame near 23.1 Hz.
     let r = traced_response(
         &model(0.05),
-        &SineDrive::new(0.0, 6e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 6e3,
+        })
+        .unwrap(),
         (15.0, 35.0),
         &TraceOptions::default(),
     )
@@ -210,7 +222,11 @@ fn a_grid_response_through_a_fold_reports_the_branch_peak_and_every_orbit() {
     let model = Model::paper()
         .with_damping(Damping::Constant(0.02))
         .unwrap();
-    let drive = SineDrive::new(0.0, 3000.0).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 3000.0,
+    })
+    .unwrap();
     let grid: Vec<f64> = (0..41).map(|i| 23.0 + 0.02 * f64::from(i)).collect();
     let r = response_through_folds(
         &model,

@@ -9,10 +9,12 @@
 use std::f64::consts::TAU;
 
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::harmonic::Harmonics;
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
 use dea_analysis::viscous::{creep, instantaneous_equilibrium, viscous_modes};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::strategies::actuator;
 use dea_dynamics::{
     Actuator, Damping, Drive, Method, Model, Oscillator, Sampling, SimulationOptions,
@@ -252,7 +254,12 @@ fn fast_branches_give_the_elastic_orbit() {
     use dea_analysis::forcing::SineForcing;
     use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
     use dea_analysis::viscous::{ViscousShootingOptions, viscous_orbit};
-    let forcing = SineForcing::new(0.0, 2000.0, 24.1).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    })
+    .unwrap();
     let elastic =
         periodic_orbit(&Model::paper(), &forcing, None, &ShootingOptions::default()).unwrap();
     let v = paper_viscous(&[1e-7], 0.5, 0.181);
@@ -287,7 +294,12 @@ fn a_small_biased_drive_is_the_linear_response_of_the_dynamic_stiffness() {
     let linear = (2.0 * bias * ac * r1).abs() / denominator;
     let o = viscous_orbit(
         &v,
-        &SineForcing::new(bias, ac, f).unwrap(),
+        &SineForcing::new(Sine {
+            bias,
+            amplitude: ac,
+            frequency: f,
+        })
+        .unwrap(),
         None,
         &ViscousShootingOptions::default(),
     )
@@ -383,7 +395,11 @@ fn six_branches_answer_on_a_two_mebibyte_stack() {
         let (g, scale) = characteristic(&v, 1000.0, 0.181, lambda);
         assert!(g.0.hypot(g.1) < 1e-9 * scale, "{g:?} of {scale}");
         // Harmonic balance against shooting, about the resonance.
-        let drive = SineDrive::new(0.0, 2000.0).unwrap();
+        let drive = SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2000.0,
+        })
+        .unwrap();
         let at = [0.4 * f, 0.5 * f, 0.6 * f];
         let by = |method| {
             let options = ViscousResponseOptions {

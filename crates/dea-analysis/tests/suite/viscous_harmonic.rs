@@ -6,6 +6,7 @@
 
 use std::f64::consts::TAU;
 
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineForcing;
 use dea_analysis::harmonic::{HarmonicOptions, Harmonics, harmonic_balance};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
@@ -44,7 +45,12 @@ fn harmonic_balance_agrees_with_shooting_on_strong_branches() {
         (0.0, 2500.0, 34.0),
         (1500.0, 1000.0, 60.0),
     ] {
-        let forcing = SineForcing::new(bias, ac, f).unwrap();
+        let forcing = SineForcing::new(Sine {
+            bias,
+            amplitude: ac,
+            frequency: f,
+        })
+        .unwrap();
         let hb = viscous_harmonic_balance(
             &v,
             &forcing,
@@ -104,7 +110,12 @@ fn harmonic_balance_agrees_with_shooting_on_strong_branches() {
 fn fewer_harmonics_give_larger_errors_and_estimates_that_see_them() {
     // The reference: 32 harmonics, itself checked against shooting (good to about 1e-10).
     let v = ViscousModel::new(Model::paper(), vhb_4910_branches()).unwrap();
-    let forcing = SineForcing::new(0.0, 2500.0, 24.0).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2500.0,
+        frequency: 24.0,
+    })
+    .unwrap();
     let at = |h: usize| {
         let options = ViscousHarmonicOptions {
             harmonics: Harmonics::new(h).unwrap(),
@@ -143,7 +154,12 @@ fn a_small_biased_drive_is_the_linear_response_of_the_dynamic_stiffness() {
     let linear = (2.0 * bias * ac * r1).abs() / (kr - m * w * w).hypot(ki + 0.181 * w);
     let o = viscous_harmonic_balance(
         &v,
-        &SineForcing::new(bias, ac, f).unwrap(),
+        &SineForcing::new(Sine {
+            bias,
+            amplitude: ac,
+            frequency: f,
+        })
+        .unwrap(),
         None,
         &ViscousHarmonicOptions::default(),
     )
@@ -162,7 +178,12 @@ fn a_small_biased_drive_is_the_linear_response_of_the_dynamic_stiffness() {
 fn branches_that_relax_as_they_load_leave_the_elastic_orbit() {
     // τ = 1e-7 s: the flow rows, scaled by τ, stay of order one, so harmonic balance is not
     // stiff; the stability integration is, and takes BDF.
-    let forcing = SineForcing::new(0.0, 2000.0, 24.1).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    })
+    .unwrap();
     let elastic =
         harmonic_balance(&Model::paper(), &forcing, None, &HarmonicOptions::default()).unwrap();
     let v = paper_viscous(&[1e-7], 0.5, 0.181);
@@ -193,7 +214,12 @@ fn branches_that_relax_as_they_load_leave_the_elastic_orbit() {
 #[test]
 fn bad_calls_are_refused_naming_the_argument() {
     let v = paper_viscous(&[0.1], 0.3, 0.181);
-    let forcing = SineForcing::new(0.0, 2000.0, 24.1).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    })
+    .unwrap();
     let e = viscous_harmonic_balance(
         &v,
         &forcing,

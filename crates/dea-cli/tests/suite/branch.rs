@@ -19,6 +19,7 @@ use dea_cli::Scene;
 use crate::common;
 
 use common::{PAPER, dea};
+use dea_dynamics::SineVoltages;
 
 fn scene(name: &str, zeta: &str) -> (PathBuf, Scene) {
     let dir = std::env::temp_dir().join(format!("dea-branch-tests-{}", std::process::id()));
@@ -87,7 +88,11 @@ fn a_folded_response_is_traced_whole_with_its_folds() {
     // The library's numbers, as they are.
     let r = traced_response(
         &s.model().unwrap(),
-        &SineDrive::new(0.0, 3e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 3e3,
+        })
+        .unwrap(),
         (20.0, 27.0),
         &TraceOptions::default(),
     )

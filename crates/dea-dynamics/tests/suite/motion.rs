@@ -24,6 +24,7 @@ use proptest::prelude::*;
 
 use crate::common;
 use common::options;
+use dea_dynamics::SineVoltages;
 
 /// The largest relative change of ½MV² + Π over a run, as a fraction of the oscillation's
 /// energy above the potential's minimum.
@@ -152,7 +153,11 @@ fn quasi_static_drive_follows_static_curve() {
     let (amp, f) = (3e3, 0.2);
     let run = simulate(
         &model,
-        &Drive::sine(0.0, amp, f),
+        &Drive::Sine {
+            bias: 0.0,
+            amplitude: amp,
+            frequency: f,
+        },
         &Sampling::Rate {
             rate: 200.0,
             duration: 7.0,
@@ -160,7 +165,11 @@ fn quasi_static_drive_follows_static_curve() {
         &SimulationOptions::default(),
     )
     .unwrap();
-    let drive = Drive::sine(0.0, amp, f);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: amp,
+        frequency: f,
+    };
     let mut worst: f64 = 0.0;
     for (&t, &d) in run.time.iter().zip(&run.position) {
         if t < 2.0 {
@@ -208,7 +217,11 @@ fn small_signal_matches_linear_oscillator() {
             .collect();
         let run = simulate(
             &model,
-            &Drive::sine(bias, small, f),
+            &Drive::Sine {
+                bias,
+                amplitude: small,
+                frequency: f,
+            },
             &Sampling::Times(times),
             &opts,
         )
@@ -239,7 +252,11 @@ fn small_signal_matches_linear_oscillator() {
 #[test]
 fn all_solvers_agree_on_fig6() {
     let model = Model::paper();
-    let drive = Drive::sine(0.0, 2e3, 24.1);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
     let sampling = Sampling::Rate {
         rate: 1e3,
         duration: 1.0,
@@ -284,7 +301,11 @@ fn stiff_damping_at_low_frequency() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let z = model.damping().at_frequency(0.1);
     assert!((z - 67.596).abs() < 0.01, "zeta(0.1 Hz) = {z}");
-    let drive = Drive::sine(0.0, 2e3, 0.1);
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 0.1,
+    };
     let sampling = Sampling::Rate {
         rate: 100.0,
         duration: 2.0,
@@ -306,7 +327,10 @@ fn fifty_second_sweep_completes() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
     let run = simulate(
         &model,
-        &Drive::paper_sweep(0.0, 2e3),
+        &Drive::paper_sweep(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        }),
         &Sampling::Rate {
             rate: 1e3,
             duration: 50.0,
@@ -456,11 +480,29 @@ fn bad_input_is_a_named_error() {
         other => panic!("expected InvalidParameter, got {other:?}"),
     };
     assert_eq!(
-        name(simulate(&m, &Drive::sine(0.0, 1e3, 0.0), &s, &o)),
+        name(simulate(
+            &m,
+            &Drive::Sine {
+                bias: 0.0,
+                amplitude: 1e3,
+                frequency: 0.0
+            },
+            &s,
+            &o
+        )),
         "frequency"
     );
     assert_eq!(
-        name(simulate(&m, &Drive::sine(f64::NAN, 1e3, 10.0), &s, &o)),
+        name(simulate(
+            &m,
+            &Drive::Sine {
+                bias: f64::NAN,
+                amplitude: 1e3,
+                frequency: 10.0
+            },
+            &s,
+            &o
+        )),
         "bias"
     );
     assert_eq!(
@@ -501,7 +543,16 @@ fn bad_input_is_a_named_error() {
         .with_damping(Damping::Polynomial(vec![1.0, -1.0]))
         .unwrap();
     assert_eq!(
-        name(simulate(&neg, &Drive::sine(0.0, 1e3, 5.0), &s, &o)),
+        name(simulate(
+            &neg,
+            &Drive::Sine {
+                bias: 0.0,
+                amplitude: 1e3,
+                frequency: 5.0
+            },
+            &s,
+            &o
+        )),
         "damping.polynomial"
     );
     assert!(matches!(
@@ -539,7 +590,11 @@ fn step_cap_is_an_error() {
         o.solver.max_steps = 100;
         match simulate(
             &Model::paper(),
-            &Drive::sine(0.0, 2e3, 24.1),
+            &Drive::Sine {
+                bias: 0.0,
+                amplitude: 2e3,
+                frequency: 24.1,
+            },
             &Sampling::Rate {
                 rate: 1e3,
                 duration: 2.0,
@@ -570,7 +625,11 @@ fn geometry_of_an_unequal_design_integrates() {
     let m = Model::new(a, paper.mass(), paper.damping().clone()).unwrap();
     let run = simulate(
         &m,
-        &Drive::sine(500.0, 1e3, 30.0),
+        &Drive::Sine {
+            bias: 500.0,
+            amplitude: 1e3,
+            frequency: 30.0,
+        },
         &Sampling::Rate {
             rate: 1e3,
             duration: 0.5,

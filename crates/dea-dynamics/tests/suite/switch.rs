@@ -43,7 +43,7 @@ proptest! {
         let f = corner * 10f64.powf(f_ratio);
         let c = a.critical_voltages(d0).unwrap();
         let phi = u * c.loss_of_tension.min(c.breakdown) / 3.0;
-        let drive = Drive::sine(0.0, phi, f);
+        let drive = Drive::Sine { bias: 0.0, amplitude: phi, frequency: f };
         let sampling = Sampling::Rate { rate: 50.0 * f, duration: 10.0 / f };
         let (lo, hi) = a.travel();
         let atol = 1e-14 * (hi - lo);

@@ -161,7 +161,11 @@ fn elastic_models_keep_two_states_and_their_numbers() {
     let model = Model::paper();
     let run = simulate(
         &model,
-        &Drive::sine(0.0, 2e3, 24.1),
+        &Drive::Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 24.1,
+        },
         &Sampling::Rate {
             rate: 1e3,
             duration: 0.2,

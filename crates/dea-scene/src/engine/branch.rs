@@ -12,6 +12,7 @@ use super::{Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::StudyKind;
+use dea_dynamics::SineVoltages;
 
 /// A branch study, checked.
 #[derive(Debug, Clone)]
@@ -91,8 +92,11 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<Option<BranchPlan>
         },
         ..TraceOptions::default()
     };
-    let drive =
-        SineDrive::new(bias(&s), amplitude).map_err(|e| SceneError::Parse(e.to_string()))?;
+    let drive = SineDrive::new(SineVoltages {
+        bias: bias(&s),
+        amplitude,
+    })
+    .map_err(|e| SceneError::Parse(e.to_string()))?;
     Ok(Some(BranchPlan {
         model: Box::new(model),
         drive,

@@ -20,6 +20,8 @@ use super::drive::{amplitude, bias};
 use super::dynamics::{DynamicsPlan, FrequencyPlan, Timing};
 use super::{Answer, Outcome, PointError, ResponseCurve, TransientRun, with_value};
 use crate::scene::Scene;
+use dea_analysis::forcing::Sine;
+use dea_dynamics::SineVoltages;
 
 /// Samples of the periodic orbit's one drawn cycle.
 const CYCLE_SAMPLES: u32 = 200;
@@ -80,7 +82,10 @@ fn curve_of(
 ) -> Answer<ResponseCurve> {
     let model = scene.model()?;
     let b = bias(scene);
-    let drive = SineDrive::new(b, amplitude(scene, "")?)?;
+    let drive = SineDrive::new(SineVoltages {
+        bias: b,
+        amplitude: amplitude(scene, "")?,
+    })?;
     let f = grid(plan, &model, b)?;
     curve(&model, &drive, &f, options, tick)
 }
@@ -148,7 +153,11 @@ impl DynamicsPlan {
                         periods,
                         samples_per_period,
                     } => {
-                        let forcing = SineForcing::new(*bias, *amplitude, frequency)?;
+                        let forcing = SineForcing::new(Sine {
+                            bias: *bias,
+                            amplitude: *amplitude,
+                            frequency,
+                        })?;
                         let section = poincare_section(
                             model,
                             &forcing,

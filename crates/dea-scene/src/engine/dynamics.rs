@@ -17,6 +17,9 @@ use crate::SceneError;
 use crate::data::read_amplitudes;
 use crate::scene::Scene;
 use crate::study::{Data, StudyKind};
+use dea_analysis::forcing::Sine;
+use dea_analysis::spectrum::SweepParameters;
+use dea_dynamics::SineVoltages;
 
 /// The most samples a transient or a swept sine may record.
 pub const MAX_SAMPLES: usize = 2_000_000;
@@ -176,9 +179,13 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
                         "a sine transient needs its frequency (or [drive] frequency)",
                     )
                 })?;
-                let period = SineForcing::new(bias(&s), amplitude, frequency)
-                    .map_err(invalid)?
-                    .period();
+                let period = SineForcing::new(Sine {
+                    bias: bias(&s),
+                    amplitude,
+                    frequency,
+                })
+                .map_err(invalid)?
+                .period();
                 one_of(duration.is_some(), periods.is_some(), "duration periods")?;
                 one_of(
                     sample_rate.is_some(),
@@ -275,12 +282,12 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
                 [("bias", *b), ("amplitude", *a), ("frequency", None)],
             )?;
             let model = s.model()?;
-            let sweep = Sweep::new(
-                bias(&s),
-                amplitude(&s, "a swept sine needs Phi_ac")?,
-                *start,
-                *rate,
-            )
+            let sweep = Sweep::new(SweepParameters {
+                bias: bias(&s),
+                amplitude: amplitude(&s, "a swept sine needs Phi_ac")?,
+                start_frequency: *start,
+                rate: *rate,
+            })
             .map_err(|e| match invalid(e) {
                 SceneError::Invalid {
                     key,
@@ -344,13 +351,13 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<DynamicsPlan, Scen
                 ));
             }
             DynamicsPlan::Identify {
-                drive: SineDrive::new(
-                    bias(&s),
-                    amplitude(
+                drive: SineDrive::new(SineVoltages {
+                    bias: bias(&s),
+                    amplitude: amplitude(
                         &s,
                         "identifying the damping needs the Phi_ac of the measurement",
                     )?,
-                )
+                })
                 .map_err(invalid)?,
                 model: Box::new(model),
                 data: points,

@@ -18,6 +18,7 @@ use super::{Answer, MAX_CELLS, Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::StudyKind;
+use dea_dynamics::SineVoltages;
 
 /// A viscoelastic film's study, checked.
 #[derive(Debug, Clone)]
@@ -159,10 +160,10 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Option<Result<ViscousPlan
             )?;
             Ok(ViscousPlan::Response {
                 model: Box::new(s.viscous_model()?),
-                drive: SineDrive::new(
-                    bias(&s),
-                    amplitude(&s, "a frequency response needs Phi_ac")?,
-                )
+                drive: SineDrive::new(SineVoltages {
+                    bias: bias(&s),
+                    amplitude: amplitude(&s, "a frequency response needs Phi_ac")?,
+                })
                 .map_err(invalid)?,
                 frequencies: frequencies(&s, f)?,
                 options: s.viscous_response_options(steady_method(

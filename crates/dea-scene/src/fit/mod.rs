@@ -35,6 +35,7 @@ use crate::{Scene, SceneError};
 
 mod measured;
 
+use dea_dynamics::SineVoltages;
 pub use measured::Measured;
 
 /// The largest condition number of the column-scaled Jacobian a fit accepts: two parameters
@@ -153,7 +154,11 @@ impl Problem<'_> {
                 bias,
             } if s.is_viscous() => {
                 let v = s.viscous_model().map_err(|e| e.to_string())?;
-                let drive = SineDrive::new(*bias, *amplitude).map_err(|e| e.to_string())?;
+                let drive = SineDrive::new(SineVoltages {
+                    bias: *bias,
+                    amplitude: *amplitude,
+                })
+                .map_err(|e| e.to_string())?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 // The default method, as the elastic fit's: harmonic balance with 8 harmonics.
                 let options = s
@@ -173,7 +178,11 @@ impl Problem<'_> {
                 bias,
             } => {
                 let model = s.model().map_err(|e| e.to_string())?;
-                let drive = SineDrive::new(*bias, *amplitude).map_err(|e| e.to_string())?;
+                let drive = SineDrive::new(SineVoltages {
+                    bias: *bias,
+                    amplitude: *amplitude,
+                })
+                .map_err(|e| e.to_string())?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 let r = frequency_response(&model, &drive, &f, &ResponseOptions::default())
                     .map_err(|e| e.to_string())?;
@@ -193,7 +202,11 @@ impl Problem<'_> {
             } if s.is_viscous() => {
                 let v = s.viscous_model().map_err(|e| e.to_string())?;
                 let drive = match frequency {
-                    Some(f) => Drive::sine(*bias, *amplitude, *f),
+                    Some(f) => Drive::Sine {
+                        bias: *bias,
+                        amplitude: *amplitude,
+                        frequency: *f,
+                    },
                     None => Drive::Constant { voltage: *bias },
                 };
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
@@ -217,7 +230,11 @@ impl Problem<'_> {
             } => {
                 let model = s.model().map_err(|e| e.to_string())?;
                 let drive = match frequency {
-                    Some(f) => Drive::sine(*bias, *amplitude, *f),
+                    Some(f) => Drive::Sine {
+                        bias: *bias,
+                        amplitude: *amplitude,
+                        frequency: *f,
+                    },
                     None => Drive::Constant { voltage: *bias },
                 };
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());

@@ -14,6 +14,7 @@ use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_dynamics::Model;
+use dea_dynamics::SineVoltages;
 use dea_scene::engine::{Outcome, prepare};
 use dea_scene::{Scene, SceneError};
 
@@ -61,7 +62,11 @@ fn a_branch_study_is_the_library_traced_branch() {
     };
     let direct = traced_response(
         &Model::paper(),
-        &SineDrive::new(0.0, 2e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
         (22.0, 26.0),
         &TraceOptions::default(),
     )
@@ -82,7 +87,11 @@ fn a_branch_study_is_the_library_traced_branch() {
     };
     let direct = traced_branch(
         &Model::paper(),
-        &SineDrive::new(0.0, 0.0).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 0.0,
+        })
+        .unwrap(),
         24.0,
         DriveParameter::Amplitude,
         (0.0, 2500.0),

@@ -11,13 +11,16 @@
 )]
 
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::poincare::{PoincareOptions, poincare_section};
 use dea_analysis::response::{ResponseOptions, frequency_response};
+use dea_analysis::spectrum::SweepParameters;
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Actuator, Damping, Model, SimulationOptions, fit_polynomial};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::Material;
@@ -191,7 +194,12 @@ fn transient_is_the_library_poincare_section() {
     };
     let direct = poincare_section(
         &model(),
-        &SineForcing::new(0.0, 2e3, 24.1).unwrap(),
+        &SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2e3,
+            frequency: 24.1,
+        })
+        .unwrap(),
         &PoincareOptions {
             periods: 6,
             samples_per_period: 10,
@@ -226,7 +234,11 @@ fn responses_are_the_library_frequency_response() {
         panic!("kind")
     };
     let f: Vec<f64> = (0..9).map(|i| 22.0 + 4.0 * f64::from(i) / 8.0).collect();
-    let drive = SineDrive::new(0.0, 2e3).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2e3,
+    })
+    .unwrap();
     let direct = frequency_response(&model(), &drive, &f, &ResponseOptions::default()).unwrap();
     let points: Vec<_> = c.points.iter().map(|p| *p.1.as_ref().unwrap()).collect();
     assert_eq!(points, direct.points);
@@ -254,7 +266,11 @@ fn responses_are_the_library_frequency_response() {
         }
         let direct = frequency_response(
             &model(),
-            &SineDrive::new(*b, 2e3).unwrap(),
+            &SineDrive::new(SineVoltages {
+                bias: *b,
+                amplitude: 2e3,
+            })
+            .unwrap(),
             &got,
             &ResponseOptions::default(),
         )
@@ -272,7 +288,13 @@ fn swept_sine_and_identification_are_the_library_calls() {
     };
     let direct = swept_sine(
         &model(),
-        &Sweep::new(0.0, 2e3, 20.0, 2.0).unwrap(),
+        &Sweep::new(SweepParameters {
+            bias: 0.0,
+            amplitude: 2e3,
+            start_frequency: 20.0,
+            rate: 2.0,
+        })
+        .unwrap(),
         &SweepOptions {
             duration: 3.0,
             sample_rate: 500.0,
@@ -301,7 +323,12 @@ fn swept_sine_and_identification_are_the_library_calls() {
         .map(|&[f, a]| {
             identify_damping(
                 &m,
-                &SineForcing::new(0.0, 2e3, f).unwrap(),
+                &SineForcing::new(Sine {
+                    bias: 0.0,
+                    amplitude: 2e3,
+                    frequency: f,
+                })
+                .unwrap(),
                 a,
                 &IdentifyOptions::default(),
             )
@@ -473,7 +500,11 @@ fn a_response_with_frequencies_without_an_orbit_keeps_the_others() {
     let model = model().with_damping(Damping::Constant(0.05)).unwrap();
     let alone = frequency_response(
         &model,
-        &SineDrive::new(0.0, 6e3).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 6e3,
+        })
+        .unwrap(),
         &[15.0],
         &ResponseOptions::default(),
     )
@@ -547,8 +578,17 @@ fn the_solver_tolerance_reaches_the_studies() {
         method: dea_analysis::response::SteadyMethod::Tolerance(1e-7),
         ..ResponseOptions::default()
     };
-    let direct =
-        frequency_response(&model(), &SineDrive::new(0.0, 2e3).unwrap(), &f, &options).unwrap();
+    let direct = frequency_response(
+        &model(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap(),
+        &f,
+        &options,
+    )
+    .unwrap();
     let points: Vec<_> = c.points.iter().map(|p| *p.1.as_ref().unwrap()).collect();
     assert_eq!(points, direct.points);
     assert!(

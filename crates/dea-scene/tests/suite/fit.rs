@@ -7,6 +7,7 @@
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_dynamics::SineVoltages;
 use dea_scene::Scene;
 use dea_scene::fit::{FitError, Measured, fit};
 
@@ -103,7 +104,11 @@ fn amplitude_round_trips_give_damping_and_modulus_back() {
             "material.shear_modulus",
             mu,
         );
-        let drive = SineDrive::new(0.0, 2e3).unwrap();
+        let drive = SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2e3,
+        })
+        .unwrap();
         let r = frequency_response(
             &truth.model().unwrap(),
             &drive,

@@ -9,6 +9,7 @@ use dea_analysis::viscous::{
     ViscousResponseOptions, ViscousShootingOptions, creep, dynamic_stiffness, viscous_modes,
     viscous_response,
 };
+use dea_dynamics::SineVoltages;
 use dea_scene::engine::{Outcome, ViscousOutcome, prepare};
 use dea_scene::{Scene, SceneError};
 
@@ -76,7 +77,11 @@ fn each_viscous_kind_is_its_library_call() {
     };
     let direct = viscous_response(
         &vm,
-        &SineDrive::new(0.0, 2000.0).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2000.0,
+        })
+        .unwrap(),
         &[23.0, 24.0],
         &options,
     );
@@ -108,7 +113,11 @@ fn each_viscous_kind_is_its_library_call() {
     };
     let direct = viscous_response(
         &vm,
-        &SineDrive::new(0.0, 2000.0).unwrap(),
+        &SineDrive::new(SineVoltages {
+            bias: 0.0,
+            amplitude: 2000.0,
+        })
+        .unwrap(),
         &[0.45 * fn_, 0.55 * fn_],
         &shooting,
     );

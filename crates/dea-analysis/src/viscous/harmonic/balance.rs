@@ -209,6 +209,7 @@ pub(super) fn solve_by_pairs(jac: &Mat<f64>, rhs: &Mat<f64>, dim: usize) -> Mat<
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::forcing::Sine;
     use crate::harmonic::Harmonics;
 
     /// The elimination by pairs solves the balance's Jacobian as the dense LU does.
@@ -217,7 +218,12 @@ mod tests {
         use dea_dynamics::Model;
         let v =
             ViscousModel::new(Model::paper(), dea_material::viscous::vhb_4910_branches()).unwrap();
-        let forcing = SineForcing::new(500.0, 2000.0, 30.0).unwrap();
+        let forcing = SineForcing::new(Sine {
+            bias: 500.0,
+            amplitude: 2000.0,
+            frequency: 30.0,
+        })
+        .unwrap();
         let mut ws = HarmonicWorkspace::new(Harmonics::new(4).unwrap()).unwrap();
         let p = balance_of(&v, &forcing).unwrap();
         let dim = 9;

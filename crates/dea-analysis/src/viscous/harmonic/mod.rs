@@ -137,12 +137,12 @@ impl ViscousHarmonicOrbit {
 ///
 /// # Example
 /// ```
-/// use dea_analysis::forcing::SineForcing;
+/// use dea_analysis::forcing::{Sine, SineForcing};
 /// use dea_analysis::viscous::{ViscousHarmonicOptions, viscous_harmonic_balance};
 /// use dea_dynamics::{Model, ViscousModel};
 /// use dea_material::viscous::vhb_4910_branches;
 /// let v = ViscousModel::new(Model::paper(), vhb_4910_branches().to_vec())?;
-/// let o = viscous_harmonic_balance(&v, &SineForcing::new(0.0, 2e3, 30.0)?, None, &ViscousHarmonicOptions::default())?;
+/// let o = viscous_harmonic_balance(&v, &SineForcing::new(Sine { bias: 0.0, amplitude: 2e3, frequency: 30.0 })?, None, &ViscousHarmonicOptions::default())?;
 /// assert!(o.stable && o.error_estimate < 1e-6 * o.amplitude);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
