@@ -74,11 +74,11 @@ pub fn simulate_to_tolerance(
     check::positive("tolerance", tolerance)?;
     let l0 = model.actuator().geometry().support_length();
     if tolerance < TOLERANCE_FLOOR * l0 {
-        return Err(ParameterError {
-            name: "tolerance",
-            value: tolerance,
-            requirement: "at least the floor of 1e-13 L0 that double precision delivers",
-        }
+        return Err(ParameterError::new(
+            "tolerance",
+            tolerance,
+            "at least the floor of 1e-13 L0 that double precision delivers",
+        )
         .into());
     }
     let method = match options.solver.method {

@@ -193,6 +193,21 @@ impl From<GeometryError> for AnalysisError {
 }
 
 impl AnalysisError {
+    /// Whether the error refuses an argument: an invalid parameter of an analysis, or of the
+    /// model it was given (the block's mass, the damping law, the count of Maxwell branches).
+    #[must_use]
+    pub fn is_invalid_argument(&self) -> bool {
+        matches!(
+            self,
+            Self::InvalidParameter(_)
+                | Self::Dynamics(
+                    DynamicsError::Damping(_)
+                        | DynamicsError::Mass(_)
+                        | DynamicsError::BranchCount { .. }
+                )
+        )
+    }
+
     /// Whether the error says that the force balance cannot be evaluated at a position
     /// (a material lock-up or a position outside the travel), as opposed to bad input or a
     /// solver failure.

@@ -83,7 +83,7 @@ impl SteadyFailure {
     pub fn from_error(e: &AnalysisError) -> Option<Self> {
         let reason = e.to_string();
         Some(match e {
-            AnalysisError::InvalidParameter(_) => return None,
+            e if e.is_invalid_argument() => return None,
             AnalysisError::TransientStopped(ev) => {
                 let kind = match ev.kind {
                     EventKind::LowerFrame => FailureKind::LowerFrame,

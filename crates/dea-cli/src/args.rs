@@ -414,7 +414,7 @@ pub enum ParameterArg {
 /// rule, [`dea_scene::values::parse_range`]).
 pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
     dea_scene::values::parse_range(&format!("--{name}"), text)
-        .map_err(|e| CliError::Input(e.to_string().replace("scene file: ", "")))
+        .map_err(|e| CliError::Input(e.detail()))
 }
 
 /// Φac, Φdc or f of a drive command (`name`: amplitude, bias or frequency, the flag's name and

@@ -226,20 +226,19 @@ impl Damping {
     pub fn validate(&self) -> Result<(), DynamicsError> {
         match self {
             Self::Constant(z) => {
-                check::non_negative("damping.coefficient", *z)?;
+                check::non_negative("coefficient", *z).map_err(DynamicsError::Damping)?;
                 Ok(())
             }
             Self::Polynomial(c) => {
                 if c.is_empty() {
-                    return Err(ParameterError::count(
-                        "damping.polynomial",
+                    return Err(DynamicsError::Damping(ParameterError::count(
+                        "polynomial",
                         0,
                         "a list of at least one coefficient (the value given is its length)",
-                    )
-                    .into());
+                    )));
                 }
                 for &x in c {
-                    check::finite("damping.polynomial", x)?;
+                    check::finite("polynomial", x).map_err(DynamicsError::Damping)?;
                 }
                 Ok(())
             }

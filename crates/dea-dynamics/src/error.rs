@@ -19,10 +19,26 @@ pub enum DynamicsError {
     /// `frequency`, `rtol`, ...).
     #[error(transparent)]
     InvalidParameter(#[from] ParameterError),
+    /// A parameter of the damping law ([`crate::Damping`]): its `coefficient` or its
+    /// `polynomial`, named as the law names them (an upper layer adds where the law sits,
+    /// [`ParameterError::within`]).
+    #[error("the damping law: {0}")]
+    Damping(ParameterError),
+    /// The block's mass (`mass`), not finite and positive.
+    #[error("the block: {0}")]
+    Mass(ParameterError),
+    /// A viscoelastic film with no Maxwell branch, or more than [`crate::viscous::MAX_BRANCHES`].
+    #[error("a viscoelastic film has from 1 to {max} Maxwell branches, not {count}")]
+    BranchCount {
+        /// The branches given.
+        count: usize,
+        /// The most a film may have.
+        max: usize,
+    },
     /// A damping law that depends on the drive frequency, used with a drive that has none
     /// (a constant or custom drive).
     #[error(
-        "the damping law damping.polynomial depends on the drive frequency, but this drive has none (use a sine or sweep drive, or a constant damping.coefficient)"
+        "the damping law is a polynomial in the drive frequency, but this drive has none (use a sine or sweep drive, or a constant damping coefficient)"
     )]
     DampingNeedsFrequency,
     /// A film is at or past the Gent lock-up already flat, at its pre-stretch: no position of

@@ -19,7 +19,7 @@ impl Oscillator {
     pub fn new(actuator: Actuator, mass: f64) -> Result<Self, DynamicsError> {
         Ok(Self {
             actuator,
-            mass: check::positive("mass", mass)?,
+            mass: check::positive("mass", mass).map_err(DynamicsError::Mass)?,
         })
     }
 

@@ -198,12 +198,11 @@ pub(crate) fn check_run(
         };
         let zmin = model.damping().minimum_over(f0.min(f1), f0.max(f1));
         if zmin.is_nan() || zmin < 0.0 {
-            return Err(ParameterError::new(
-                "damping.polynomial",
+            return Err(DynamicsError::Damping(ParameterError::new(
+                "polynomial",
                 zmin,
                 "a law whose smallest value over the run's drive frequencies is at least zero",
-            )
-            .into());
+            )));
         }
     }
     Ok(())

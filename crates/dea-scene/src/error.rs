@@ -1,6 +1,7 @@
 //! What can be wrong with a scene, and the mapping of the library's parameter errors onto the
 //! scene's key paths.
 
+use dea_analysis::AnalysisError;
 use dea_dynamics::DynamicsError;
 use dea_geometry::GeometryError;
 use dea_material::MaterialError;
@@ -9,15 +10,23 @@ use thiserror::Error;
 
 /// What is wrong with a scene file: every variant names the key path (`actuator.frame_radius`,
 /// `study[2].x.values`) where that is possible. A scene error is bad input (the `dea` command's
-/// exit status 2).
+/// exit status 2). The errors of the layers below are kept as their values, so that a caller
+/// can tell them apart by type; every message starts `scene file: `, and
+/// [`SceneError::detail`] is the message without it.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum SceneError {
-    /// The file is not valid TOML of the scene's shape (the message names the key and line).
-    #[error("scene file: {0}")]
+    /// The file is not valid TOML of the scene's shape, or not a text file of a scene's size
+    /// (the message, the parser's, names the key and line).
     Parse(String),
+    /// The file could not be read.
+    Unreadable {
+        /// The file.
+        path: String,
+        /// Why, as the operating system says.
+        reason: String,
+    },
     /// A key the analysis needs is missing.
-    #[error("scene file: missing key {key}: {why}")]
     Missing {
         /// The key path.
         key: String,
@@ -25,7 +34,6 @@ pub enum SceneError {
         why: String,
     },
     /// A value is invalid.
-    #[error("scene file: invalid {key} = {value}: must be {requirement}")]
     Invalid {
         /// The key path.
         key: String,
@@ -34,9 +42,53 @@ pub enum SceneError {
         /// The condition it must meet.
         requirement: String,
     },
+    /// The geometry of the scene is refused by dea-geometry, beyond a named key.
+    Geometry(#[source] GeometryError),
+    /// The material of the scene is refused by dea-material, beyond a named key.
+    Material(#[source] MaterialError),
+    /// The model of the scene (actuator, mass, damping, branches) is refused by dea-dynamics,
+    /// beyond a named key.
+    Dynamics(#[source] DynamicsError),
+    /// An analysis that a study plans refuses its arguments, beyond a named key.
+    Analysis(#[source] AnalysisError),
+    /// An error of the table or study at `key`.
+    Within {
+        /// The key path of the table or study (`study[2]`, `material.branch[0]`).
+        key: String,
+        /// The error there.
+        #[source]
+        error: Box<SceneError>,
+    },
+}
+
+impl std::fmt::Display for SceneError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "scene file: {}", self.detail())
+    }
 }
 
 impl SceneError {
+    /// The message without the `scene file: ` that it is shown with: for a caller that names
+    /// the source itself (a command-line flag, a Python argument).
+    #[must_use]
+    pub fn detail(&self) -> String {
+        match self {
+            Self::Parse(m) => m.clone(),
+            Self::Unreadable { path, reason } => format!("cannot read {path}: {reason}"),
+            Self::Missing { key, why } => format!("missing key {key}: {why}"),
+            Self::Invalid {
+                key,
+                value,
+                requirement,
+            } => format!("invalid {key} = {value}: must be {requirement}"),
+            Self::Geometry(e) => e.to_string(),
+            Self::Material(e) => e.to_string(),
+            Self::Dynamics(e) => e.to_string(),
+            Self::Analysis(e) => e.to_string(),
+            Self::Within { key, error } => format!("{key}: {}", error.detail()),
+        }
+    }
+
     /// A missing key.
     pub(crate) fn missing(key: impl Into<String>, why: impl Into<String>) -> Self {
         Self::Missing {
@@ -58,7 +110,8 @@ impl SceneError {
         }
     }
 
-    /// The same error with its key path under `prefix` (`study[2]` + `x.values`).
+    /// The same error with its key path under `prefix` (`study[2]` + `x.values`); an error
+    /// without a key of its own is kept whole, [`SceneError::Within`] `prefix`.
     #[must_use]
     pub(crate) fn under(self, prefix: &str) -> Self {
         let join = |k: String| {
@@ -69,7 +122,6 @@ impl SceneError {
             }
         };
         match self {
-            Self::Parse(m) => Self::Parse(format!("{prefix}: {m}")),
             Self::Missing { key, why } => Self::Missing {
                 key: join(key),
                 why,
@@ -83,13 +135,22 @@ impl SceneError {
                 value,
                 requirement,
             },
+            other => Self::Within {
+                key: prefix.to_string(),
+                error: Box::new(other),
+            },
         }
     }
 }
 
 /// A library parameter error, as an invalid key of `table`.
 pub(crate) fn parameter(table: &str, e: ParameterError) -> SceneError {
-    SceneError::invalid(format!("{table}.{}", e.name), e.value, e.requirement)
+    keyed(e.within(table))
+}
+
+/// A library parameter error whose key is the scene's key path as it stands.
+pub(crate) fn keyed(e: ParameterError) -> SceneError {
+    SceneError::invalid(e.key(), e.value, e.requirement)
 }
 
 pub(crate) fn geometry_error(e: GeometryError) -> SceneError {
@@ -103,7 +164,7 @@ pub(crate) fn geometry_error(e: GeometryError) -> SceneError {
             block_radius,
             format!("smaller than actuator.frame_radius = {frame_radius}"),
         ),
-        other => SceneError::Parse(other.to_string()),
+        other => SceneError::Geometry(other),
     }
 }
 
@@ -117,7 +178,7 @@ pub(crate) fn material_error(e: MaterialError) -> SceneError {
                 "above the invariant of the pre-stretched film ({invariant}): the films lock up"
             ),
         ),
-        other => SceneError::Parse(other.to_string()),
+        other => SceneError::Material(other),
     }
 }
 
@@ -125,9 +186,19 @@ pub(crate) fn dynamics_error(e: DynamicsError) -> SceneError {
     match e {
         DynamicsError::Material(m) => material_error(m),
         DynamicsError::Geometry(g) => geometry_error(g),
-        DynamicsError::InvalidParameter(p) if p.name == "mass" => parameter("actuator", p),
-        // The damping law names its keys in full (`damping.coefficient`).
-        DynamicsError::InvalidParameter(p) => SceneError::invalid(p.name, p.value, p.requirement),
+        DynamicsError::Mass(p) => parameter("actuator", p),
+        DynamicsError::Damping(p) => parameter("damping", p),
+        DynamicsError::BranchCount { count, max } => SceneError::invalid(
+            "material.branch",
+            count,
+            format!("from 1 to {max} branches (MAX_BRANCHES; an elastic film has none)"),
+        ),
+        DynamicsError::DampingNeedsFrequency => SceneError::invalid(
+            "damping.polynomial",
+            "(a law of the drive frequency)",
+            "a constant damping.coefficient for a drive without a frequency (constant or custom)",
+        ),
+        DynamicsError::InvalidParameter(p) => keyed(p),
         DynamicsError::PrestretchLocked {
             film,
             prestretch,
@@ -145,7 +216,7 @@ pub(crate) fn dynamics_error(e: DynamicsError) -> SceneError {
             format!("(travel {lower}..{upper} m)"),
             "large enough that the films do not lock up everywhere",
         ),
-        other => SceneError::Parse(other.to_string()),
+        other => SceneError::Dynamics(other),
     }
 }
 

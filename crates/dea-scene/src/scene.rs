@@ -218,8 +218,12 @@ impl Scene {
     /// Reads a scene file (`-`: standard input), at most [`MAX_SCENE_BYTES`] whatever the file
     /// is; relative data paths of its studies start from the file's directory.
     pub fn read(path: &Path) -> Result<Self, SceneError> {
-        let bytes = crate::files::read_bounded(path, MAX_SCENE_BYTES as u64)
-            .map_err(|e| SceneError::Parse(format!("cannot read {}: {e}", path.display())))?;
+        let bytes = crate::files::read_bounded(path, MAX_SCENE_BYTES as u64).map_err(|e| {
+            SceneError::Unreadable {
+                path: path.display().to_string(),
+                reason: e.to_string(),
+            }
+        })?;
         let mut scene = Self::from_bytes(&bytes)?;
         if path != Path::new("-") {
             scene.directory = path.parent().map(Path::to_path_buf);
@@ -449,7 +453,7 @@ impl Scene {
         let o = table.options();
         o.validate().map_err(|e| match e {
             dea_dynamics::DynamicsError::InvalidParameter(p) => parameter("solver", p),
-            other => SceneError::Parse(other.to_string()),
+            other => SceneError::Dynamics(other),
         })?;
         self.tolerance()?;
         Ok(o)

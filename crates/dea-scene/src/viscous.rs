@@ -29,7 +29,7 @@ impl Scene {
                     dea_material::MaterialError::InvalidParameter(p) => {
                         SceneError::invalid(at(p.name), p.value, p.requirement)
                     }
-                    other => SceneError::Parse(format!("material.branch[{i}]: {other}")),
+                    other => SceneError::Material(other).under(&format!("material.branch[{i}]")),
                 };
                 let spring = match b.limiting_stretch {
                     Some(j) => ElasticModel::Gent(Gent::new(mu, j).map_err(named)?),

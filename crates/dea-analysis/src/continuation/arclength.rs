@@ -186,20 +186,10 @@ pub(super) fn check_range(range: (f64, f64), p: f64) -> Result<(), AnalysisError
     dea_numerics::check::finite("range.0", range.0)?;
     dea_numerics::check::finite("range.1", range.1)?;
     if range.1 <= range.0 {
-        return Err(ParameterError {
-            name: "range.1",
-            value: range.1,
-            requirement: "above range.0",
-        }
-        .into());
+        return Err(ParameterError::new("range.1", range.1, "above range.0").into());
     }
     if !(range.0..=range.1).contains(&p) {
-        return Err(ParameterError {
-            name: "parameter",
-            value: p,
-            requirement: "inside the range",
-        }
-        .into());
+        return Err(ParameterError::new("parameter", p, "inside the range").into());
     }
     Ok(())
 }

@@ -131,19 +131,19 @@ impl ContinuationOptions {
         check::positive("initial_step", self.initial_step)?;
         check::positive("max_step", self.max_step)?;
         if self.initial_step < self.min_step {
-            return Err(dea_numerics::ParameterError {
-                name: "initial_step",
-                value: self.initial_step,
-                requirement: "at least min_step",
-            }
+            return Err(dea_numerics::ParameterError::new(
+                "initial_step",
+                self.initial_step,
+                "at least min_step",
+            )
             .into());
         }
         if self.max_step < self.initial_step {
-            return Err(dea_numerics::ParameterError {
-                name: "max_step",
-                value: self.max_step,
-                requirement: "at least initial_step",
-            }
+            return Err(dea_numerics::ParameterError::new(
+                "max_step",
+                self.max_step,
+                "at least initial_step",
+            )
             .into());
         }
         check::count("max_points", self.max_points, 2, usize::MAX, "at least 2")?;
@@ -151,12 +151,9 @@ impl ContinuationOptions {
         check::at_least_one("max_iterations", self.max_iterations)?;
         check::positive("max_turn", self.max_turn)?;
         if self.max_turn >= std::f64::consts::FRAC_PI_2 {
-            return Err(dea_numerics::ParameterError {
-                name: "max_turn",
-                value: self.max_turn,
-                requirement: "below π/2",
-            }
-            .into());
+            return Err(
+                dea_numerics::ParameterError::new("max_turn", self.max_turn, "below π/2").into(),
+            );
         }
         check::positive("locate_tolerance", self.locate_tolerance)?;
         check::positive("neutral_tolerance", self.neutral_tolerance)?;

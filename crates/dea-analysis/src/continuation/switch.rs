@@ -24,12 +24,9 @@ pub fn switch_to_doubled<P: PeriodMap>(
 ) -> Result<Branch, AnalysisError> {
     options.validate()?;
     if at.kind != SpecialKind::PeriodDoubling {
-        return Err(ParameterError {
-            name: "at",
-            value: at.point.parameter,
-            requirement: "a period-doubling point",
-        }
-        .into());
+        return Err(
+            ParameterError::new("at", at.point.parameter, "a period-doubling point").into(),
+        );
     }
     let (u, p) = (&at.point.state, at.point.parameter);
     check_range(range, p)?;

@@ -8,8 +8,8 @@
 //! by the cheapest method that meets it, and carries its estimate ([`tolerance`]).
 
 use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
+use dea_numerics::check;
 use dea_numerics::roots::golden_section_max;
-use dea_numerics::{ParameterError, check};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -142,15 +142,7 @@ impl ResponseOptions {
         check::fraction("resonance_tolerance", self.resonance_tolerance)?;
         // The stability solver's errors name it, to tell them from the shooting solver's.
         self.stability_solver.validate().map_err(|e| match e {
-            DynamicsError::InvalidParameter(p) => ParameterError {
-                name: match p.name {
-                    "rtol" => "stability_solver.rtol",
-                    "atol" => "stability_solver.atol",
-                    _ => "stability_solver.max_steps",
-                },
-                ..p
-            }
-            .into(),
+            DynamicsError::InvalidParameter(p) => p.within("stability_solver").into(),
             other => AnalysisError::from(other),
         })?;
         Ok(())

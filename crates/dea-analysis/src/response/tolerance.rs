@@ -104,11 +104,7 @@ pub struct SteadyAccuracy {
 pub(crate) fn check_tolerance(tolerance: f64) -> Result<f64, AnalysisError> {
     check::positive("tolerance", tolerance)?;
     if !(STEADY_TOLERANCE_FLOOR..1.0).contains(&tolerance) {
-        return Err(ParameterError {
-            name: "tolerance",
-            value: tolerance,
-            requirement: "a relative error of at least the floor of 1e-10 that double precision delivers for the amplitude and mean, and below 1",
-        }
+        return Err(ParameterError::new("tolerance", tolerance, "a relative error of at least the floor of 1e-10 that double precision delivers for the amplitude and mean, and below 1")
         .into());
     }
     Ok(tolerance)

@@ -65,11 +65,11 @@ impl TraceOptions {
         self.continuation.validate()?;
         match self.method {
             SteadyMethod::Tolerance(t) => {
-                return Err(ParameterError {
-                    name: "tolerance",
-                    value: t,
-                    requirement: "absent: a traced branch keeps one method along it; give harmonics or shooting",
-                }
+                return Err(ParameterError::new(
+                    "tolerance",
+                    t,
+                    "absent: a traced branch keeps one method along it; give harmonics or shooting",
+                )
                 .into());
             }
             SteadyMethod::HarmonicBalance(_) | SteadyMethod::Shooting => {}
@@ -203,12 +203,7 @@ fn ordered((a, b): (f64, f64)) -> Result<(f64, f64), AnalysisError> {
     check::finite("range.stop", b)?;
     #[allow(clippy::float_cmp)] // a range of one point, exactly
     if a == b {
-        return Err(ParameterError {
-            name: "range.stop",
-            value: b,
-            requirement: "different from the start",
-        }
-        .into());
+        return Err(ParameterError::new("range.stop", b, "different from the start").into());
     }
     Ok((a.min(b), a.max(b)))
 }

@@ -18,13 +18,13 @@ use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium, static_curve};
 use dea_dynamics::SineVoltages;
 use dea_dynamics::{Model, SolverOptions};
-use dea_numerics::ParameterError;
 use proptest::prelude::*;
 
-/// The name of the parameter an analysis refused, or a failure of the test.
-fn refused<T: std::fmt::Debug>(r: Result<T, AnalysisError>) -> &'static str {
+/// The key of the parameter an analysis refused (its name within its option's path), or a
+/// failure of the test.
+fn refused<T: std::fmt::Debug>(r: Result<T, AnalysisError>) -> String {
     match r {
-        Err(AnalysisError::InvalidParameter(ParameterError { name, .. })) => name,
+        Err(AnalysisError::InvalidParameter(p)) => p.key(),
         other => panic!("expected InvalidParameter, got {other:?}"),
     }
 }

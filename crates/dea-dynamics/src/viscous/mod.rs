@@ -28,7 +28,6 @@ pub use run::{ViscousTrajectory, simulate_viscous};
 
 use dea_geometry::Cone;
 use dea_material::MaxwellBranch;
-use dea_numerics::ParameterError;
 use serde::Serialize;
 
 use crate::{Actuator, DynamicsError, Model};
@@ -145,16 +144,10 @@ impl ViscousActuator {
     /// `actuator` with `branches` (1 to [`MAX_BRANCHES`]) in both films, relaxed at D0.
     pub fn new(actuator: Actuator, branches: Vec<MaxwellBranch>) -> Result<Self, DynamicsError> {
         if branches.is_empty() || branches.len() > MAX_BRANCHES {
-            return Err(ParameterError::new(
-                "material.branch",
-                // The count is small: exact as f64.
-                #[allow(clippy::cast_precision_loss)]
-                {
-                    branches.len() as f64
-                },
-                "from 1 to 6 branches (MAX_BRANCHES; an elastic film has none)",
-            )
-            .into());
+            return Err(DynamicsError::BranchCount {
+                count: branches.len(),
+                max: MAX_BRANCHES,
+            });
         }
         let d0 = actuator.reference_position();
         let g = actuator.geometry();

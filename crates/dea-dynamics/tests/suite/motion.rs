@@ -542,8 +542,10 @@ fn bad_input_is_a_named_error() {
     let neg = m
         .with_damping(Damping::Polynomial(vec![1.0, -1.0]))
         .unwrap();
-    assert_eq!(
-        name(simulate(
+    // The damping law's and the mass's errors say whose they are by their variant, and name
+    // the parameter as its owner does (dea-scene adds the key path).
+    assert!(matches!(
+        simulate(
             &neg,
             &Drive::Sine {
                 bias: 0.0,
@@ -552,20 +554,21 @@ fn bad_input_is_a_named_error() {
             },
             &s,
             &o
-        )),
-        "damping.polynomial"
-    );
-    assert!(matches!(
-        Model::new(*m.actuator(), 0.0, Damping::Constant(0.1)),
-        Err(DynamicsError::InvalidParameter(ParameterError {
-            name: "mass",
+        ),
+        Err(DynamicsError::Damping(ParameterError {
+            name: "polynomial",
+            within: None,
             ..
         }))
     ));
     assert!(matches!(
+        Model::new(*m.actuator(), 0.0, Damping::Constant(0.1)),
+        Err(DynamicsError::Mass(ParameterError { name: "mass", .. }))
+    ));
+    assert!(matches!(
         Model::new(*m.actuator(), 1.0, Damping::Constant(-0.1)),
-        Err(DynamicsError::InvalidParameter(ParameterError {
-            name: "damping.coefficient",
+        Err(DynamicsError::Damping(ParameterError {
+            name: "coefficient",
             ..
         }))
     ));

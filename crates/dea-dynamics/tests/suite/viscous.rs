@@ -6,8 +6,8 @@
 
 use approx::assert_relative_eq;
 use dea_dynamics::{
-    Actuator, Damping, Drive, Model, Sampling, SimulationOptions, SolverOptions, ViscousModel,
-    simulate, simulate_viscous,
+    Actuator, Damping, Drive, DynamicsError, Model, Sampling, SimulationOptions, SolverOptions,
+    ViscousModel, simulate, simulate_viscous,
 };
 use dea_material::{ElasticModel, Gent, MaxwellBranch, NeoHookean};
 
@@ -174,7 +174,11 @@ fn elastic_models_keep_two_states_and_their_numbers() {
     )
     .unwrap();
     assert_eq!(run.time.len(), 201);
-    // A viscous model is refused without branches, naming the key.
+    // A viscous model is refused without branches, by a typed count (dea-scene names the key,
+    // `material.branch`).
     let e = ViscousModel::new(model, vec![]).unwrap_err();
-    assert!(e.to_string().contains("material.branch"), "{e}");
+    assert!(
+        matches!(e, DynamicsError::BranchCount { count: 0, max: 6 }),
+        "{e}"
+    );
 }

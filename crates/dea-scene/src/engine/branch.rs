@@ -96,7 +96,7 @@ pub(crate) fn plan(scene: &Scene, kind: &StudyKind) -> Result<Option<BranchPlan>
         bias: bias(&s),
         amplitude,
     })
-    .map_err(|e| SceneError::Parse(e.to_string()))?;
+    .map_err(SceneError::Analysis)?;
     Ok(Some(BranchPlan {
         model: Box::new(model),
         drive,

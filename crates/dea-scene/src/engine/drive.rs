@@ -48,10 +48,9 @@ pub(crate) fn amplitude(s: &Scene, why: &str) -> Result<f64, SceneError> {
 
 pub(crate) fn invalid(e: impl Into<dea_analysis::AnalysisError>) -> SceneError {
     match e.into() {
-        dea_analysis::AnalysisError::InvalidParameter(p) => {
-            SceneError::invalid(p.name, p.value, p.requirement)
-        }
-        other => SceneError::Parse(other.to_string()),
+        dea_analysis::AnalysisError::InvalidParameter(p) => crate::error::keyed(p),
+        dea_analysis::AnalysisError::Dynamics(d) => crate::error::dynamics_error(d),
+        other => SceneError::Analysis(other),
     }
 }
 

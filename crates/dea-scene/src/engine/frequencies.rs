@@ -33,7 +33,7 @@ pub(crate) fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPla
         Frequencies::Hz(v) => FrequencyPlan::Hz(checked(v, "frequencies")?),
         Frequencies::Relative { natural, factors } => {
             dea_numerics::check::positive("frequencies.natural", *natural)
-                .map_err(|e| SceneError::invalid(e.name, e.value, e.requirement))?;
+                .map_err(crate::error::keyed)?;
             scene.mass("frequencies relative to the natural frequency need the mass")?;
             FrequencyPlan::Relative {
                 natural: *natural,

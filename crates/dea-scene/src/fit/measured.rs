@@ -1,5 +1,8 @@
 //! What a fit is fitted to: the rows of a data file, and the drive they were measured under.
 
+use dea_analysis::forcing::{SineDrive, SineVoltages};
+use dea_dynamics::Drive;
+
 use crate::SceneError;
 
 /// What was measured: the rows of the data file.
@@ -101,5 +104,22 @@ impl Measured {
             | Self::Amplitudes { points: p, .. }
             | Self::Transient { points: p, .. } => p,
         }
+    }
+}
+
+/// The sine drive of measured amplitudes (Φdc, Φac), the analysis's refusal as its message.
+pub(super) fn sine_drive(bias: f64, amplitude: f64) -> Result<SineDrive, String> {
+    SineDrive::new(SineVoltages { bias, amplitude }).map_err(|e| e.to_string())
+}
+
+/// The drive of a measured transient: the sine at `frequency`, or without one Φdc alone.
+pub(super) fn transient_drive(bias: f64, amplitude: f64, frequency: Option<f64>) -> Drive {
+    match frequency {
+        Some(frequency) => Drive::Sine {
+            bias,
+            amplitude,
+            frequency,
+        },
+        None => Drive::Constant { voltage: bias },
     }
 }

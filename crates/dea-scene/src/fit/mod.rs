@@ -22,10 +22,9 @@
 //! keys of the near-null direction (a static curve depends on the modulus and the permittivity
 //! only through their ratio, for instance), never returned with meaningless errors.
 
-use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
-use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate};
+use dea_dynamics::{Sampling, SimulationOptions, simulate};
 use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
 use lm_nalgebra::{DMatrix, DVector, Dyn, Owned};
 use serde::Serialize;
@@ -35,7 +34,6 @@ use crate::{Scene, SceneError};
 
 mod measured;
 
-use dea_dynamics::SineVoltages;
 pub use measured::Measured;
 
 /// The largest condition number of the column-scaled Jacobian a fit accepts: two parameters
@@ -154,11 +152,7 @@ impl Problem<'_> {
                 bias,
             } if s.is_viscous() => {
                 let v = s.viscous_model().map_err(|e| e.to_string())?;
-                let drive = SineDrive::new(SineVoltages {
-                    bias: *bias,
-                    amplitude: *amplitude,
-                })
-                .map_err(|e| e.to_string())?;
+                let drive = measured::sine_drive(*bias, *amplitude)?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 // The default method, as the elastic fit's: harmonic balance with 8 harmonics.
                 let options = s
@@ -178,11 +172,7 @@ impl Problem<'_> {
                 bias,
             } => {
                 let model = s.model().map_err(|e| e.to_string())?;
-                let drive = SineDrive::new(SineVoltages {
-                    bias: *bias,
-                    amplitude: *amplitude,
-                })
-                .map_err(|e| e.to_string())?;
+                let drive = measured::sine_drive(*bias, *amplitude)?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 let r = frequency_response(&model, &drive, &f, &ResponseOptions::default())
                     .map_err(|e| e.to_string())?;
@@ -201,14 +191,7 @@ impl Problem<'_> {
                 frequency,
             } if s.is_viscous() => {
                 let v = s.viscous_model().map_err(|e| e.to_string())?;
-                let drive = match frequency {
-                    Some(f) => Drive::Sine {
-                        bias: *bias,
-                        amplitude: *amplitude,
-                        frequency: *f,
-                    },
-                    None => Drive::Constant { voltage: *bias },
-                };
+                let drive = measured::transient_drive(*bias, *amplitude, *frequency);
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
                 let options = SimulationOptions {
                     solver: s.viscous_solver().map_err(|e| e.to_string())?,
@@ -229,14 +212,7 @@ impl Problem<'_> {
                 frequency,
             } => {
                 let model = s.model().map_err(|e| e.to_string())?;
-                let drive = match frequency {
-                    Some(f) => Drive::Sine {
-                        bias: *bias,
-                        amplitude: *amplitude,
-                        frequency: *f,
-                    },
-                    None => Drive::Constant { voltage: *bias },
-                };
+                let drive = measured::transient_drive(*bias, *amplitude, *frequency);
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
                 let run = simulate(&model, &drive, &times, &SimulationOptions::default())
                     .map_err(|e| e.to_string())?;
