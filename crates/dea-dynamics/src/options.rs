@@ -18,10 +18,11 @@ pub enum Method {
     /// third of its force evaluations (docs/performance.md has the measured trade).
     #[default]
     Dop853,
-    /// Variable-order BDF, implicit: dea-ode's NDFs of orders 1–5 and BDF6
-    /// ([`dea_ode::bdf`]), for stiff cases (large ζ/M, fast viscous branches). It replaced
-    /// diffsol's BDF, which took more steps for the same error on the standard stiff problems
-    /// and the actuator's work–precision tables (docs/performance.md).
+    /// Variable-order BDF (NDF), implicit (diffsol's), for stiff cases (large ζ/M, fast
+    /// viscous branches). dea-ode's BDF (the switch's) takes fewer steps on the standard stiff
+    /// problems and is faster on T1, but shooting on a film whose branches relax in 5e-4 of
+    /// the period finds no orbit with it at 3 of 5 frequencies where diffsol's finds all
+    /// (docs/performance.md, "One BDF"), so this stays diffsol's.
     Bdf,
     /// DOP853 and this crate's own variable-order BDF by turns, each stretch of the run by
     /// whichever has lately cost less (measured on the run), BDF tried only where the run is
