@@ -6,17 +6,17 @@
 
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::harmonic::{HarmonicOptions, HarmonicWorkspace, Harmonics, harmonic_balance_in};
 use dea_analysis::maps::{frame_support_grid, map_designs};
 use dea_analysis::response::{ResponseOptions, frequency_response, frequency_responses};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Damping, Drive, Model, Sampling, SimulationOptions, simulate};
 use dea_geometry::Geometry;
 use dea_material::Material;
 
 use crate::perf::{err, human, timed};
-use dea_analysis::forcing::Sine;
-use dea_dynamics::SineVoltages;
 
 type R<T> = Result<T, String>;
 

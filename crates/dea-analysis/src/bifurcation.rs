@@ -16,6 +16,7 @@
 //! largest Floquet multiplier; period doubling shows two points; chaos, a cloud of points
 //! and a positive exponent.
 
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Model, Sampling, SimulationOptions, SolverOptions, flow_map, simulate};
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
@@ -23,7 +24,6 @@ use serde::{Deserialize, Serialize};
 use crate::error::AnalysisError;
 use crate::forcing::SineDrive;
 use crate::shooting::{ShootingOptions, nearby_stable_orbit};
-use dea_dynamics::SineVoltages;
 
 /// Periods integrated at a time while settling: a multiple of the short periods (1, 2, 4, 5,
 /// 10, 20) that a settled section repeats after.

@@ -17,6 +17,7 @@
 //! continuation is bounded: past [`SEARCH_BOUND`] times the static failure voltage it stops
 //! with `search-bound`.
 use dea_dynamics::Model;
+use dea_dynamics::SineVoltages;
 use dea_numerics::check;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -26,7 +27,6 @@ use crate::failure::{FailureOptions, failure};
 use crate::forcing::SineDrive;
 use crate::margins::OrbitMargins;
 use crate::shooting::{PeriodicOrbit, ShootingOptions, orbit_past_static_failure, periodic_orbit};
-use dea_dynamics::SineVoltages;
 
 /// The envelope's continuation stops at this multiple of the static failure voltage (less
 /// |Φdc|) with every limit still ahead: no design tried comes near it (the film breaks down on

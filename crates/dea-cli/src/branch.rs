@@ -5,12 +5,12 @@ use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
+use dea_dynamics::SineVoltages;
 use dea_scene::tables::branch_table;
 
 use crate::args::{MethodArg, ParameterArg, finite_arg};
 use crate::output::to_json;
 use crate::{CliError, Output, Scene};
-use dea_dynamics::SineVoltages;
 
 /// The arguments of `dea branch`.
 pub struct BranchArgs {

@@ -8,20 +8,20 @@ use dea_analysis::accuracy::simulate_to_tolerance;
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{FailureOptions, failure as failure_of};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
 use dea_analysis::response::{ResponseOptions, SteadyMethod};
 use dea_analysis::shooting::ShootingOptions;
+use dea_analysis::spectrum::SweepParameters;
 use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_analysis::traced::response_through_folds;
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
 use crate::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use crate::{CliError, Output, Scene};
-use dea_analysis::forcing::Sine;
-use dea_analysis::spectrum::SweepParameters;
-use dea_dynamics::SineVoltages;
 
 /// `dea equilibrium`: the static equilibrium at `voltage` (V).
 pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, CliError> {

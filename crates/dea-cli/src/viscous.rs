@@ -4,10 +4,10 @@
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::SteadyMethod;
 use dea_analysis::viscous::{creep as creep_of, viscous_modes, viscous_response};
+use dea_dynamics::SineVoltages;
 
 use crate::output::{csv_table, to_json};
 use crate::{CliError, Output, Scene};
-use dea_dynamics::SineVoltages;
 
 /// `dea creep`: the step response to Φ (`voltage`, V) from rest at D0 with the branches
 /// relaxed there, for `duration` (s) at `sample_rate` (Hz): JSON `voltage`,

@@ -21,12 +21,12 @@ use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::response::{ResponseOptions, frequency_response};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium};
+use dea_dynamics::SineVoltages;
 use rayon::prelude::*;
 use serde::Serialize;
 use thiserror::Error;
 
 use crate::{Scene, SceneError};
-use dea_dynamics::SineVoltages;
 
 /// An objective by its name, as `dea optimise --objective` and a study's `objective` write it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, serde::Deserialize)]

@@ -4,6 +4,7 @@
 
 use dea_analysis::envelope::EnvelopePoint;
 use dea_analysis::failure::Failure;
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineForcing;
 use dea_analysis::maps::Grid;
 use dea_analysis::poincare::PoincareSection;
@@ -16,7 +17,6 @@ use dea_scene::study::{Data, StudyKind};
 use dea_scene::{Scene, Study};
 
 use super::FigureError;
-use dea_analysis::forcing::Sine;
 
 type R<T> = Result<T, FigureError>;
 

@@ -6,13 +6,13 @@ use dea_analysis::forcing::SineDrive;
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_dynamics::Model;
+use dea_dynamics::SineVoltages;
 
 use super::drive::{bias, steady_method, with_drive};
 use super::{Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::StudyKind;
-use dea_dynamics::SineVoltages;
 
 /// A branch study, checked.
 #[derive(Debug, Clone)]

@@ -5,6 +5,7 @@ use dea_analysis::AnalysisError;
 use dea_analysis::bifurcation::bifurcation_diagram;
 use dea_analysis::envelope::{EnvelopeOptions, envelope};
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::identify::{IdentifyOptions, identify_damping};
 use dea_analysis::linear::natural_frequency;
@@ -13,6 +14,7 @@ use dea_analysis::response::{ResponseOptions, ResponsePoint};
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::spectrum::swept_sine;
 use dea_analysis::traced::response_through_folds;
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Drive, Model, RunStats, Sampling, SimulationOptions, fit_polynomial, simulate};
 use rayon::prelude::*;
 
@@ -20,8 +22,6 @@ use super::drive::{amplitude, bias};
 use super::dynamics::{DynamicsPlan, FrequencyPlan, Timing};
 use super::{Answer, Outcome, PointError, ResponseCurve, TransientRun, with_value};
 use crate::scene::Scene;
-use dea_analysis::forcing::Sine;
-use dea_dynamics::SineVoltages;
 
 /// Samples of the periodic orbit's one drawn cycle.
 const CYCLE_SAMPLES: u32 = 200;

@@ -3,9 +3,12 @@
 //! (identification builds no damping law, a steady state no long transient). `compute` runs
 //! the plans.
 
+use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::{SineDrive, SineForcing};
 use dea_analysis::response::ResponseOptions;
+use dea_analysis::spectrum::SweepParameters;
 use dea_analysis::spectrum::{Sweep, SweepOptions};
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{Damping, Model, SimulationOptions};
 
 use super::branch::{self, BranchPlan};
@@ -17,9 +20,6 @@ use crate::SceneError;
 use crate::data::read_amplitudes;
 use crate::scene::Scene;
 use crate::study::{Data, StudyKind};
-use dea_analysis::forcing::Sine;
-use dea_analysis::spectrum::SweepParameters;
-use dea_dynamics::SineVoltages;
 
 /// The most samples a transient or a swept sine may record.
 pub const MAX_SAMPLES: usize = 2_000_000;

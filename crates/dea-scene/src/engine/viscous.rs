@@ -9,6 +9,7 @@ use dea_analysis::viscous::{
     Creep, DynamicStiffness, ViscousModes, ViscousOrbit, ViscousResponseOptions, creep,
     dynamic_stiffness, instantaneous_failure, viscous_modes, viscous_response,
 };
+use dea_dynamics::SineVoltages;
 use dea_dynamics::{SolverOptions, ViscousModel};
 use rayon::prelude::*;
 
@@ -18,7 +19,6 @@ use super::{Answer, MAX_CELLS, Outcome, PointError};
 use crate::SceneError;
 use crate::scene::Scene;
 use crate::study::StudyKind;
-use dea_dynamics::SineVoltages;
 
 /// A viscoelastic film's study, checked.
 #[derive(Debug, Clone)]
