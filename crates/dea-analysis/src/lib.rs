@@ -66,6 +66,7 @@ pub mod settle;
 pub mod shooting;
 pub mod spectrum;
 pub mod statics;
+mod stopping;
 pub mod traced;
 pub mod viscous;
 

@@ -26,6 +26,7 @@ use crate::extremes::sampled_extremes;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::SineForcing;
 use crate::margins::{OrbitMargins, orbit_margins};
+use crate::stopping::Stopping;
 
 /// Options of shooting: the trade of speed for accuracy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -33,7 +34,13 @@ use crate::margins::{OrbitMargins, orbit_margins};
 pub struct ShootingOptions {
     /// The ODE solver for each period.
     pub solver: SolverOptions,
-    /// Convergence: |P(x) − x| below this, with D scaled by L0 and Ḋ by L0 ω.
+    /// Convergence: |P(x) − x| below this, with D scaled by L0 and Ḋ by L0 ω. A round also
+    /// converges on an iteration that did not halve the residual, once the residual is within
+    /// the flow map's own accuracy: `solver`'s rtol |x| + atol, in the same scales. There the
+    /// residual is the integration's error (an adaptive integrator's steps, and its map, move
+    /// when the start moves by a round-off), which no further iteration reduces; a round that
+    /// still converges quadratically halves its residual on every iteration and meets this
+    /// tolerance as before.
     pub tolerance: f64,
     /// Newton iterations allowed (in each of the two rounds; see [`periodic_orbit`]).
     pub max_iterations: usize,
@@ -280,6 +287,7 @@ fn newton(
     let (lo, hi) = a.evaluable_travel();
     let vscale = l0 * TAU / period;
     let mut residual = f64::INFINITY;
+    let mut stopping = Stopping::new(options.tolerance, options.solver.rtol, options.solver.atol);
     for it in 1..=options.max_iterations {
         let map = match flow_map(model, drive, 0.0, x, period, &options.solver) {
             Ok(m) => m,
@@ -296,7 +304,8 @@ fn newton(
         let r = [map.state[0] - x[0], map.state[1] - x[1]];
         residual = (r[0] / l0).abs().max((r[1] / vscale).abs());
         let j = map.jacobian;
-        if residual <= options.tolerance {
+        let scales = |i: usize| if i == 0 { l0 } else { vscale };
+        if stopping.converged(residual, &x, &map.state, scales) {
             return Ok(Newton::Converged((x, it, residual, j)));
         }
         // (J − I) δ = −r.

@@ -12,8 +12,8 @@
 //! - [`options`]: the ODE method the user chooses (Tsit45, DOP853, BDF, ESDIRK34, TR-BDF2),
 //!   its tolerances, and which events stop a run.
 //! - [`ode`]: the equation of motion (Eq. 7, Eq. 11): [`simulate`] and the flow map with its
-//!   Jacobian for shooting ([`flow_map`]), by the integrators of dea-ode (DOP853 and the
-//!   switch) or by diffsol's (Tsit45, BDF, ESDIRK34, TR-BDF2); the right-hand sides live in a private `system` module.
+//!   Jacobian for shooting ([`flow_map`]), by the integrators of dea-ode (DOP853, BDF and
+//!   the switch) or by diffsol's (Tsit45, ESDIRK34, TR-BDF2); the right-hand sides live in a private `system` module.
 //! - [`trajectory`]: sample times, the sampled trajectory and the run's cost.
 //! - [`events`]: failure of the film or a block that reaches a frame, as root functions.
 //! - [`fit`]: the least-squares polynomial fit of ζ against f behind Eq. 12.

@@ -1,6 +1,6 @@
-//! The equation of motion (Eq. 7, Eq. 11) integrated by dea-ode's DOP853 ([`dea_ode::rk8`])
-//! or its switch between DOP853 and BDF ([`dea_ode::switch`]), or by diffsol (Tsit45, BDF,
-//! ESDIRK34, TR-BDF2).
+//! The equation of motion (Eq. 7, Eq. 11) integrated by dea-ode's DOP853 ([`dea_ode::rk8`]),
+//! BDF ([`dea_ode::bdf`]) or its switch between the two ([`dea_ode::switch`]), or by diffsol
+//! (Tsit45, ESDIRK34, TR-BDF2).
 //!
 //! With the state x = (D, Ḋ), the restoring force R = M G of [`crate::actuator`], a damping law
 //! ζ and a drive Φ(t),
@@ -208,8 +208,8 @@ pub(crate) fn check_run(
     Ok(())
 }
 
-/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853 and the switch by
-/// dea-ode's integrators in [`own::run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event that stopped the
+/// Integrates `sys` from (t0, x0) to t_end with the chosen method (DOP853, BDF and the switch
+/// by dea-ode's integrators in [`own::run_own`], the others by building the diffsol problem) and hands each step to `sampler`. Returns the event that stopped the
 /// run, if any.
 pub(crate) fn run<S: System, const N: usize>(
     sys: &S,
@@ -223,7 +223,7 @@ pub(crate) fn run<S: System, const N: usize>(
     let events = options.events;
     let so = options.solver;
     let field = sys.field();
-    if matches!(so.method, Method::Dop853 | Method::Auto) {
+    if matches!(so.method, Method::Dop853 | Method::Auto | Method::Bdf) {
         return own::run_own(sys, options, x0, t0, t_end, sampler);
     }
     let build = OdeBuilder::<Mat>::new()
@@ -264,13 +264,7 @@ pub(crate) fn run<S: System, const N: usize>(
                 .map_err(|e| solver_error(so.method, t0, &e))?;
             step_through(s, &problem, so.method, sys, events, t_end, sampler)
         }
-        Method::Bdf => {
-            let s = problem
-                .bdf::<Lu>()
-                .map_err(|e| solver_error(so.method, t0, &e))?;
-            step_through(s, &problem, so.method, sys, events, t_end, sampler)
-        }
-        Method::Dop853 | Method::Auto => unreachable!("integrated by run_own above"),
+        Method::Dop853 | Method::Auto | Method::Bdf => unreachable!("integrated by run_own above"),
     };
     if let Some(e) = field.failure.take() {
         return Err(e);

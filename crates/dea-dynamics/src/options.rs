@@ -5,7 +5,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::DynamicsError;
 
-/// The ODE methods of diffsol that this crate offers.
+/// The ODE methods this crate offers: dea-ode's (DOP853, BDF and the switch between them) and
+/// diffsol's (Tsit45, ESDIRK34, TR-BDF2).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum Method {
@@ -18,11 +19,10 @@ pub enum Method {
     /// third of its force evaluations (docs/performance.md has the measured trade).
     #[default]
     Dop853,
-    /// Variable-order BDF (NDF), implicit (diffsol's), for stiff cases (large ζ/M, fast
-    /// viscous branches). dea-ode's BDF (the switch's) takes fewer steps on the standard stiff
-    /// problems and is faster on T1, but shooting on a film whose branches relax in 5e-4 of
-    /// the period finds no orbit with it at 3 of 5 frequencies where diffsol's finds all
-    /// (docs/performance.md, "One BDF"), so this stays diffsol's.
+    /// Variable-order NDF/BDF of orders 1 to 6, implicit (dea-ode's, [`dea_ode::bdf`]), for
+    /// stiff cases (large ζ/M, fast viscous branches). It replaced diffsol's BDF: on the
+    /// standard stiff problems it takes 13–42 % fewer steps, and on T1 it is 2–3× faster
+    /// (docs/performance.md, "One BDF").
     Bdf,
     /// DOP853 and this crate's own variable-order BDF by turns, each stretch of the run by
     /// whichever has lately cost less (measured on the run), BDF tried only where the run is

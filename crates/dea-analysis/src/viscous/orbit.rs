@@ -27,6 +27,7 @@ use crate::failure::{FailureOptions, check_below_failure};
 use crate::forcing::SineForcing;
 use crate::response::SteadyAccuracy;
 use crate::statics::{EquilibriumOptions, equilibrium};
+use crate::stopping::Stopping;
 
 /// Options of viscous shooting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -34,7 +35,9 @@ use crate::statics::{EquilibriumOptions, equilibrium};
 pub struct ViscousShootingOptions {
     /// The ODE solver for each period.
     pub solver: SolverOptions,
-    /// Convergence: |P(x) − x| below this, D scaled by L0, Ḋ by L0 ω, z as it is.
+    /// Convergence: |P(x) − x| below this, D scaled by L0, Ḋ by L0 ω, z as it is; or, where
+    /// the residual stops falling, within the flow map's own accuracy (the solver's
+    /// rtol |x| + atol in the same scales; [`crate::shooting::ShootingOptions::tolerance`]).
     pub tolerance: f64,
     /// Newton iterations allowed.
     pub max_iterations: usize,
@@ -137,6 +140,12 @@ pub fn viscous_orbit(
     let vscale = l0 * TAU / period;
     let mut stats = RunStats::default();
     let mut residual = f64::INFINITY;
+    let mut stopping = Stopping::new(options.tolerance, options.solver.rtol, options.solver.atol);
+    let scales = |i: usize| match i {
+        0 => l0,
+        1 => vscale,
+        _ => 1.0,
+    };
     for it in 1..=options.max_iterations {
         let map = viscous_flow_map(viscous, &drive, 0.0, &x, period, &options.solver)?;
         stats = stats + map.stats;
@@ -148,7 +157,7 @@ pub fn viscous_orbit(
         let j = Mat::<f64>::from_fn(n, n, |r_, c| {
             map.jacobian[r_][c] - if r_ == c { 1.0 } else { 0.0 }
         });
-        if residual <= options.tolerance {
+        if stopping.converged(residual, &x, &map.state, scales) {
             let moduli = monodromy_moduli(&map.jacobian)?;
             let (amplitude, mean, cost) = sample(viscous, &drive, &x, period, options)?;
             stats = stats + cost;

@@ -278,6 +278,48 @@ fn fast_branches_give_the_elastic_orbit() {
     assert!((o.mean - elastic.mean).abs() < 1e-4 * elastic.amplitude);
 }
 
+/// A branch relaxing in 4.7e-4 of the natural period, the films the viscous rule gives to
+/// BDF, shot at the scene's default rtol 1e-8: there the flow map wanders by 1e-10 to 5e-10
+/// of L0 from one start to the next, above shooting's tolerance of 1e-11, and before the
+/// stopping rule took that into account Newton's method stalled at 3 of these 5
+/// frequencies. Each orbit is found in a few iterations and agrees with the one shot at
+/// rtol 1e-10, which meets the tolerance outright.
+#[test]
+fn viscous_shooting_with_fast_branches() {
+    use dea_analysis::forcing::SineForcing;
+    use dea_analysis::viscous::{ViscousShootingOptions, viscous_orbit};
+    let v = paper_viscous(&[1e-5], 300e3 / 620e3, 0.181);
+    let shooting = |rtol: f64, atol: f64| ViscousShootingOptions {
+        solver: SolverOptions { atol, ..bdf(rtol) },
+        ..ViscousShootingOptions::default()
+    };
+    let (default, tight) = (shooting(1e-8, 1e-12), shooting(1e-10, 1e-14));
+    for frequency in [22.0, 23.0, 24.0, 25.0, 26.0] {
+        let forcing = SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2000.0,
+            frequency,
+        })
+        .unwrap();
+        let o = viscous_orbit(&v, &forcing, None, &default)
+            .unwrap_or_else(|e| panic!("{frequency} Hz at rtol 1e-8: {e}"));
+        let reference = viscous_orbit(&v, &forcing, None, &tight)
+            .unwrap_or_else(|e| panic!("{frequency} Hz at rtol 1e-10: {e}"));
+        assert!(
+            o.iterations <= 6,
+            "{frequency} Hz: {} iterations",
+            o.iterations
+        );
+        assert!(
+            (o.amplitude / reference.amplitude - 1.0).abs() < 1e-6,
+            "{frequency} Hz: {} against {}",
+            o.amplitude,
+            reference.amplitude
+        );
+        assert!(o.stable && reference.stable);
+    }
+}
+
 #[test]
 fn a_small_biased_drive_is_the_linear_response_of_the_dynamic_stiffness() {
     use dea_analysis::forcing::SineForcing;

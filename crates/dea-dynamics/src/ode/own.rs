@@ -1,4 +1,5 @@
-//! The integrators of dea-ode ([`dea_ode::rk8`] and the switch, [`dea_ode::switch`]) on a
+//! The integrators of dea-ode ([`dea_ode::rk8`], [`dea_ode::bdf`] and the switch,
+//! [`dea_ode::switch`]) on a
 //! [`System`]: the adapter that shows them the system as an [`Ode`], and the run that hands
 //! them the same sampler protocol, events and statistics as the diffsol path of
 //! [`super::run`].
@@ -8,7 +9,7 @@ use crate::events::ROOTS;
 use crate::system::System;
 use crate::trajectory::Sampler;
 use crate::{DynamicsError, Event, Events, Method, RunStats, SimulationOptions};
-use dea_ode::{Counts, End, Ode, Settings, rk8, switch};
+use dea_ode::{Counts, End, Ode, Settings, bdf, rk8, switch};
 
 /// A [`System`] as the crate's own integrators see it.
 struct Own<'s, S> {
@@ -64,8 +65,8 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     }
 }
 
-/// [`super::run`] by dea-ode's DOP853 ([`dea_ode::rk8`]) or its switch between DOP853 and
-/// BDF ([`dea_ode::switch`]): the same sampler protocol, events and statistics as
+/// [`super::run`] by dea-ode's DOP853 ([`dea_ode::rk8`]), BDF ([`dea_ode::bdf`]) or the switch
+/// between them ([`dea_ode::switch`]): the same sampler protocol, events and statistics as
 /// the diffsol path.
 pub(super) fn run_own<S: System, const N: usize>(
     sys: &S,
@@ -105,10 +106,10 @@ pub(super) fn run_own<S: System, const N: usize>(
         pause_after: usize::MAX,
     };
     let ode = Own { sys, events };
-    let result = if so.method == Method::Auto {
-        switch::integrate(&ode, &settings, x0, t0, t_end, sampler)
-    } else {
-        rk8::integrate(&ode, &settings, x0, t0, t_end, sampler)
+    let result = match so.method {
+        Method::Auto => switch::integrate(&ode, &settings, x0, t0, t_end, sampler),
+        Method::Bdf => bdf::integrate(&ode, &settings, x0, t0, t_end, sampler),
+        _ => rk8::integrate(&ode, &settings, x0, t0, t_end, sampler),
     };
     let (end, counts) = result.map_err(|e| DynamicsError::Solver {
         solver: so.method.name(),

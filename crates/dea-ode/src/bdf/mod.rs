@@ -32,10 +32,8 @@
 //! It is tested on problems with closed forms (a stiff Prothero–Robinson equation, a heavily
 //! damped oscillator, a root's time, a motion at the absolute tolerance's floor whose force
 //! has round-off) and on the standard stiff problems (`tests/standard_problems.rs`) before
-//! the actuator's tests run it. It serves the switch ([`crate::switch`], `Method::Auto`).
-//! dea-dynamics' `Method::Bdf` stays diffsol's: shooting on a viscous film whose branches
-//! relax in 5e-4 of the period stalls with this BDF's flow maps at 3 of 5 frequencies
-//! (docs/performance.md, "One BDF").
+//! the actuator's tests run it. It is dea-dynamics' `Method::Bdf` and serves the switch
+//! ([`crate::switch`], `Method::Auto`).
 
 // One index runs over the states of several arrays at once.
 #![allow(clippy::needless_range_loop)]
