@@ -59,6 +59,7 @@ pub mod identify;
 pub mod linear;
 pub mod maps;
 pub mod margins;
+pub mod periodic;
 pub mod poincare;
 pub mod reasons;
 pub mod response;

@@ -3,8 +3,9 @@
 //! Under a sine forcing of period T (1/f, or 1/(2f) without bias) the steady state is a fixed
 //! point of the period map P: x(0) ↦ x(T), found by Newton's method,
 //! x ← x − (∂P/∂x − I)⁻¹ (P(x) − x), with ∂P/∂x (the monodromy matrix) from the variational
-//! equations integrated alongside the orbit ([`dea_dynamics::flow_map`]). Its eigenvalues are
-//! the Floquet multipliers ([`crate::floquet`]): the orbit is stable when both lie inside the
+//! equations integrated alongside the orbit ([`dea_dynamics::flow_map`]). The iteration is
+//! the one every film model shares ([`crate::periodic`]). The monodromy matrix's eigenvalues
+//! are the Floquet multipliers ([`crate::floquet`]): the orbit is stable when both lie inside the
 //! unit circle, and their product is exp(−ζT/M) (Liouville). A shooting that does not
 //! converge is [`AnalysisError::NoPeriodicOrbit`] with its residual.
 //!
@@ -15,8 +16,7 @@
 use std::f64::consts::TAU;
 
 use dea_dynamics::{
-    Drive, DynamicsError, Model, RunStats, Sampling, SimulationOptions, SolverOptions, Trajectory,
-    flow_map, simulate,
+    Drive, Model, RunStats, Sampling, SimulationOptions, SolverOptions, flow_map, simulate,
 };
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
@@ -26,7 +26,9 @@ use crate::extremes::sampled_extremes;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::SineForcing;
 use crate::margins::{OrbitMargins, orbit_margins};
-use crate::stopping::Stopping;
+use crate::periodic::{
+    NewtonOptions, PeriodMap, PeriodicModel, Round, fixed_point, last_state, round,
+};
 
 /// Options of shooting: the trade of speed for accuracy.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -69,6 +71,15 @@ impl Default for ShootingOptions {
 }
 
 impl ShootingOptions {
+    /// The options of the Newton iteration on the period map.
+    pub(crate) fn newton(&self) -> NewtonOptions {
+        NewtonOptions {
+            solver: self.solver,
+            tolerance: self.tolerance,
+            max_iterations: self.max_iterations,
+        }
+    }
+
     /// Checks every option: the solver's, a positive tolerance, at least one Newton iteration
     /// and at least 8 samples.
     pub fn validate(&self) -> Result<(), AnalysisError> {
@@ -174,46 +185,17 @@ fn shoot(
         None => [forcing.rms_position(model)?, 0.0],
     };
     let mut stats = RunStats::default();
-    let first = newton(model, drive, period, x0, options, &mut stats)?;
-    let (x, iterations, residual, monodromy) = match first {
-        Newton::Converged(found) => found,
-        Newton::Stalled { last: x_last, .. } | Newton::LeftTravel { last: x_last, .. } => {
-            // Let the transient settle over about five damping times 2M/ζ (at least ten
-            // periods, at most two thousand), then shoot again.
-            let zeta = model.damping().at_frequency(frequency).max(1e-12);
-            let settle_time = (10.0 * model.mass() / zeta).clamp(10.0 * period, 2000.0 * period);
-            let settled = settle(
-                model,
-                drive,
-                x_last,
-                settle_time,
-                period,
-                options,
-                &mut stats,
-            )?;
-            match newton(model, drive, period, settled, options, &mut stats)? {
-                Newton::Converged(found) => found,
-                Newton::Stalled {
-                    iterations,
-                    residual,
-                    ..
-                } => {
-                    return Err(AnalysisError::NoPeriodicOrbit {
-                        frequency,
-                        iterations,
-                        residual,
-                    });
-                }
-                Newton::LeftTravel { cause, .. } => {
-                    return Err(AnalysisError::OrbitLeavesTravel {
-                        frequency,
-                        cause: Box::new(cause),
-                    });
-                }
-            }
-        }
-    };
-    let multipliers = multipliers(monodromy);
+    let found = fixed_point(
+        model,
+        drive,
+        frequency,
+        period,
+        x0.to_vec(),
+        &options.newton(),
+        &mut stats,
+    )?;
+    let x = pair(&found.start);
+    let multipliers = multipliers(square(&found.monodromy));
     let sampled = sample_orbit(model, drive, x, period, options)?;
     stats = stats + sampled.stats;
     Ok(PeriodicOrbit {
@@ -228,8 +210,8 @@ fn shoot(
         stable: is_stable(&multipliers),
         crosses_failure: sampled.margins.crosses_failure(),
         margins: sampled.margins,
-        iterations,
-        residual,
+        iterations: found.iterations,
+        residual: found.residual,
         stats,
     })
 }
@@ -245,127 +227,76 @@ pub(crate) fn nearby_stable_orbit(
 ) -> Option<[f64; 2]> {
     let mut stats = RunStats::default();
     let drive = forcing.to_drive();
-    match newton(model, &drive, forcing.period(), guess, options, &mut stats) {
-        Ok(Newton::Converged((x, _, _, monodromy))) if is_stable(&multipliers(monodromy)) => {
-            Some(x)
+    let period = forcing.period();
+    match round(
+        model,
+        &drive,
+        period,
+        guess.to_vec(),
+        &options.newton(),
+        &mut stats,
+    ) {
+        Ok(Round::Converged(found)) if is_stable(&multipliers(square(&found.monodromy))) => {
+            Some(pair(&found.start))
         }
         _ => None,
     }
 }
 
-/// A converged orbit: start, iterations, residual, monodromy matrix.
-type Found = ([f64; 2], usize, f64, [[f64; 2]; 2]);
-
-/// How a round of Newton's method on the period map ended.
-enum Newton {
-    /// At a fixed point.
-    Converged(Found),
-    /// Without convergence after `iterations`, at the relative residual `residual`.
-    Stalled {
-        last: [f64; 2],
-        iterations: usize,
-        residual: f64,
-    },
-    /// An iterate's period left the admissible travel (lock-up or a frame).
-    LeftTravel {
-        last: [f64; 2],
-        cause: AnalysisError,
-    },
+/// The two states of the elastic model as an array.
+fn pair(x: &[f64]) -> [f64; 2] {
+    [x[0], x[1]]
 }
 
-/// One round of Newton's method on the period map from x.
-fn newton(
-    model: &Model,
-    drive: &Drive,
-    period: f64,
-    mut x: [f64; 2],
-    options: &ShootingOptions,
-    stats: &mut RunStats,
-) -> Result<Newton, AnalysisError> {
-    let a = model.actuator();
-    let l0 = a.geometry().support_length();
-    let (lo, hi) = a.evaluable_travel();
-    let vscale = l0 * TAU / period;
-    let mut residual = f64::INFINITY;
-    let mut stopping = Stopping::new(options.tolerance, options.solver.rtol, options.solver.atol);
-    for it in 1..=options.max_iterations {
-        let map = match flow_map(model, drive, 0.0, x, period, &options.solver) {
-            Ok(m) => m,
-            Err(e) => {
-                let e = AnalysisError::from(e);
-                // A guess whose period leaves the admissible travel (lock-up) is not an orbit.
-                if e.is_outside_travel() {
-                    return Ok(Newton::LeftTravel { last: x, cause: e });
-                }
-                return Err(e);
-            }
-        };
-        *stats = *stats + map.stats;
-        let r = [map.state[0] - x[0], map.state[1] - x[1]];
-        residual = (r[0] / l0).abs().max((r[1] / vscale).abs());
-        let j = map.jacobian;
-        let scales = |i: usize| if i == 0 { l0 } else { vscale };
-        if stopping.converged(residual, &x, &map.state, scales) {
-            return Ok(Newton::Converged((x, it, residual, j)));
-        }
-        // (J − I) δ = −r.
-        let (a11, a12, a21, a22) = (j[0][0] - 1.0, j[0][1], j[1][0], j[1][1] - 1.0);
-        let det = a11 * a22 - a12 * a21;
-        if det == 0.0 || !det.is_finite() {
-            return Ok(Newton::Stalled {
-                last: x,
-                iterations: it,
-                residual,
-            });
-        }
-        let mut dx = [
-            (-r[0] * a22 + r[1] * a12) / det,
-            (-a11 * r[1] + a21 * r[0]) / det,
-        ];
-        // Damp steps that would jump more than a quarter of the travel.
-        let limit = 0.25 * (hi - lo);
-        if dx[0].abs() > limit {
-            let s = limit / dx[0].abs();
-            dx = [dx[0] * s, dx[1] * s];
-        }
-        x = [(x[0] + dx[0]).clamp(lo, hi), x[1] + dx[1]];
+/// A 2 × 2 matrix given by rows as an array.
+fn square(j: &[Vec<f64>]) -> [[f64; 2]; 2] {
+    [pair(&j[0]), pair(&j[1])]
+}
+
+/// The elastic film's period map: the state (D, Ḋ), the residual of D scaled by L0 and of Ḋ
+/// by L0 ω, its runs stopping only at a frame.
+impl PeriodicModel for Model {
+    fn states(&self) -> usize {
+        2
     }
-    Ok(Newton::Stalled {
-        last: x,
-        iterations: options.max_iterations,
-        residual,
-    })
-}
 
-/// Integrates from x over `duration` (a whole number of periods) and returns the end state.
-fn settle(
-    model: &Model,
-    drive: &Drive,
-    x: [f64; 2],
-    duration: f64,
-    period: f64,
-    options: &ShootingOptions,
-    stats: &mut RunStats,
-) -> Result<[f64; 2], AnalysisError> {
-    let n = (duration / period).ceil();
-    let run = run_from(model, drive, x, vec![0.0, n * period], options)?;
-    *stats = *stats + run.stats;
-    end_state(&run, options.solver.method.name())
-}
-
-/// The last state of a run by `solver` that must not stop early.
-fn end_state(run: &Trajectory, solver: &'static str) -> Result<[f64; 2], AnalysisError> {
-    if let Some(event) = run.event {
-        return Err(AnalysisError::TransientStopped(event));
+    fn scale(&self, i: usize, period: f64) -> f64 {
+        let l0 = self.actuator().geometry().support_length();
+        if i == 0 { l0 } else { l0 * TAU / period }
     }
-    match (run.position.last(), run.velocity.last()) {
-        (Some(&d), Some(&v)) => Ok([d, v]),
-        // Every run records its start, so a run without samples means the solver gave none.
-        _ => Err(AnalysisError::Dynamics(DynamicsError::Solver {
-            solver,
-            time: 0.0,
-            message: "the run recorded no sample".into(),
-        })),
+
+    fn travel(&self) -> (f64, f64) {
+        self.actuator().evaluable_travel()
+    }
+
+    fn period_map(
+        &self,
+        drive: &Drive,
+        x: &[f64],
+        duration: f64,
+        solver: &SolverOptions,
+    ) -> Result<PeriodMap, AnalysisError> {
+        let map = flow_map(self, drive, 0.0, pair(x), duration, solver)?;
+        Ok(PeriodMap {
+            state: map.state.to_vec(),
+            jacobian: map.jacobian.iter().map(|row| row.to_vec()).collect(),
+            stats: map.stats,
+        })
+    }
+
+    fn advance(
+        &self,
+        drive: &Drive,
+        x: &[f64],
+        duration: f64,
+        solver: &SolverOptions,
+    ) -> Result<(Vec<f64>, RunStats), AnalysisError> {
+        let run = run_from(self, drive, pair(x), vec![0.0, duration], solver)?;
+        Ok((last_state(&run, solver)?.to_vec(), run.stats))
+    }
+
+    fn decay_time(&self, frequency: f64) -> f64 {
+        2.0 * self.mass() / self.damping().at_frequency(frequency).max(1e-12)
     }
 }
 
@@ -376,14 +307,14 @@ fn run_from(
     drive: &Drive,
     x: [f64; 2],
     times: Vec<f64>,
-    options: &ShootingOptions,
+    solver: &SolverOptions,
 ) -> Result<dea_dynamics::Trajectory, AnalysisError> {
     Ok(simulate(
         model,
         drive,
         &Sampling::Times(times),
         &SimulationOptions {
-            solver: options.solver,
+            solver: *solver,
             initial: Some(x),
             events: dea_dynamics::Events {
                 frames: true,
@@ -413,7 +344,7 @@ pub(crate) fn sample_orbit(
     let n = options.samples;
     #[allow(clippy::cast_precision_loss)]
     let times: Vec<f64> = (0..=n).map(|i| period * i as f64 / n as f64).collect();
-    let run = run_from(model, drive, x, times, options)?;
+    let run = run_from(model, drive, x, times, &options.solver)?;
     if let Some(event) = run.event {
         return Err(AnalysisError::TransientStopped(event));
     }

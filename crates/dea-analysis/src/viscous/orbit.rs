@@ -12,11 +12,9 @@
 use std::f64::consts::TAU;
 
 use dea_dynamics::{
-    Drive, RunStats, Sampling, SimulationOptions, SolverOptions, ViscousModel, simulate_viscous,
-    viscous_flow_map,
+    Drive, Events, RunStats, Sampling, SimulationOptions, SolverOptions, ViscousModel,
+    simulate_viscous, viscous_flow_map,
 };
-use faer::Mat;
-use faer::linalg::solvers::Solve;
 use serde::{Deserialize, Serialize};
 
 use super::harmonic::ViscousHarmonicOrbit;
@@ -25,9 +23,9 @@ use crate::AnalysisError;
 use crate::extremes::sampled_extremes;
 use crate::failure::{FailureOptions, check_below_failure};
 use crate::forcing::SineForcing;
+use crate::periodic::{NewtonOptions, PeriodMap, PeriodicModel, fixed_point, last_state};
 use crate::response::SteadyAccuracy;
 use crate::statics::{EquilibriumOptions, equilibrium};
-use crate::stopping::Stopping;
 
 /// Options of viscous shooting.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -124,7 +122,7 @@ pub fn viscous_orbit(
         &FailureOptions::default(),
     )?;
     let period = forcing.period();
-    let mut x = match guess {
+    let x = match guess {
         Some(g) => g.to_vec(),
         None => {
             let rms = forcing.drive().rms_voltage();
@@ -134,68 +132,103 @@ pub fn viscous_orbit(
             x
         }
     };
-    let n = x.len();
-    let l0 = a.geometry().support_length();
-    let (lo, hi) = a.evaluable_travel();
-    let vscale = l0 * TAU / period;
     let mut stats = RunStats::default();
-    let mut residual = f64::INFINITY;
-    let mut stopping = Stopping::new(options.tolerance, options.solver.rtol, options.solver.atol);
-    let scales = |i: usize| match i {
-        0 => l0,
-        1 => vscale,
-        _ => 1.0,
+    let newton = NewtonOptions {
+        solver: options.solver,
+        tolerance: options.tolerance,
+        max_iterations: options.max_iterations,
     };
-    for it in 1..=options.max_iterations {
-        let map = viscous_flow_map(viscous, &drive, 0.0, &x, period, &options.solver)?;
-        stats = stats + map.stats;
-        let r: Vec<f64> = map.state.iter().zip(&x).map(|(p, q)| p - q).collect();
-        residual = (r[0] / l0)
-            .abs()
-            .max((r[1] / vscale).abs())
-            .max(r[2..].iter().fold(0.0, |m, v| m.max(v.abs())));
-        let j = Mat::<f64>::from_fn(n, n, |r_, c| {
-            map.jacobian[r_][c] - if r_ == c { 1.0 } else { 0.0 }
-        });
-        if stopping.converged(residual, &x, &map.state, scales) {
-            let moduli = monodromy_moduli(&map.jacobian)?;
-            let (amplitude, mean, cost) = sample(viscous, &drive, &x, period, options)?;
-            stats = stats + cost;
-            return Ok(ViscousOrbit {
-                frequency: forcing.frequency(),
-                period,
-                stable: moduli.first().is_some_and(|m| *m < 1.0),
-                multipliers: moduli,
-                start: x,
-                amplitude,
-                mean,
-                iterations: it,
-                stats,
-                accuracy: None,
-            });
-        }
-        let rhs = Mat::<f64>::from_fn(n, 1, |i, _| -r[i]);
-        let dx = j.partial_piv_lu().solve(&rhs);
-        let mut step: Vec<f64> = (0..n).map(|i| dx[(i, 0)]).collect();
-        if step.iter().any(|v| !v.is_finite()) {
-            break;
-        }
-        // Damp steps that would jump more than a quarter of the travel.
-        let limit = 0.25 * (hi - lo);
-        if step[0].abs() > limit {
-            let s = limit / step[0].abs();
-            step.iter_mut().for_each(|v| *v *= s);
-        }
-        for (xi, s) in x.iter_mut().zip(&step) {
-            *xi += s;
-        }
-        x[0] = x[0].clamp(lo, hi);
-    }
-    Err(AnalysisError::NoPeriodicOrbit {
+    let found = fixed_point(
+        viscous,
+        &drive,
+        forcing.frequency(),
+        period,
+        x,
+        &newton,
+        &mut stats,
+    )?;
+    let moduli = monodromy_moduli(&found.monodromy)?;
+    let (amplitude, mean, cost) = sample(viscous, &drive, &found.start, period, options)?;
+    Ok(ViscousOrbit {
         frequency: forcing.frequency(),
-        iterations: options.max_iterations,
-        residual,
+        period,
+        stable: moduli.first().is_some_and(|m| *m < 1.0),
+        multipliers: moduli,
+        start: found.start,
+        amplitude,
+        mean,
+        iterations: found.iterations,
+        stats: stats + cost,
+        accuracy: None,
     })
+}
+
+/// The viscous film's period map: the state (D, Ḋ, z), the residual of D scaled by L0, of Ḋ
+/// by L0 ω and of z as it is (z is a logarithmic strain), its runs stopping only at a frame.
+impl PeriodicModel for ViscousModel {
+    fn states(&self) -> usize {
+        2 + self.internal_states()
+    }
+
+    fn scale(&self, i: usize, period: f64) -> f64 {
+        let l0 = self.model().actuator().geometry().support_length();
+        match i {
+            0 => l0,
+            1 => l0 * TAU / period,
+            _ => 1.0,
+        }
+    }
+
+    fn travel(&self) -> (f64, f64) {
+        self.model().actuator().evaluable_travel()
+    }
+
+    fn period_map(
+        &self,
+        drive: &Drive,
+        x: &[f64],
+        duration: f64,
+        solver: &SolverOptions,
+    ) -> Result<PeriodMap, AnalysisError> {
+        let map = viscous_flow_map(self, drive, 0.0, x, duration, solver)?;
+        Ok(PeriodMap {
+            state: map.state,
+            jacobian: map.jacobian,
+            stats: map.stats,
+        })
+    }
+
+    fn advance(
+        &self,
+        drive: &Drive,
+        x: &[f64],
+        duration: f64,
+        solver: &SolverOptions,
+    ) -> Result<(Vec<f64>, RunStats), AnalysisError> {
+        let run = simulate_viscous(
+            self,
+            drive,
+            &Sampling::Times(vec![0.0, duration]),
+            &SimulationOptions {
+                initial: Some([x[0], x[1]]),
+                solver: *solver,
+                events: Events {
+                    frames: true,
+                    failure: false,
+                },
+            },
+            Some(&x[2..]),
+        )?;
+        let mut end = last_state(&run.trajectory, solver)?.to_vec();
+        // The internal states are recorded with every sample of D.
+        end.extend_from_slice(run.internal.last().map_or(&[][..], Vec::as_slice));
+        Ok((end, run.trajectory.stats))
+    }
+
+    fn decay_time(&self, frequency: f64) -> f64 {
+        let model = self.model();
+        2.0 * model.mass() / model.damping().at_frequency(frequency).max(1e-12)
+    }
 }
 
 /// Amplitude and mean of the orbit from `x` over one period.

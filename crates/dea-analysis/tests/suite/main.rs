@@ -8,6 +8,7 @@ mod continuation;
 mod extremes;
 mod large_drives;
 mod options;
+mod reference_models;
 mod steady_accuracy;
 mod traced;
 mod viscous;
