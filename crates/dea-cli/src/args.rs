@@ -342,10 +342,7 @@ impl MethodArg {
         use dea_analysis::harmonic::Harmonics;
         use dea_analysis::response::SteadyMethod;
         let harmonics = Harmonics::new(harmonics).map_err(|p| {
-            CliError::Input(format!(
-                "invalid --harmonics {harmonics}: must be {}",
-                p.requirement
-            ))
+            CliError::invalid("harmonics", harmonics, format!("must be {}", p.requirement))
         })?;
         Ok(match self {
             Self::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
@@ -367,16 +364,21 @@ pub fn response_method(
     if let Some(t) = tolerance
         && !(t.is_finite() && (STEADY_TOLERANCE_FLOOR..1.0).contains(&t))
     {
-        return Err(CliError::Input(format!(
-            "invalid --tolerance {t}: must be a relative error of at least {STEADY_TOLERANCE_FLOOR:e} \
-             (the floor that double precision delivers for an amplitude and mean) and below 1"
-        )));
+        return Err(CliError::invalid(
+            "tolerance",
+            t,
+            format!(
+                "must be a relative error of at least {STEADY_TOLERANCE_FLOOR:e} (the floor that \
+                 double precision delivers for an amplitude and mean) and below 1"
+            ),
+        ));
     }
     let chosen = method.is_some() || harmonics.is_some();
     match tolerance.or(scene_tolerance.filter(|_| !chosen)) {
-        Some(_) if chosen => Err(CliError::Input(
-            "invalid --tolerance beside --method/--harmonics: give one or the other".into(),
-        )),
+        Some(_) if chosen => Err(CliError::Conflict {
+            flag: "tolerance",
+            other: "--method/--harmonics",
+        }),
         Some(t) => Ok(SteadyMethod::Tolerance(t)),
         None => method
             .unwrap_or(MethodArg::HarmonicBalance)
@@ -413,8 +415,7 @@ pub enum ParameterArg {
 /// A range START:STOP:N: N ≥ 1 points from START to STOP, both included (the scene's range
 /// rule, [`dea_scene::values::parse_range`]).
 pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
-    dea_scene::values::parse_range(&format!("--{name}"), text)
-        .map_err(|e| CliError::Input(e.detail()))
+    dea_scene::values::parse_range(&format!("--{name}"), text).map_err(CliError::InvalidRange)
 }
 
 /// Φac, Φdc or f of a drive command (`name`: amplitude, bias or frequency, the flag's name and
@@ -422,7 +423,7 @@ pub fn parse_range(name: &str, text: &str) -> Result<Vec<f64>, CliError> {
 /// `fallback` (Φdc's 0 V); with none of them an input error (exit 2) naming both.
 pub(crate) fn drive_arg(
     scene: &dea_scene::Scene,
-    name: &str,
+    name: &'static str,
     flag: Option<f64>,
     fallback: Option<f64>,
 ) -> Result<f64, CliError> {
@@ -435,18 +436,17 @@ pub(crate) fn drive_arg(
     };
     match flag.or(from_scene).or(fallback) {
         Some(v) => finite_arg(name, v),
-        None => Err(CliError::Input(format!(
-            "missing --{name}: give it, or drive.{name} in the scene"
-        ))),
+        None => Err(CliError::MissingFlag {
+            flag: name,
+            why: format!("give it, or drive.{name} in the scene"),
+        }),
     }
 }
 
-pub(crate) fn finite_arg(name: &str, v: f64) -> Result<f64, CliError> {
+pub(crate) fn finite_arg(name: &'static str, v: f64) -> Result<f64, CliError> {
     if v.is_finite() {
         Ok(v)
     } else {
-        Err(CliError::Input(format!(
-            "invalid --{name} {v}: must be finite"
-        )))
+        Err(CliError::invalid(name, v, "must be finite"))
     }
 }

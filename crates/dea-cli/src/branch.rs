@@ -37,9 +37,7 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
     let (from, to) = (finite_arg("from", a.from)?, finite_arg("to", a.to)?);
     #[allow(clippy::float_cmp)] // a branch of one point, exactly
     if from == to {
-        return Err(CliError::Input(format!(
-            "invalid --to {to}: must differ from --from"
-        )));
+        return Err(CliError::invalid("to", to, "must differ from --from"));
     }
     let method = a.method.steady_method(a.harmonics)?;
     let model = s.model()?;
@@ -59,9 +57,7 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
         ParameterArg::Frequency => {
             for (name, v) in [("from", from), ("to", to)] {
                 if v <= 0.0 {
-                    return Err(CliError::Input(format!(
-                        "invalid --{name} {v}: a frequency must be above 0 Hz"
-                    )));
+                    return Err(CliError::invalid(name, v, "a frequency must be above 0 Hz"));
                 }
             }
             let r = traced_response(&model, &drive, (from, to), &options)?;
@@ -69,14 +65,17 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, CliError> {
         }
         ParameterArg::Amplitude | ParameterArg::Bias => {
             let Some(f) = a.frequency else {
-                return Err(CliError::Input(
-                    "missing --frequency: a branch in Φac or Φdc needs the drive frequency".into(),
-                ));
+                return Err(CliError::MissingFlag {
+                    flag: "frequency",
+                    why: "a branch in Φac or Φdc needs the drive frequency".into(),
+                });
             };
             if !(f.is_finite() && f > 0.0) {
-                return Err(CliError::Input(format!(
-                    "invalid --frequency {f}: must be finite and above 0 Hz"
-                )));
+                return Err(CliError::invalid(
+                    "frequency",
+                    f,
+                    "must be finite and above 0 Hz",
+                ));
             }
             let parameter = if a.parameter == ParameterArg::Amplitude {
                 DriveParameter::Amplitude

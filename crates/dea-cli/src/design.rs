@@ -38,13 +38,16 @@ pub fn fit(
         drive.frequency,
     )
     .map_err(|e| match e {
-        SceneError::Missing { key, why } => CliError::Input(format!("{why}: give --{key}")),
+        SceneError::Missing { key, why } => CliError::NeedsFlag {
+            flag: key.to_string(),
+            why: why.to_string(),
+        },
         other => other.into(),
     })?;
     let [x, y] = measured.header();
     let f = fit_of(scene, keys, &measured).map_err(|e| match e {
         FitError::Input(s) => CliError::Scene(s),
-        other => CliError::Compute(other.to_string()),
+        other => CliError::Fit(other),
     })?;
     let mut parameters = serde_json::Map::new();
     for (k, v) in &f.parameters {
@@ -114,18 +117,19 @@ pub fn optimise(
             target: drive.target,
         })
         .map_err(|e| match e {
-            SceneError::Missing { key, .. } => {
-                CliError::Input(format!("the objective {} needs --{key}", name.name()))
-            }
+            SceneError::Missing { key, .. } => CliError::ObjectiveNeeds {
+                objective: name.name(),
+                flag: key.to_string(),
+            },
             SceneError::Invalid { key, value, .. } => {
-                CliError::Input(format!("invalid --{key} {value}: must be finite"))
+                CliError::invalid(key, value, "must be finite")
             }
             other => other.into(),
         })?;
     let boxes = vary
         .iter()
         .map(|v| {
-            let bad = || CliError::Input(format!("invalid --vary {v}: must be KEY=LO:HI"));
+            let bad = || CliError::invalid("vary", v, "must be KEY=LO:HI");
             let (key, range) = v.split_once('=').ok_or_else(bad)?;
             let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
             let (low, high) = (
@@ -141,7 +145,7 @@ pub fn optimise(
         .collect::<Result<Vec<_>, CliError>>()?;
     let o = optimise_of(scene, &boxes, goal, margin, starts).map_err(|e| match e {
         OptimiseError::Input(s) => CliError::Scene(s),
-        other => CliError::Compute(other.to_string()),
+        other => CliError::Optimise(other),
     })?;
     let mut parameters = serde_json::Map::new();
     for (k, v) in &o.parameters {

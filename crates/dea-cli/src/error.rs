@@ -1,7 +1,13 @@
 //! The command's error, with its exit status, and the mapping of library errors onto it.
 
+use std::path::PathBuf;
+
 use dea_analysis::AnalysisError;
-use dea_dynamics::DynamicsError;
+use dea_dynamics::{DynamicsError, Event};
+use dea_scene::RunError;
+use dea_scene::fit::FitError;
+use dea_scene::optimise::OptimiseError;
+use dea_scene::report::ReportError;
 use thiserror::Error;
 
 use crate::SceneError;
@@ -9,12 +15,107 @@ use crate::SceneError;
 /// A failure of the command, with its exit status.
 #[derive(Debug, Error)]
 pub enum CliError {
-    /// Bad input on the command line: exit status 2.
-    #[error("{0}")]
-    Input(String),
-    /// No answer, or the output could not be written: exit status 1.
-    #[error("{0}")]
-    Compute(String),
+    /// A flag's value the command cannot take: exit status 2.
+    #[error("invalid --{flag} {value}: {expected}")]
+    InvalidFlag {
+        /// The flag, without its dashes.
+        flag: String,
+        /// The value given, as given.
+        value: String,
+        /// What it must be ("must be finite").
+        expected: String,
+    },
+    /// A range flag's value that the scene's range rule refuses: exit status 2.
+    #[error("{}", .0.detail())]
+    InvalidRange(SceneError),
+    /// Two flags that exclude each other: exit status 2.
+    #[error("invalid --{flag} beside {other}: give one or the other")]
+    Conflict {
+        /// The flag refused.
+        flag: &'static str,
+        /// The flags it excludes, as the user types them.
+        other: &'static str,
+    },
+    /// A flag the question needs, which neither the command line nor the scene gives: exit
+    /// status 2.
+    #[error("missing --{flag}: {why}")]
+    MissingFlag {
+        /// The flag, without its dashes.
+        flag: &'static str,
+        /// Why it is needed, or where else it may come from.
+        why: String,
+    },
+    /// A value the question needs, which the command line must give: exit status 2.
+    #[error("{why}: give --{flag}")]
+    NeedsFlag {
+        /// The flag, without its dashes.
+        flag: String,
+        /// What needs it.
+        why: String,
+    },
+    /// An objective's operating point lacks a flag: exit status 2.
+    #[error("the objective {objective} needs --{flag}")]
+    ObjectiveNeeds {
+        /// The objective, as `--objective` names it.
+        objective: &'static str,
+        /// The flag, without its dashes.
+        flag: String,
+    },
+    /// `--csv` for a subcommand that has no table: exit status 2.
+    #[error("this subcommand has no CSV form")]
+    NoCsv,
+    /// `--output` could not be written: exit status 2.
+    #[error("cannot write {}: {source}", .path.display())]
+    Write {
+        /// The path given.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The run's directory could not be written: exit status 2 where the directory is refused
+    /// (it exists and is not empty, or is not a directory), 1 otherwise.
+    #[error("cannot write the run to {}: {source}", .out.display())]
+    WriteRun {
+        /// The directory given.
+        out: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Standard output could not be written: exit status 1.
+    #[error("cannot write to stdout: {0}")]
+    Stdout(std::io::Error),
+    /// The result could not be encoded as JSON: exit status 1.
+    #[error("cannot encode the result: {0}")]
+    Encode(#[from] serde_json::Error),
+    /// A run stopped at an event where the question needs the whole run: exit status 1.
+    #[error(
+        "the run stopped at t = {} s: {:?} at D = {} m, Phi = {} V",
+        .0.time, .0.kind, .0.position, .0.voltage
+    )]
+    RunStopped(Event),
+    /// A fit without an answer: exit status 1 (its refusals of input are [`CliError::Scene`]).
+    #[error(transparent)]
+    Fit(FitError),
+    /// An optimisation without an answer: exit status 1 (its refusals of input are
+    /// [`CliError::Scene`]).
+    #[error(transparent)]
+    Optimise(OptimiseError),
+    /// A study of `dea run` failed, and nothing was written: exit status 1.
+    #[error("{0}; nothing was written (--keep-going writes the studies that finish)")]
+    StudyFailed(RunError),
+    /// With `--keep-going`, a study failed and the others were written: exit status 1.
+    #[error("study {study:?} failed: {error}; the other studies are in {}", .out.display())]
+    StudiesFailed {
+        /// The first study that failed.
+        study: String,
+        /// Its error, as the run's summary records it.
+        error: String,
+        /// Where the others are.
+        out: PathBuf,
+    },
+    /// The files of a run could not be made: exit status 1.
+    #[error(transparent)]
+    Report(#[from] ReportError),
     /// The scene (or a key of it) is invalid, or lacks what the question needs: exit status 2.
     #[error(transparent)]
     Scene(SceneError),
@@ -36,9 +137,41 @@ impl CliError {
     #[must_use]
     pub fn is_input(&self) -> bool {
         match self {
-            CliError::Input(_) | CliError::Scene(_) => true,
-            CliError::Compute(_) => false,
+            CliError::InvalidFlag { .. }
+            | CliError::InvalidRange(_)
+            | CliError::Conflict { .. }
+            | CliError::MissingFlag { .. }
+            | CliError::NeedsFlag { .. }
+            | CliError::ObjectiveNeeds { .. }
+            | CliError::NoCsv
+            | CliError::Write { .. }
+            | CliError::Scene(_) => true,
+            CliError::WriteRun { source, .. } => matches!(
+                source.kind(),
+                std::io::ErrorKind::AlreadyExists | std::io::ErrorKind::InvalidInput
+            ),
+            CliError::Stdout(_)
+            | CliError::Encode(_)
+            | CliError::RunStopped(_)
+            | CliError::Fit(_)
+            | CliError::Optimise(_)
+            | CliError::StudyFailed(_)
+            | CliError::StudiesFailed { .. }
+            | CliError::Report(_) => false,
             CliError::Analysis(e) => refuses_an_argument(e),
+        }
+    }
+
+    /// `flag`'s `value`, refused: it must be `expected`.
+    pub(crate) fn invalid(
+        flag: impl Into<String>,
+        value: impl ToString,
+        expected: impl Into<String>,
+    ) -> Self {
+        CliError::InvalidFlag {
+            flag: flag.into(),
+            value: value.to_string(),
+            expected: expected.into(),
         }
     }
 }

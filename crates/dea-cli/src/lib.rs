@@ -221,9 +221,11 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             if let Some(t) = tolerance
                 && !(t.is_finite() && *t > 0.0)
             {
-                return Err(CliError::Input(format!(
-                    "invalid --tolerance {t}: must be a finite positive error in D, in m"
-                )));
+                return Err(CliError::invalid(
+                    "tolerance",
+                    t,
+                    "must be a finite positive error in D, in m",
+                ));
             }
             let s = read_scene(scene)?;
             let sine = Sine {
@@ -252,24 +254,25 @@ pub fn sequential_dense_algebra() {
 pub fn main_with(cli: &Cli) -> u8 {
     let result = run(&cli.command).and_then(|out| {
         let text = if cli.csv {
-            out.csv
-                .map(Csv::text)
-                .ok_or_else(|| CliError::Input("this subcommand has no CSV form".into()))?
+            out.csv.map(Csv::text).ok_or(CliError::NoCsv)?
         } else {
-            let mut s = serde_json::to_string_pretty(&out.json)
-                .map_err(|e| CliError::Compute(e.to_string()))?;
+            let mut s = serde_json::to_string_pretty(&out.json)?;
             s.push('\n');
             s
         };
         match &cli.output {
-            Some(path) => write_atomically(path, text.as_bytes())
-                .map_err(|e| CliError::Input(format!("cannot write {}: {e}", path.display()))),
+            Some(path) => {
+                write_atomically(path, text.as_bytes()).map_err(|source| CliError::Write {
+                    path: path.clone(),
+                    source,
+                })
+            }
             None => {
                 let mut stdout = std::io::stdout().lock();
                 stdout
                     .write_all(text.as_bytes())
                     .and_then(|()| stdout.flush())
-                    .map_err(|e| CliError::Compute(format!("cannot write to stdout: {e}")))
+                    .map_err(CliError::Stdout)
             }
         }
     });

@@ -39,7 +39,7 @@ impl From<String> for Csv {
 }
 
 pub(crate) fn to_json(v: &impl Serialize) -> Result<serde_json::Value, CliError> {
-    serde_json::to_value(v).map_err(|e| CliError::Compute(format!("cannot encode the result: {e}")))
+    Ok(serde_json::to_value(v)?)
 }
 
 pub(crate) fn csv_table(header: &str, rows: impl Iterator<Item = Vec<String>>) -> String {

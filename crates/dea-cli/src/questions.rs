@@ -391,10 +391,7 @@ pub fn simulate(
         }
     };
     if let Some(ev) = run.event {
-        return Err(CliError::Compute(format!(
-            "the run stopped at t = {} s: {:?} at D = {} m, Phi = {} V",
-            ev.time, ev.kind, ev.position, ev.voltage
-        )));
+        return Err(CliError::RunStopped(ev));
     }
     let d0 = model.actuator().reference_position();
     let disp: Vec<f64> = run.position.iter().map(|d| d - d0).collect();

@@ -11,11 +11,10 @@ use dea_scene::report::{Failed, run_files};
 
 use crate::{CliError, Output};
 
-fn io_error(out: &Path, e: &std::io::Error) -> CliError {
-    let m = format!("cannot write the run to {}: {e}", out.display());
-    match e.kind() {
-        std::io::ErrorKind::AlreadyExists | std::io::ErrorKind::InvalidInput => CliError::Input(m),
-        _ => CliError::Compute(m),
+fn io_error(out: &Path, source: std::io::Error) -> CliError {
+    CliError::WriteRun {
+        out: out.to_path_buf(),
+        source,
     }
 }
 
@@ -41,7 +40,7 @@ pub fn run_scene(
     keep_going: bool,
 ) -> Result<Output, CliError> {
     let plans = engine::plans(s, only)?;
-    check_directory(out).map_err(|e| io_error(out, &e))?;
+    check_directory(out).map_err(|e| io_error(out, e))?;
     let total: usize = plans.iter().map(engine::Plan::size).sum();
     let bar = std::io::stderr().is_terminal().then(|| {
         let b = indicatif::ProgressBar::new(total as u64);
@@ -77,9 +76,7 @@ pub fn run_scene(
                 }
                 return Err(match e {
                     RunError::Scene(e) => e.into(),
-                    RunError::Failed { .. } => CliError::Compute(format!(
-                        "{e}; nothing was written (--keep-going writes the studies that finish)"
-                    )),
+                    RunError::Failed { .. } => CliError::StudyFailed(e),
                 });
             }
         }
@@ -87,17 +84,16 @@ pub fn run_scene(
     if let Some(b) = &bar {
         b.finish_and_clear();
     }
-    let files = run_files(label, &results, &failed).map_err(CliError::Compute)?;
+    let files = run_files(label, &results, &failed)?;
     let names: Vec<String> = files.iter().map(|f| f.name.clone()).collect();
     let files: Vec<(String, Vec<u8>)> = files.into_iter().map(|f| (f.name, f.bytes)).collect();
-    write_directory(out, &files).map_err(|e| io_error(out, &e))?;
+    write_directory(out, &files).map_err(|e| io_error(out, e))?;
     if let Some(f) = failed.first() {
-        return Err(CliError::Compute(format!(
-            "study {:?} failed: {}; the other studies are in {}",
-            f.name,
-            f.error,
-            out.display()
-        )));
+        return Err(CliError::StudiesFailed {
+            study: f.name.clone(),
+            error: f.error.clone(),
+            out: out.to_path_buf(),
+        });
     }
     Ok(Output {
         json: serde_json::json!({

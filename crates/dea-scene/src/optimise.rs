@@ -189,7 +189,48 @@ pub enum OptimiseError {
     Input(#[from] SceneError),
     /// No design of the box meets the margin and is valid (exit 1).
     #[error("no design in the box is valid and meets the margin: {0}")]
-    Infeasible(String),
+    Infeasible(NoDesign),
+}
+
+/// Why a search of the box found no design.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum NoDesign {
+    /// No start of an optimisation ended on a valid design above the margin.
+    #[error(
+        "none of {starts} starts ended on a valid design with a first failure at least {margin} times the operating voltage"
+    )]
+    BelowMargin {
+        /// COBYLA starts.
+        starts: usize,
+        /// The margin K on the operating voltage.
+        margin: f64,
+    },
+    /// No start found an end of a Pareto front (`end`: which end).
+    #[error(
+        "{end}: none of {starts} starts ended on a valid design with a first failure above the operating voltage"
+    )]
+    NoEnd {
+        /// "the best design for the objective" or "the design of the largest critical voltage".
+        end: &'static str,
+        /// COBYLA starts.
+        starts: usize,
+    },
+    /// No start of a front's point found a valid design above its floor.
+    #[error("no valid design of {starts} starts fails above {floor} V")]
+    BelowFloor {
+        /// COBYLA starts.
+        starts: usize,
+        /// The floor on the first failure voltage, in V.
+        floor: f64,
+    },
+    /// The front's most robust design has no value of the objective.
+    #[error(
+        "the design of the largest critical voltage ({critical_voltage} V) has no answer for the objective"
+    )]
+    NoObjective {
+        /// Its first failure voltage, in V.
+        critical_voltage: f64,
+    },
 }
 
 /// The value a failed evaluation counts as: far worse than any design.
@@ -351,11 +392,8 @@ pub fn optimise(
     check_box(scene, vary)?;
     check_margin(margin)?;
     let floor = objective.operating_voltage().map(|v| margin * v);
-    search(scene, vary, objective, floor, starts).map_err(|starts| {
-        OptimiseError::Infeasible(format!(
-            "none of {starts} starts ended on a valid design with a first failure at least {margin} times the operating voltage"
-        ))
-    })
+    search(scene, vary, objective, floor, starts)
+        .map_err(|starts| OptimiseError::Infeasible(NoDesign::BelowMargin { starts, margin }))
 }
 
 /// The best design for `objective` whose first failure voltage is at least `floor` (V), from

@@ -14,7 +14,9 @@
 
 use rayon::prelude::*;
 
-use crate::optimise::{Objective, OptimiseError, Optimum, Vary, check_box, judged, search};
+use crate::optimise::{
+    NoDesign, Objective, OptimiseError, Optimum, Vary, check_box, judged, search,
+};
 use crate::{Scene, SceneError};
 
 /// The most points a front may have.
@@ -26,7 +28,7 @@ pub struct ParetoPoint {
     /// The floor on the first failure voltage, in V.
     pub floor: f64,
     /// The best design above the floor, or why there is none.
-    pub optimum: Result<Optimum, String>,
+    pub optimum: Result<Optimum, NoDesign>,
     /// Whether another point of the front is at least as good on both counts and better on
     /// one.
     pub dominated: bool,
@@ -55,18 +57,14 @@ pub fn pareto_front(
     check_box(scene, vary)?;
     check(objective, floors)?;
     let base = objective.operating_voltage();
-    let infeasible = |what: &'static str| {
-        move |starts: usize| {
-            OptimiseError::Infeasible(format!(
-                "{what}: none of {starts} starts ended on a valid design with a first failure above the operating voltage"
-            ))
-        }
+    let infeasible = |end: &'static str| {
+        move |starts| OptimiseError::Infeasible(NoDesign::NoEnd { end, starts })
     };
     let at = |floor: f64| base.map_or(floor, |b| floor.max(b));
     let searched = |floor: f64| ParetoPoint {
         floor,
         optimum: search(scene, vary, objective, Some(at(floor)), starts)
-            .map_err(|starts| format!("no valid design of {starts} starts fails above {floor} V")),
+            .map_err(|starts| NoDesign::BelowFloor { starts, floor }),
         dominated: false,
     };
     let mut points: Vec<ParetoPoint> = match floors {
@@ -102,11 +100,8 @@ pub fn pareto_front(
                     .chain(inner)
                     .chain(std::iter::once(ParetoPoint {
                         floor: hi,
-                        optimum: top.ok_or_else(|| {
-                            format!(
-                                "the design of the largest critical voltage ({hi} V) has no {}",
-                                "answer for the objective"
-                            )
+                        optimum: top.ok_or(NoDesign::NoObjective {
+                            critical_voltage: hi,
                         }),
                         dominated: false,
                     }))

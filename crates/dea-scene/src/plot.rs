@@ -3,6 +3,11 @@
 
 use plotters::prelude::*;
 
+/// A chart that plotters could not draw: the SVG backend's error, kept as the value it is.
+#[derive(Debug, thiserror::Error)]
+#[error("cannot draw the chart: {0}")]
+pub struct DrawError(#[from] DrawingAreaErrorKind<std::io::Error>);
+
 /// How a series is drawn.
 #[derive(Clone, Copy)]
 pub enum Mark {
@@ -114,11 +119,11 @@ pub fn chart(
     x_label: &str,
     y_label: &str,
     series: &[Series],
-) -> Result<String, String> {
+) -> Result<String, DrawError> {
     let mut svg = String::new();
     {
         let root = SVGBackend::with_string(&mut svg, (800, 560)).into_drawing_area();
-        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        root.fill(&WHITE)?;
         let xr = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.0)));
         let yr = range(series.iter().flat_map(|s| s.points.iter().map(|p| p.1)));
         let mut c = ChartBuilder::on(&root)
@@ -126,14 +131,12 @@ pub fn chart(
             .margin(16)
             .x_label_area_size(48)
             .y_label_area_size(72)
-            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)
-            .map_err(|e| e.to_string())?;
+            .build_cartesian_2d(xr.0..xr.1, yr.0..yr.1)?;
         c.configure_mesh()
             .x_desc(x_label)
             .y_desc(y_label)
             .label_style(("sans-serif", 14))
-            .draw()
-            .map_err(|e| e.to_string())?;
+            .draw()?;
         for (i, s) in series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
             let pts: Vec<(f64, f64)> = s
@@ -147,19 +150,16 @@ pub fn chart(
                 _ => pts,
             };
             let name = s.name.clone();
-            let e = |e: DrawingAreaErrorKind<_>| e.to_string();
             match s.mark {
                 Mark::Line => {
-                    c.draw_series(LineSeries::new(pts, colour.stroke_width(2)))
-                        .map_err(e)?
+                    c.draw_series(LineSeries::new(pts, colour.stroke_width(2)))?
                         .label(name)
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 20, y)], colour.stroke_width(2))
                         });
                 }
                 Mark::Dashed => {
-                    c.draw_series(DashedLineSeries::new(pts, 6, 4, colour.stroke_width(2)))
-                        .map_err(e)?
+                    c.draw_series(DashedLineSeries::new(pts, 6, 4, colour.stroke_width(2)))?
                         .label(name)
                         .legend(move |(x, y)| {
                             PathElement::new(vec![(x, y), (x + 8, y)], colour.stroke_width(2))
@@ -168,8 +168,7 @@ pub fn chart(
                 Mark::Square => {
                     c.draw_series(pts.into_iter().map(|p| {
                         EmptyElement::at(p) + Rectangle::new([(-5, -5), (5, 5)], colour.filled())
-                    }))
-                    .map_err(e)?
+                    }))?
                     .label(name)
                     .legend(move |(x, y)| {
                         Rectangle::new([(x + 5, y - 5), (x + 15, y + 5)], colour.filled())
@@ -179,14 +178,12 @@ pub fn chart(
                     c.draw_series(
                         pts.into_iter()
                             .map(|p| TriangleMarker::new(p, 7, colour.filled())),
-                    )
-                    .map_err(e)?
+                    )?
                     .label(name)
                     .legend(move |(x, y)| TriangleMarker::new((x + 10, y), 7, colour.filled()));
                 }
                 Mark::Dot => {
-                    c.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, colour.filled())))
-                        .map_err(e)?
+                    c.draw_series(pts.into_iter().map(|p| Circle::new(p, 3, colour.filled())))?
                         .label(name)
                         .legend(move |(x, y)| Circle::new((x + 10, y), 4, colour.filled()));
                 }
@@ -196,9 +193,8 @@ pub fn chart(
             .background_style(WHITE.mix(0.85))
             .border_style(BLACK)
             .label_font(("sans-serif", 14))
-            .draw()
-            .map_err(|e| e.to_string())?;
-        root.present().map_err(|e| e.to_string())?;
+            .draw()?;
+        root.present()?;
     }
     Ok(svg)
 }

@@ -3,7 +3,7 @@
 
 use serde_json::{Value, json};
 
-use crate::charts::charts;
+use crate::charts::{ChartError, charts};
 use crate::engine::StudyResult;
 use crate::summary::summary;
 use crate::tables::tables;
@@ -26,13 +26,24 @@ pub struct Failed {
     pub error: String,
 }
 
+/// Why the files of a run could not be made.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A chart could not be drawn.
+    #[error(transparent)]
+    Chart(#[from] ChartError),
+    /// The summary could not be encoded.
+    #[error("summary.json: {0}")]
+    Summary(#[from] serde_json::Error),
+}
+
 /// Every file of a run of `scene` (its path, as the report names it): the studies' tables,
 /// charts, `summary.json` and `report.md`; `failed` lists the studies that gave no result.
 pub fn run_files(
     scene: &str,
     results: &[StudyResult],
     failed: &[Failed],
-) -> Result<Vec<OutputFile>, String> {
+) -> Result<Vec<OutputFile>, ReportError> {
     let mut files = Vec::new();
     let mut report = format!(
         "# Studies of `{scene}`\n\n\
@@ -79,8 +90,7 @@ pub fn run_files(
         ));
         summaries.insert(f.name.clone(), json!({ "error": f.error }));
     }
-    let mut summary_text = serde_json::to_string_pretty(&Value::Object(summaries))
-        .map_err(|e| format!("summary.json: {e}"))?;
+    let mut summary_text = serde_json::to_string_pretty(&Value::Object(summaries))?;
     summary_text.push('\n');
     files.push(OutputFile {
         name: "summary.json".into(),

@@ -2,7 +2,7 @@
 //! docs/figures.md, for any design.
 
 use crate::engine::{Outcome, StudyResult, TransientRun};
-use crate::plot::{Mark, Series, chart};
+use crate::plot::{DrawError, Mark, Series, chart};
 
 mod design;
 mod series;
@@ -26,18 +26,32 @@ pub struct Chart {
     pub svg: String,
 }
 
+/// A chart of a study that could not be drawn.
+#[derive(Debug, thiserror::Error)]
+#[error("chart {chart}: {source}")]
+pub struct ChartError {
+    /// The chart's name (the study's, with its suffix).
+    pub chart: String,
+    /// Why plotters could not draw it.
+    pub source: DrawError,
+}
+
 /// The charts of a study's result. A chart that cannot be drawn is an error naming it.
-pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, String> {
+pub fn charts(result: &StudyResult) -> Result<Vec<Chart>, ChartError> {
     let name = &result.name;
     let mut out = Vec::new();
     let mut add = |suffix: &str, title: String, x: &str, y: &str, series: Vec<Series>| {
-        let svg = chart(&title, x, y, &series).map_err(|e| format!("chart {name}{suffix}: {e}"))?;
+        let chart_name = format!("{name}{suffix}");
+        let svg = chart(&title, x, y, &series).map_err(|source| ChartError {
+            chart: chart_name.clone(),
+            source,
+        })?;
         out.push(Chart {
-            name: format!("{name}{suffix}"),
+            name: chart_name,
             title,
             svg,
         });
-        Ok::<(), String>(())
+        Ok::<(), ChartError>(())
     };
     match &result.outcome {
         Outcome::Fit { measured, fit, .. } => {

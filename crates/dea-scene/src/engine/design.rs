@@ -193,9 +193,11 @@ impl DesignPlan {
                         label: "not-identifiable",
                         reason: e.to_string(),
                     },
-                    FitError::Model(reason) => PointError::Unanswered {
+                    FitError::NoAnswer { .. }
+                    | FitError::NotConverged { .. }
+                    | FitError::Singular => PointError::Unanswered {
                         label: "no-fit",
-                        reason,
+                        reason: e.to_string(),
                     },
                 })?;
                 Outcome::Fit {
@@ -239,9 +241,9 @@ impl DesignPlan {
 fn optimise_error(e: OptimiseError) -> PointError {
     match e {
         OptimiseError::Input(s) => PointError::Design(s),
-        OptimiseError::Infeasible(reason) => PointError::Unanswered {
+        OptimiseError::Infeasible(no) => PointError::Unanswered {
             label: "infeasible",
-            reason,
+            reason: no.to_string(),
         },
     }
 }

@@ -107,9 +107,12 @@ impl Measured {
     }
 }
 
-/// The sine drive of measured amplitudes (Φdc, Φac), the analysis's refusal as its message.
-pub(super) fn sine_drive(bias: f64, amplitude: f64) -> Result<SineDrive, String> {
-    SineDrive::new(SineVoltages { bias, amplitude }).map_err(|e| e.to_string())
+/// The sine drive of measured amplitudes (Φdc, Φac), or the analysis's refusal.
+pub(super) fn sine_drive(
+    bias: f64,
+    amplitude: f64,
+) -> Result<SineDrive, dea_analysis::AnalysisError> {
+    SineDrive::new(SineVoltages { bias, amplitude })
 }
 
 /// The drive of a measured transient: the sine at `frequency`, or without one Φdc alone.

@@ -87,9 +87,55 @@ pub enum FitError {
         /// The condition number.
         condition: f64,
     },
-    /// The model has no answer at the start, or the minimiser did not converge (exit 1).
-    #[error("{0}")]
-    Model(String),
+    /// The model has no answer at the scene's values, near them, or at the optimum (exit 1).
+    #[error("the model has no answer {at}: {cause}")]
+    NoAnswer {
+        /// Where: "at the scene's values", "near the scene's values", "at the optimum".
+        at: &'static str,
+        /// Why.
+        cause: NoAnswer,
+    },
+    /// The minimiser did not converge (exit 1).
+    #[error(
+        "the fit did not converge ({termination:?} after {evaluations} evaluations): the model may have no answer on the way from the scene's values; start nearer"
+    )]
+    NotConverged {
+        /// How Levenberg–Marquardt ended.
+        termination: levenberg_marquardt::TerminationReason,
+        /// Model evaluations taken.
+        evaluations: usize,
+    },
+    /// The normal matrix JᵀJ is singular at the optimum (exit 1).
+    #[error("the normal matrix is singular at the optimum")]
+    Singular,
+}
+
+/// Why the model has no values at the data.
+#[derive(Debug, Error)]
+pub enum NoAnswer {
+    /// The scene with the trial values is invalid.
+    #[error(transparent)]
+    Scene(#[from] SceneError),
+    /// An analysis found no answer.
+    #[error(transparent)]
+    Analysis(#[from] dea_analysis::AnalysisError),
+    /// A run failed.
+    #[error(transparent)]
+    Dynamics(#[from] dea_dynamics::DynamicsError),
+    /// No steady state at a measured frequency.
+    #[error("no steady state at {frequency} Hz: {reason}")]
+    NoSteadyState {
+        /// The frequency, in Hz.
+        frequency: f64,
+        /// Why (the response point's failure).
+        reason: String,
+    },
+    /// The run of a measured transient stopped at an event.
+    #[error("the run stops at t = {} s: {:?}", .0.time, .0.kind)]
+    RunStopped(dea_dynamics::Event),
+    /// The Jacobian of the residuals could not be formed (a neighbouring value has no answer).
+    #[error("a neighbouring value has no answer")]
+    Neighbour,
 }
 
 /// How each key is scaled.
@@ -127,22 +173,22 @@ struct Problem<'a> {
 
 impl Problem<'_> {
     /// The model's values at the data abscissae for scaled parameters θ, or why there are none.
-    fn model(&self, theta: &DVector<f64>) -> Result<Vec<f64>, String> {
+    fn model(&self, theta: &DVector<f64>) -> Result<Vec<f64>, NoAnswer> {
         self.evaluations.set(self.evaluations.get() + 1);
         let mut s = self.scene.clone();
         for ((k, sc), t) in self.keys.iter().zip(&self.scales).zip(theta.iter()) {
-            s.set(k, sc.value(*t)).map_err(|e| e.to_string())?;
+            s.set(k, sc.value(*t))?;
         }
         match self.data {
             Measured::Static(points) => {
-                let a = s.actuator().map_err(|e| e.to_string())?;
+                let a = s.actuator()?;
                 let d0 = a.reference_position();
                 points
                     .iter()
                     .map(|[v, _]| {
                         equilibrium(&a, *v, &EquilibriumOptions::default())
                             .map(|e| e.position - d0)
-                            .map_err(|e| e.to_string())
+                            .map_err(NoAnswer::from)
                     })
                     .collect()
             }
@@ -151,18 +197,18 @@ impl Problem<'_> {
                 amplitude,
                 bias,
             } if s.is_viscous() => {
-                let v = s.viscous_model().map_err(|e| e.to_string())?;
+                let v = s.viscous_model()?;
                 let drive = measured::sine_drive(*bias, *amplitude)?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
                 // The default method, as the elastic fit's: harmonic balance with 8 harmonics.
-                let options = s
-                    .viscous_response_options(ResponseOptions::default().method)
-                    .map_err(|e| e.to_string())?;
+                let options = s.viscous_response_options(ResponseOptions::default().method)?;
                 dea_analysis::viscous::viscous_response(&v, &drive, &f, &options)
                     .into_iter()
                     .map(|(f, o)| {
-                        o.map(|o| o.amplitude)
-                            .map_err(|e| format!("no steady state at {f} Hz: {e}"))
+                        o.map(|o| o.amplitude).map_err(|e| NoAnswer::NoSteadyState {
+                            frequency: f,
+                            reason: e.to_string(),
+                        })
                     })
                     .collect()
             }
@@ -171,16 +217,15 @@ impl Problem<'_> {
                 amplitude,
                 bias,
             } => {
-                let model = s.model().map_err(|e| e.to_string())?;
+                let model = s.model()?;
                 let drive = measured::sine_drive(*bias, *amplitude)?;
                 let f: Vec<f64> = points.iter().map(|p| p[0]).collect();
-                let r = frequency_response(&model, &drive, &f, &ResponseOptions::default())
-                    .map_err(|e| e.to_string())?;
+                let r = frequency_response(&model, &drive, &f, &ResponseOptions::default())?;
                 if let Some(bad) = r.failures.first() {
-                    return Err(format!(
-                        "no steady state at {} Hz: {}",
-                        bad.frequency, bad.failure.reason
-                    ));
+                    return Err(NoAnswer::NoSteadyState {
+                        frequency: bad.frequency,
+                        reason: bad.failure.reason.clone(),
+                    });
                 }
                 Ok(r.points.iter().map(|p| p.amplitude).collect())
             }
@@ -190,17 +235,16 @@ impl Problem<'_> {
                 amplitude,
                 frequency,
             } if s.is_viscous() => {
-                let v = s.viscous_model().map_err(|e| e.to_string())?;
+                let v = s.viscous_model()?;
                 let drive = measured::transient_drive(*bias, *amplitude, *frequency);
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
                 let options = SimulationOptions {
-                    solver: s.viscous_solver().map_err(|e| e.to_string())?,
+                    solver: s.viscous_solver()?,
                     ..SimulationOptions::default()
                 };
-                let run = dea_dynamics::simulate_viscous(&v, &drive, &times, &options, None)
-                    .map_err(|e| e.to_string())?;
+                let run = dea_dynamics::simulate_viscous(&v, &drive, &times, &options, None)?;
                 if let Some(ev) = run.trajectory.event {
-                    return Err(format!("the run stops at t = {} s: {:?}", ev.time, ev.kind));
+                    return Err(NoAnswer::RunStopped(ev));
                 }
                 let d0 = v.model().actuator().reference_position();
                 Ok(run.trajectory.position.iter().map(|d| d - d0).collect())
@@ -211,13 +255,12 @@ impl Problem<'_> {
                 amplitude,
                 frequency,
             } => {
-                let model = s.model().map_err(|e| e.to_string())?;
+                let model = s.model()?;
                 let drive = measured::transient_drive(*bias, *amplitude, *frequency);
                 let times = Sampling::Times(points.iter().map(|p| p[0]).collect());
-                let run = simulate(&model, &drive, &times, &SimulationOptions::default())
-                    .map_err(|e| e.to_string())?;
+                let run = simulate(&model, &drive, &times, &SimulationOptions::default())?;
                 if let Some(ev) = run.event {
-                    return Err(format!("the run stops at t = {} s: {:?}", ev.time, ev.kind));
+                    return Err(NoAnswer::RunStopped(ev));
                 }
                 let d0 = model.actuator().reference_position();
                 Ok(run.position.iter().map(|d| d - d0).collect())
@@ -372,25 +415,25 @@ pub fn fit(scene: &Scene, keys: &[String], data: &Measured) -> Result<Fit, FitEr
         theta: DVector::zeros(keys.len()),
         evaluations: std::cell::Cell::new(0),
     };
-    problem.model(&problem.theta).map_err(|e| {
-        FitError::Model(format!(
-            "the model has no answer at the scene's values: {e}"
-        ))
-    })?;
+    problem
+        .model(&problem.theta)
+        .map_err(|cause| FitError::NoAnswer {
+            at: "at the scene's values",
+            cause,
+        })?;
     // Parameters the data cannot tell apart are refused before the minimiser wanders along
     // the direction they leave free.
-    let j = problem
-        .jacobian()
-        .ok_or_else(|| FitError::Model("the model has no answer near the scene's values".into()))?;
+    let j = problem.jacobian().ok_or(FitError::NoAnswer {
+        at: "near the scene's values",
+        cause: NoAnswer::Neighbour,
+    })?;
     identifiable(&problem, &j)?;
     let (problem, report) = LevenbergMarquardt::new().minimize(problem);
     if !report.termination.was_successful() {
-        return Err(FitError::Model(format!(
-            "the fit did not converge ({:?} after {} evaluations): the model may have no answer \
-             on the way from the scene's values; start nearer",
-            report.termination,
-            problem.evaluations.get()
-        )));
+        return Err(FitError::NotConverged {
+            termination: report.termination,
+            evaluations: problem.evaluations.get(),
+        });
     }
     summarise(&problem, data.points().len())
 }
@@ -439,7 +482,14 @@ fn identifiable(problem: &Problem<'_>, j: &DMatrix<f64>) -> Result<f64, FitError
 /// Values, errors, correlations and the identifiability check at the optimum.
 fn summarise(problem: &Problem<'_>, n: usize) -> Result<Fit, FitError> {
     let theta = &problem.theta;
-    let no_answer = || FitError::Model("the model has no answer at the optimum".into());
+    let fitted = problem.model(theta).map_err(|cause| FitError::NoAnswer {
+        at: "at the optimum",
+        cause,
+    })?;
+    let no_answer = || FitError::NoAnswer {
+        at: "at the optimum",
+        cause: NoAnswer::Neighbour,
+    };
     let r = problem.residuals_at(theta).ok_or_else(no_answer)?;
     let j = problem.jacobian().ok_or_else(no_answer)?;
     let k = theta.len();
@@ -449,9 +499,7 @@ fn summarise(problem: &Problem<'_>, n: usize) -> Result<Fit, FitError> {
     let rss = r.norm_squared();
     let s2 = rss / (nf - kf);
     let jtj = j.transpose() * &j;
-    let inv = jtj
-        .try_inverse()
-        .ok_or_else(|| FitError::Model("the normal matrix is singular at the optimum".into()))?;
+    let inv = jtj.try_inverse().ok_or(FitError::Singular)?;
     let cov = inv * s2;
     let parameters = problem
         .keys
@@ -476,7 +524,6 @@ fn summarise(problem: &Problem<'_>, n: usize) -> Result<Fit, FitError> {
                 .collect()
         })
         .collect();
-    let fitted = problem.model(theta).map_err(FitError::Model)?;
     Ok(Fit {
         parameters,
         residual_rms: (rss / nf).sqrt(),
