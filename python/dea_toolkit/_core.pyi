@@ -24,6 +24,15 @@ class Scene:
         """A new scene with key paths set (``{"actuator.frame_radius": 0.04}``), validated."""
     def get(self, key: str) -> Optional[float]:
         """The value of a numeric key path, or None where it is unset."""
+    def batch(
+        self,
+        designs: Sequence[Dict[str, Union[float, Sequence[float]]]],
+        question: str,
+        **arguments: Any,
+    ) -> List[Union[Result, SceneError, AnalysisError]]:
+        """One question (a method's name, with its keyword arguments) of each design (keys to
+        set, as ``with_values`` takes them), in parallel without the GIL; a design without an
+        answer has its error in its place."""
     def equilibrium(self, voltage: float) -> Result:
         """The static equilibrium at ``voltage`` (V)."""
     def static_curve(self, voltages: Sequence[float]) -> Result:

@@ -7,18 +7,20 @@
 
 use std::path::PathBuf;
 
+mod convert;
+mod questions;
+
 use dea_cli::branch::{BranchArgs, branch};
-use dea_cli::{
-    CliError, MethodArg, ObjectiveArg, Output, ParameterArg, Sine, SineVoltages, design, questions,
-    viscous,
-};
+use dea_cli::{CliError, ObjectiveArg, Output, ParameterArg, Sine, design};
 use dea_scene::study::Setting;
-use numpy::IntoPyArray;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use serde_json::Value;
+use rayon::prelude::*;
+
+use convert::to_python;
+use questions::method_arg;
 
 create_exception!(
     _core,
@@ -42,6 +44,33 @@ fn cli_error(e: &CliError) -> PyErr {
         CliError::Scene(s) => scene_error(s),
         other => AnalysisError::new_err(other.to_string()),
     }
+}
+
+/// Why a design of a batch has no answer.
+enum Failed {
+    Scene(dea_scene::SceneError),
+    Question(CliError),
+}
+
+/// The key paths and values of a dict (numbers; a list of numbers for `damping.polynomial`).
+fn settings(values: &Bound<'_, PyDict>) -> PyResult<Vec<(String, Setting)>> {
+    let mut out = Vec::with_capacity(values.len());
+    for (k, v) in values.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| SceneError::new_err(format!("a key must be a string, not {k}")))?;
+        let setting = if let Ok(x) = v.extract::<f64>() {
+            Setting::Number(x)
+        } else if let Ok(list) = v.extract::<Vec<f64>>() {
+            Setting::List(list)
+        } else {
+            return Err(SceneError::new_err(format!(
+                "invalid value of {key}: {v} (must be a number, or a list of numbers)"
+            )));
+        };
+        out.push((key, setting));
+    }
+    Ok(out)
 }
 
 /// A scene: the actuator, its film, damping and drive, as a scene file describes them.
@@ -108,22 +137,48 @@ impl PyScene {
     /// `damping.polynomial`), validated as the scene file is.
     fn with_values(&self, values: &Bound<'_, PyDict>) -> PyResult<Self> {
         let mut all = self.values.clone();
-        for (k, v) in values.iter() {
-            let key: String = k
-                .extract()
-                .map_err(|_| SceneError::new_err(format!("a key must be a string, not {k}")))?;
-            let setting = if let Ok(x) = v.extract::<f64>() {
-                Setting::Number(x)
-            } else if let Ok(list) = v.extract::<Vec<f64>>() {
-                Setting::List(list)
-            } else {
-                return Err(SceneError::new_err(format!(
-                    "invalid value of {key}: {v} (must be a number, or a list of numbers)"
-                )));
-            };
-            all.push((key, setting));
-        }
+        all.extend(settings(values)?);
         Self::from_parts(self.text.clone(), self.scene.directory.clone(), all)
+    }
+
+    /// One question (a method's name, `question`, with that method's keyword `arguments`)
+    /// of each design of `designs` (each a dict of key paths and values, as `with_values`
+    /// takes), computed in parallel with the GIL released. The answers are in the order of
+    /// the designs; a design without one has in its place the `SceneError` or
+    /// `AnalysisError` that says why, and the others are still computed.
+    #[pyo3(signature = (designs, question, **arguments))]
+    fn batch<'py>(
+        &self,
+        py: Python<'py>,
+        designs: Vec<Bound<'py, PyDict>>,
+        question: &str,
+        arguments: Option<&Bound<'py, PyDict>>,
+    ) -> PyResult<Bound<'py, PyList>> {
+        let q = questions::by_name(question, arguments)?;
+        let designs: Vec<Vec<(String, Setting)>> =
+            designs.iter().map(settings).collect::<PyResult<_>>()?;
+        let answers: Vec<Result<Output, Failed>> = py.detach(|| {
+            designs
+                .par_iter()
+                .map(|values| {
+                    let mut scene = self.scene.clone();
+                    for (k, v) in values {
+                        scene.apply(k, v).map_err(Failed::Scene)?;
+                    }
+                    scene.validate().map_err(Failed::Scene)?;
+                    q(&scene).map_err(Failed::Question)
+                })
+                .collect()
+        });
+        let out = PyList::empty(py);
+        for a in answers {
+            match a {
+                Ok(o) => out.append(to_python(py, &o.json, true)?)?,
+                Err(Failed::Scene(e)) => out.append(scene_error(&e).into_value(py))?,
+                Err(Failed::Question(e)) => out.append(cli_error(&e).into_value(py))?,
+            }
+        }
+        Ok(out)
     }
 
     /// The numeric value of a key path (`actuator.frame_radius`), or None where it is unset.
@@ -134,7 +189,7 @@ impl PyScene {
     /// The static equilibrium at `voltage` (V): position and displacement (m), stretches,
     /// stiffness (N/m), stability.
     fn equilibrium<'py>(&self, py: Python<'py>, voltage: f64) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| questions::equilibrium(s, voltage))
+        self.ask(py, questions::equilibrium(voltage))
     }
 
     /// The static curve at `voltages` (V): `points`, and each field as an array.
@@ -143,12 +198,12 @@ impl PyScene {
         py: Python<'py>,
         voltages: Vec<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| questions::static_curve(s, &voltages))
+        self.ask(py, questions::static_curve(voltages))
     }
 
     /// The first failure on the static path: mode, voltage (V), displacement and position (m).
     fn failure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, questions::failure)
+        self.ask(py, questions::failure())
     }
 
     /// A viscoelastic film's creep, as `dea creep`: the step response to `voltage` (V) for
@@ -161,20 +216,20 @@ impl PyScene {
         duration: f64,
         sample_rate: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| viscous::creep(s, voltage, duration, sample_rate))
+        self.ask(py, questions::creep(voltage, duration, sample_rate))
     }
 
     /// A viscoelastic film's small-signal modes at a DC bias (V), as `dea modes`: `frequency`,
     /// `damped_frequency` (Hz), `damping_ratio` (None where `overdamped`), `real_modes` (1/s).
     #[pyo3(signature = (bias = 0.0))]
     fn modes<'py>(&self, py: Python<'py>, bias: f64) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| viscous::modes(s, bias))
+        self.ask(py, questions::modes(bias))
     }
 
     /// The small-signal natural frequency (Hz) at a DC bias (V).
     #[pyo3(signature = (bias = 0.0))]
     fn natural_frequency<'py>(&self, py: Python<'py>, bias: f64) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| questions::natural_frequency(s, bias))
+        self.ask(py, questions::natural_frequency(bias))
     }
 
     /// The steady amplitude (m) at each of `frequencies` (Hz) under bias + amplitude·sin(2πft)
@@ -194,11 +249,8 @@ impl PyScene {
         harmonics: Option<usize>,
         tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        let method = method.map(method_arg).transpose()?;
-        self.ask(py, |s| {
-            let m = dea_cli::response_method(method, harmonics, tolerance, s.tolerance()?)?;
-            questions::response(s, SineVoltages { bias, amplitude }, &frequencies, m)
-        })
+        let q = questions::response(amplitude, frequencies, bias, method, harmonics, tolerance)?;
+        self.ask(py, q)
     }
 
     /// A transient from rest at D0 under bias + amplitude·sin(2πft) (V, Hz), sampled at
@@ -217,14 +269,15 @@ impl PyScene {
         bias: f64,
         tolerance: Option<f64>,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| {
-            let sine = Sine {
-                bias,
-                amplitude,
-                frequency,
-            };
-            questions::simulate(s, sine, duration, sample_rate, tolerance)
-        })
+        let sine = Sine {
+            bias,
+            amplitude,
+            frequency,
+        };
+        self.ask(
+            py,
+            questions::simulate(sine, duration, sample_rate, tolerance),
+        )
     }
 
     /// The safe operating envelope at `frequencies` (Hz) under a bias (V): each point's
@@ -236,7 +289,7 @@ impl PyScene {
         frequencies: Vec<f64>,
         bias: f64,
     ) -> PyResult<Bound<'py, PyAny>> {
-        self.ask(py, |s| questions::envelope(s, bias, &frequencies))
+        self.ask(py, questions::envelope(frequencies, bias))
     }
 
     /// A branch of periodic orbits traced by continuation through folds, in `parameter`
@@ -405,85 +458,6 @@ impl PyScene {
     fn __repr__(&self) -> String {
         format!("Scene({} keys set)", self.values.len())
     }
-}
-
-fn method_arg(method: &str) -> PyResult<MethodArg> {
-    match method {
-        "harmonic-balance" => Ok(MethodArg::HarmonicBalance),
-        "shooting" => Ok(MethodArg::Shooting),
-        other => Err(AnalysisError::new_err(format!(
-            "invalid method {other:?}: must be \"harmonic-balance\" or \"shooting\""
-        ))),
-    }
-}
-
-/// A JSON value as Python objects. At the top (`top`), a `points` list of objects also gives
-/// each numeric field as a numpy array (NaN where a point lacks it), and every list of
-/// numbers is an array.
-fn to_python<'py>(py: Python<'py>, v: &Value, top: bool) -> PyResult<Bound<'py, PyAny>> {
-    Ok(match v {
-        Value::Null => py.None().into_bound(py),
-        Value::Bool(b) => b.into_pyobject(py)?.to_owned().into_any(),
-        Value::Number(n) => match (n.as_i64(), n.as_f64()) {
-            (Some(i), _) if n.is_i64() || n.is_u64() => i.into_pyobject(py)?.into_any(),
-            (_, Some(x)) => x.into_pyobject(py)?.into_any(),
-            _ => py.None().into_bound(py),
-        },
-        Value::String(s) => s.into_pyobject(py)?.into_any(),
-        Value::Array(a) => {
-            if top && !a.is_empty() && a.iter().all(Value::is_number) {
-                a.iter()
-                    .map(|x| x.as_f64().unwrap_or(f64::NAN))
-                    .collect::<Vec<f64>>()
-                    .into_pyarray(py)
-                    .into_any()
-            } else {
-                let list = PyList::empty(py);
-                for x in a {
-                    list.append(to_python(py, x, false)?)?;
-                }
-                list.into_any()
-            }
-        }
-        Value::Object(o) => {
-            let d = PyDict::new(py);
-            for (k, x) in o {
-                d.set_item(k, to_python(py, x, top && k != "points")?)?;
-            }
-            if top && let Some(Value::Array(points)) = o.get("points") {
-                for (k, column) in columns(points) {
-                    if !o.contains_key(&k) {
-                        d.set_item(k, column.into_pyarray(py))?;
-                    }
-                }
-            }
-            d.into_any()
-        }
-    })
-}
-
-/// The numeric fields of a list of objects, each as a column (NaN where an object lacks it).
-fn columns(points: &[Value]) -> Vec<(String, Vec<f64>)> {
-    let mut names: Vec<String> = Vec::new();
-    for p in points {
-        if let Value::Object(o) = p {
-            for (k, v) in o {
-                if v.is_number() && !names.contains(k) {
-                    names.push(k.clone());
-                }
-            }
-        }
-    }
-    names
-        .into_iter()
-        .map(|k| {
-            let column = points
-                .iter()
-                .map(|p| p.get(&k).and_then(Value::as_f64).unwrap_or(f64::NAN))
-                .collect();
-            (k, column)
-        })
-        .collect()
 }
 
 /// The extension module.

@@ -1,5 +1,5 @@
-"""The Dask example's sweep on a LocalCluster of two workers equals the serial loop, value for
-value."""
+"""The Dask example's sweep, in chunks of designs on a LocalCluster of two workers, equals each
+design asked alone, value for value."""
 
 import importlib.util
 
@@ -13,9 +13,21 @@ spec.loader.exec_module(example)
 def test_a_sweep_on_two_workers_equals_the_serial_loop(paper):
     from dask.distributed import Client, LocalCluster
 
-    designs = example.grid(paper, [0.030, 0.040], [0.024, 0.028])
-    serial = [dict(keys, **example.analyse(s)) for keys, s in designs]
+    designs = example.grid([0.030, 0.035, 0.040], [0.024, 0.028])
+    # Each design alone, by the methods of its own scene.
+    serial = []
+    for keys in designs:
+        s = paper.with_values(keys)
+        f, r = s.failure(), s.response(2000.0, example.FREQUENCIES)
+        serial.append(dict(
+            keys,
+            failure_mode=f["mode"],
+            failure_voltage=f["voltage"],
+            resonance_frequency=r["resonance"]["frequency"],
+            resonance_amplitude=r["resonance"]["amplitude"],
+        ))
     with LocalCluster(n_workers=2, threads_per_worker=1, dashboard_address=None) as cluster, Client(cluster) as client:
-        rows = example.sweep(client, designs)
+        # Chunks of 4: two tasks, the second shorter.
+        rows = example.sweep(client, paper, designs, chunk=4)
     assert rows == serial
-    assert len(rows) == 4 and all(r["failure_voltage"] > 0 for r in rows)
+    assert len(rows) == 6 and all(r["failure_voltage"] > 0 for r in rows)
