@@ -1,5 +1,5 @@
 //! The `dea_toolkit._core` extension module: a scene and the `dea` subcommands' questions on
-//! it, for Python. Every method asks `dea_cli::questions` (what the `dea` command prints) with
+//! it, for Python. Every method asks `dea_scene::ask` (the front door the `dea` command calls) with
 //! the GIL released, and converts the JSON document into Python objects, with each numeric
 //! column of a table of points also as a numpy array. Errors are `SceneError` and
 //! `AnalysisError` (both `ValueError`s) carrying the library's message, which names the key or
@@ -10,8 +10,11 @@ use std::path::PathBuf;
 mod convert;
 mod questions;
 
-use dea_cli::branch::{BranchArgs, branch};
-use dea_cli::{CliError, ObjectiveArg, Output, ParameterArg, Sine, design};
+use dea_analysis::continuation::shooting::DriveParameter;
+use dea_analysis::forcing::Sine;
+use dea_scene::ask::branch::{BranchArgs, branch};
+use dea_scene::ask::{AskError, Output, design};
+use dea_scene::optimise::{ObjectiveName, Vary};
 use dea_scene::study::Setting;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -39,9 +42,9 @@ fn scene_error(e: &dea_scene::SceneError) -> PyErr {
     SceneError::new_err(e.to_string())
 }
 
-fn cli_error(e: &CliError) -> PyErr {
+fn ask_error(e: &AskError) -> PyErr {
     match e {
-        CliError::Scene(s) => scene_error(s),
+        AskError::Scene(s) => scene_error(s),
         other => AnalysisError::new_err(other.to_string()),
     }
 }
@@ -49,7 +52,7 @@ fn cli_error(e: &CliError) -> PyErr {
 /// Why a design of a batch has no answer.
 enum Failed {
     Scene(dea_scene::SceneError),
-    Question(CliError),
+    Question(AskError),
 }
 
 /// The key paths and values of a dict (numbers; a list of numbers for `damping.polynomial`).
@@ -106,10 +109,10 @@ impl PyScene {
     fn ask<'py>(
         &self,
         py: Python<'py>,
-        question: impl FnOnce(&dea_scene::Scene) -> Result<Output, CliError> + Send,
+        question: impl FnOnce(&dea_scene::Scene) -> Result<Output, AskError> + Send,
     ) -> PyResult<Bound<'py, PyAny>> {
         let scene = &self.scene;
-        let out = py.detach(|| question(scene)).map_err(|e| cli_error(&e))?;
+        let out = py.detach(|| question(scene)).map_err(|e| ask_error(&e))?;
         to_python(py, &out.json, true)
     }
 }
@@ -175,7 +178,7 @@ impl PyScene {
             match a {
                 Ok(o) => out.append(to_python(py, &o.json, true)?)?,
                 Err(Failed::Scene(e)) => out.append(scene_error(&e).into_value(py))?,
-                Err(Failed::Question(e)) => out.append(cli_error(&e).into_value(py))?,
+                Err(Failed::Question(e)) => out.append(ask_error(&e).into_value(py))?,
             }
         }
         Ok(out)
@@ -310,9 +313,9 @@ impl PyScene {
     ) -> PyResult<Bound<'py, PyAny>> {
         let args = BranchArgs {
             parameter: match parameter {
-                "frequency" => ParameterArg::Frequency,
-                "amplitude" => ParameterArg::Amplitude,
-                "bias" => ParameterArg::Bias,
+                "frequency" => DriveParameter::Frequency,
+                "amplitude" => DriveParameter::Amplitude,
+                "bias" => DriveParameter::Bias,
                 other => {
                     return Err(AnalysisError::new_err(format!(
                         "invalid parameter {other:?}: must be \"frequency\", \"amplitude\" or \"bias\""
@@ -324,8 +327,13 @@ impl PyScene {
             amplitude,
             bias,
             frequency,
-            method: method_arg(method)?,
-            harmonics,
+            method: dea_scene::ask::steady_method(
+                Some(method_arg(method)?),
+                Some(harmonics),
+                None,
+                None,
+            )
+            .map_err(|e| ask_error(&e))?,
         };
         self.ask(py, |s| branch(s, &args))
     }
@@ -371,11 +379,11 @@ impl PyScene {
         starts: usize,
     ) -> PyResult<Bound<'py, PyAny>> {
         let objective = match objective {
-            "static-stroke" => ObjectiveArg::StaticStroke,
-            "stroke-before-failure" => ObjectiveArg::StrokeBeforeFailure,
-            "resonant-amplitude" => ObjectiveArg::ResonantAmplitude,
-            "natural-frequency" => ObjectiveArg::NaturalFrequency,
-            "critical-voltage" => ObjectiveArg::CriticalVoltage,
+            "static-stroke" => ObjectiveName::StaticStroke,
+            "stroke-before-failure" => ObjectiveName::StrokeBeforeFailure,
+            "resonant-amplitude" => ObjectiveName::ResonantAmplitude,
+            "natural-frequency" => ObjectiveName::NaturalFrequency,
+            "critical-voltage" => ObjectiveName::CriticalVoltage,
             other => {
                 return Err(AnalysisError::new_err(format!(
                     "invalid objective {other:?}: must be \"static-stroke\", \"stroke-before-failure\", \"resonant-amplitude\", \"natural-frequency\" or \"critical-voltage\""
@@ -387,7 +395,11 @@ impl PyScene {
             let bad = || SceneError::new_err(format!("invalid box {k}: {v} (must be (low, high))"));
             let key: String = k.extract().map_err(|_| bad())?;
             let (lo, hi): (f64, f64) = v.extract().map_err(|_| bad())?;
-            boxes.push(format!("{key}={lo:e}:{hi:e}"));
+            boxes.push(Vary {
+                key,
+                low: lo,
+                high: hi,
+            });
         }
         let drive = design::OptimiseDrive {
             voltage,
@@ -412,7 +424,7 @@ impl PyScene {
         keep_going: bool,
     ) -> PyResult<Bound<'py, PyAny>> {
         self.ask(py, |s| {
-            dea_cli::study::run_scene(s, "the scene", &out, only.as_deref(), keep_going)
+            dea_scene::ask::run::run_scene(s, "the scene", &out, only.as_deref(), keep_going, &())
         })
     }
 
@@ -464,7 +476,7 @@ impl PyScene {
 #[pymodule]
 #[pyo3(name = "_core")]
 fn core(m: &Bound<'_, PyModule>) -> PyResult<()> {
-    dea_cli::sequential_dense_algebra();
+    dea_scene::ask::sequential_dense_algebra();
     m.add_class::<PyScene>()?;
     m.add("SceneError", m.py().get_type::<SceneError>())?;
     m.add("AnalysisError", m.py().get_type::<AnalysisError>())?;

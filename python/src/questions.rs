@@ -2,7 +2,8 @@
 //! a [`Question`] that runs without it: the `Scene` methods ask one, `Scene.batch` asks one
 //! of many designs.
 
-use dea_cli::{CliError, MethodArg, Output, Sine, SineVoltages, questions, viscous};
+use dea_analysis::forcing::{Sine, SineVoltages};
+use dea_scene::ask::{AskError, Output, SteadyChoice, questions, viscous};
 use pyo3::conversion::FromPyObjectOwned;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -10,7 +11,7 @@ use pyo3::types::PyDict;
 use crate::AnalysisError;
 
 /// A question, ready to run on any scene with the GIL released.
-pub(crate) type Question = Box<dyn Fn(&dea_scene::Scene) -> Result<Output, CliError> + Send + Sync>;
+pub(crate) type Question = Box<dyn Fn(&dea_scene::Scene) -> Result<Output, AskError> + Send + Sync>;
 
 pub(crate) fn equilibrium(voltage: f64) -> Question {
     Box::new(move |s| questions::equilibrium(s, voltage))
@@ -46,7 +47,7 @@ pub(crate) fn response(
 ) -> PyResult<Question> {
     let method = method.map(method_arg).transpose()?;
     Ok(Box::new(move |s| {
-        let m = dea_cli::response_method(method, harmonics, tolerance, s.tolerance()?)?;
+        let m = dea_scene::ask::steady_method(method, harmonics, tolerance, s.tolerance()?)?;
         questions::response(s, SineVoltages { bias, amplitude }, &frequencies, m)
     }))
 }
@@ -64,10 +65,10 @@ pub(crate) fn envelope(frequencies: Vec<f64>, bias: f64) -> Question {
     Box::new(move |s| questions::envelope(s, bias, &frequencies))
 }
 
-pub(crate) fn method_arg(method: &str) -> PyResult<MethodArg> {
+pub(crate) fn method_arg(method: &str) -> PyResult<SteadyChoice> {
     match method {
-        "harmonic-balance" => Ok(MethodArg::HarmonicBalance),
-        "shooting" => Ok(MethodArg::Shooting),
+        "harmonic-balance" => Ok(SteadyChoice::HarmonicBalance),
+        "shooting" => Ok(SteadyChoice::Shooting),
         other => Err(AnalysisError::new_err(format!(
             "invalid method {other:?}: must be \"harmonic-balance\" or \"shooting\""
         ))),

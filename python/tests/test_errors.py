@@ -38,8 +38,15 @@ def test_questions_without_an_answer_or_with_bad_arguments(paper):
         paper.response(2000.0, [24.0], method="magic")
     with pytest.raises(dea.AnalysisError, match="harmonics"):
         paper.response(2000.0, [24.0], harmonics=0)
-    with pytest.raises(dea.AnalysisError, match="--tolerance"):
+    # Python's argument names, not the command line's flags.
+    with pytest.raises(dea.AnalysisError, match="invalid tolerance 0.000000000001") as e:
         paper.response(2000.0, [24.0], tolerance=1e-12)
+    assert "--" not in str(e.value)
+    with pytest.raises(dea.AnalysisError, match="invalid tolerance beside method/harmonics"):
+        paper.response(2000.0, [24.0], tolerance=1e-6, method="shooting")
+    with pytest.raises(dea.AnalysisError, match="missing frequency") as e:
+        paper.branch(1000.0, 2000.0, parameter="amplitude")
+    assert "--" not in str(e.value)
     static_only = paper.from_toml(
         "[actuator]\nblock_radius = 0.015\nframe_radius = 0.035\nsupport_length = 0.028\n"
         "thickness = 0.224e-3\nactive_prestretch = 1.5\npassive_prestretch = 1.5\n"

@@ -3,7 +3,8 @@
 //!
 //! Under a drive of period T the steady state is a fixed point of P: x(0) ↦ x(T). Newton's
 //! method takes x ← x − (∂P/∂x − I)⁻¹ (P(x) − x), with ∂P/∂x (the monodromy matrix) from
-//! the model's variational equations. A round stops as [`crate::stopping`] says. A round that
+//! the model's variational equations. A round stops at the tolerance, or where the residual stops falling within the
+//! flow map's own accuracy ([`crate::shooting::ShootingOptions::tolerance`]). A round that
 //! does not converge, or whose period leaves the travel, is followed by a run of about five
 //! decay times from its last iterate, and a second round from there.
 //!
@@ -75,7 +76,8 @@ pub trait PeriodicModel {
 pub struct NewtonOptions {
     /// The ODE solver for each period.
     pub solver: SolverOptions,
-    /// The residual at which a round stops ([`crate::stopping`]).
+    /// The residual at which a round stops (or, stalled, within the flow map's accuracy:
+    /// [`crate::shooting::ShootingOptions::tolerance`]).
     pub tolerance: f64,
     /// Newton iterations allowed in each round.
     pub max_iterations: usize,

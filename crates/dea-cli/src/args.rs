@@ -333,57 +333,31 @@ pub enum MethodArg {
 }
 
 impl MethodArg {
-    /// The library's steady-state method with `harmonics` for harmonic balance (1 to 256,
-    /// checked here so that the error names `--harmonics`).
-    pub fn steady_method(
-        self,
-        harmonics: usize,
-    ) -> Result<dea_analysis::response::SteadyMethod, CliError> {
-        use dea_analysis::harmonic::Harmonics;
-        use dea_analysis::response::SteadyMethod;
-        let harmonics = Harmonics::new(harmonics).map_err(|p| {
-            CliError::invalid("harmonics", harmonics, format!("must be {}", p.requirement))
-        })?;
-        Ok(match self {
-            Self::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
-            Self::Shooting => SteadyMethod::Shooting,
-        })
+    /// The front door's choice of method.
+    #[must_use]
+    pub fn choice(self) -> dea_scene::ask::SteadyChoice {
+        match self {
+            Self::HarmonicBalance => dea_scene::ask::SteadyChoice::HarmonicBalance,
+            Self::Shooting => dea_scene::ask::SteadyChoice::Shooting,
+        }
     }
 }
 
 /// The steady-state method of `dea response`: `--tolerance` (refused beside `--method` or
 /// `--harmonics`), else the method and harmonics given, else the scene's `solver.tolerance`,
-/// else harmonic balance with 8 harmonics.
+/// else harmonic balance with 8 harmonics ([`dea_scene::ask::steady_method`]).
 pub fn response_method(
     method: Option<MethodArg>,
     harmonics: Option<usize>,
     tolerance: Option<f64>,
     scene_tolerance: Option<f64>,
 ) -> Result<dea_analysis::response::SteadyMethod, CliError> {
-    use dea_analysis::response::{STEADY_TOLERANCE_FLOOR, SteadyMethod};
-    if let Some(t) = tolerance
-        && !(t.is_finite() && (STEADY_TOLERANCE_FLOOR..1.0).contains(&t))
-    {
-        return Err(CliError::invalid(
-            "tolerance",
-            t,
-            format!(
-                "must be a relative error of at least {STEADY_TOLERANCE_FLOOR:e} (the floor that \
-                 double precision delivers for an amplitude and mean) and below 1"
-            ),
-        ));
-    }
-    let chosen = method.is_some() || harmonics.is_some();
-    match tolerance.or(scene_tolerance.filter(|_| !chosen)) {
-        Some(_) if chosen => Err(CliError::Conflict {
-            flag: "tolerance",
-            other: "--method/--harmonics",
-        }),
-        Some(t) => Ok(SteadyMethod::Tolerance(t)),
-        None => method
-            .unwrap_or(MethodArg::HarmonicBalance)
-            .steady_method(harmonics.unwrap_or(dea_analysis::harmonic::Harmonics::DEFAULT.get())),
-    }
+    Ok(dea_scene::ask::steady_method(
+        method.map(MethodArg::choice),
+        harmonics,
+        tolerance,
+        scene_tolerance,
+    )?)
 }
 
 /// The objective of `dea optimise`.
@@ -437,7 +411,7 @@ pub(crate) fn drive_arg(
     match flag.or(from_scene).or(fallback) {
         Some(v) => finite_arg(name, v),
         None => Err(CliError::MissingFlag {
-            flag: name,
+            flag: name.to_string(),
             why: format!("give it, or drive.{name} in the scene"),
         }),
     }

@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use dea_analysis::AnalysisError;
 use dea_dynamics::{DynamicsError, Event};
 use dea_scene::RunError;
+use dea_scene::ask::AskError;
 use dea_scene::fit::FitError;
 use dea_scene::optimise::OptimiseError;
 use dea_scene::report::ReportError;
@@ -32,16 +33,16 @@ pub enum CliError {
     #[error("invalid --{flag} beside {other}: give one or the other")]
     Conflict {
         /// The flag refused.
-        flag: &'static str,
+        flag: String,
         /// The flags it excludes, as the user types them.
-        other: &'static str,
+        other: String,
     },
     /// A flag the question needs, which neither the command line nor the scene gives: exit
     /// status 2.
     #[error("missing --{flag}: {why}")]
     MissingFlag {
         /// The flag, without its dashes.
-        flag: &'static str,
+        flag: String,
         /// Why it is needed, or where else it may come from.
         why: String,
     },
@@ -199,6 +200,60 @@ fn analysis_message(e: &AnalysisError) -> String {
         format!("invalid argument: {text}")
     } else {
         text
+    }
+}
+
+/// A front-door argument's name as its flag, without the dashes (`sample_rate`: `sample-rate`).
+fn flag(name: &str) -> String {
+    name.replace('_', "-")
+}
+
+/// The front door's errors, its arguments named as the command's flags.
+impl From<AskError> for CliError {
+    fn from(e: AskError) -> Self {
+        match e {
+            AskError::InvalidArgument {
+                name,
+                value,
+                expected,
+            } => CliError::InvalidFlag {
+                flag: flag(&name),
+                value,
+                expected,
+            },
+            AskError::Conflict { name, others } => CliError::Conflict {
+                flag: flag(name),
+                other: others
+                    .iter()
+                    .map(|o| format!("--{}", flag(o)))
+                    .collect::<Vec<_>>()
+                    .join("/"),
+            },
+            AskError::MissingArgument { name, why } => CliError::MissingFlag {
+                flag: flag(&name),
+                why,
+            },
+            AskError::NeedsArgument { name, why } => CliError::NeedsFlag {
+                flag: flag(&name),
+                why,
+            },
+            AskError::ObjectiveNeeds { objective, name } => CliError::ObjectiveNeeds {
+                objective,
+                flag: flag(&name),
+            },
+            AskError::Encode(e) => CliError::Encode(e),
+            AskError::RunStopped(event) => CliError::RunStopped(event),
+            AskError::Fit(e) => CliError::Fit(e),
+            AskError::Optimise(e) => CliError::Optimise(e),
+            AskError::StudyFailed(e) => CliError::StudyFailed(e),
+            AskError::StudiesFailed { study, error, out } => {
+                CliError::StudiesFailed { study, error, out }
+            }
+            AskError::Report(e) => CliError::Report(e),
+            AskError::WriteRun { out, source } => CliError::WriteRun { out, source },
+            AskError::Scene(e) => CliError::Scene(e),
+            AskError::Analysis(e) => CliError::Analysis(e),
+        }
     }
 }
 

@@ -12,13 +12,10 @@
 //! None.
 
 mod args;
-pub mod branch;
-pub mod design;
 mod error;
 mod output;
-pub mod questions;
-pub mod study;
-pub mod viscous;
+mod questions;
+mod study;
 
 use std::io::Write;
 use std::path::Path;
@@ -26,13 +23,15 @@ use std::path::Path;
 pub use args::{Cli, Command, MethodArg, ObjectiveArg, ParameterArg, parse_range, response_method};
 /// The drive's values by name, as the questions take them.
 pub use dea_analysis::forcing::{Sine, SineVoltages};
-/// A sweep's values by name, as [`questions::sweep`] takes them.
+/// A sweep's values by name, as [`dea_scene::ask::questions::sweep`] takes them.
 pub use dea_analysis::spectrum::SweepParameters;
+pub use dea_scene::ask::{Csv, Output};
 pub use dea_scene::{Scene, SceneError};
 pub use error::CliError;
-pub use output::{Csv, Output, write_atomically};
+pub use output::write_atomically;
 
 use args::{drive_arg, finite_arg};
+use dea_scene::ask;
 
 /// Reads and parses a scene file (`-`: standard input), reading at most
 /// [`dea_scene::scene::MAX_SCENE_BYTES`] whatever the file is.
@@ -41,7 +40,7 @@ pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
 }
 
 /// Runs a subcommand and returns its output: the arguments parsed and checked (an error names
-/// the flag), then the question asked of the scene ([`questions`]).
+/// the flag), then the question asked of the scene ([`dea_scene::ask`]).
 pub fn run(command: &Command) -> Result<Output, CliError> {
     match command {
         Command::Run {
@@ -50,31 +49,34 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             only,
             keep_going,
         } => study::run(scene, out, only.as_deref(), *keep_going),
-        Command::Equilibrium { scene, voltage } => {
-            questions::equilibrium(&read_scene(scene)?, finite_arg("voltage", *voltage)?)
-        }
+        Command::Equilibrium { scene, voltage } => Ok(ask::questions::equilibrium(
+            &read_scene(scene)?,
+            finite_arg("voltage", *voltage)?,
+        )?),
         Command::Static { scene, voltages } => {
             let v = parse_range("voltages", voltages)?;
-            questions::static_curve(&read_scene(scene)?, &v)
+            Ok(ask::questions::static_curve(&read_scene(scene)?, &v)?)
         }
-        Command::Failure { scene } => questions::failure(&read_scene(scene)?),
+        Command::Failure { scene } => Ok(ask::questions::failure(&read_scene(scene)?)?),
         Command::Creep {
             scene,
             voltage,
             duration,
             sample_rate,
-        } => viscous::creep(
+        } => Ok(ask::viscous::creep(
             &read_scene(scene)?,
             finite_arg("voltage", *voltage)?,
             *duration,
             *sample_rate,
-        ),
-        Command::Modes { scene, bias } => {
-            viscous::modes(&read_scene(scene)?, finite_arg("bias", *bias)?)
-        }
-        Command::NaturalFrequency { scene, bias } => {
-            questions::natural_frequency(&read_scene(scene)?, finite_arg("bias", *bias)?)
-        }
+        )?),
+        Command::Modes { scene, bias } => Ok(ask::viscous::modes(
+            &read_scene(scene)?,
+            finite_arg("bias", *bias)?,
+        )?),
+        Command::NaturalFrequency { scene, bias } => Ok(ask::questions::natural_frequency(
+            &read_scene(scene)?,
+            finite_arg("bias", *bias)?,
+        )?),
         Command::Response {
             scene,
             amplitude,
@@ -98,16 +100,16 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             amplitude,
             bias,
             frequency,
-        } => design::fit(
+        } => Ok(ask::design::fit(
             &read_scene(scene)?,
             data,
             parameters,
-            design::FitDrive {
+            ask::design::FitDrive {
                 amplitude: amplitude.map(|a| finite_arg("amplitude", a)).transpose()?,
                 bias: finite_arg("bias", *bias)?,
                 frequency: *frequency,
             },
-        ),
+        )?),
         Command::Optimise {
             scene,
             objective,
@@ -118,11 +120,11 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             target,
             margin,
             starts,
-        } => design::optimise(
+        } => questions::optimise(
             &read_scene(scene)?,
             *objective,
             vary,
-            design::OptimiseDrive {
+            ask::design::OptimiseDrive {
                 voltage: *voltage,
                 amplitude: *amplitude,
                 bias: finite_arg("bias", *bias)?,
@@ -147,7 +149,7 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 start_frequency: *start,
                 rate: *rate,
             };
-            questions::sweep(&s, sweep, *duration, *sample_rate)
+            Ok(ask::questions::sweep(&s, sweep, *duration, *sample_rate)?)
         }
         Command::Bifurcation {
             scene,
@@ -161,7 +163,14 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             let a = parse_range("amplitudes", amplitudes)?;
             let frequency = drive_arg(&s, "frequency", *frequency, None)?;
             let bias = drive_arg(&s, "bias", *bias, Some(0.0))?;
-            questions::bifurcation(&s, bias, frequency, &a, *points, *settle_periods)
+            Ok(ask::questions::bifurcation(
+                &s,
+                bias,
+                frequency,
+                &a,
+                *points,
+                *settle_periods,
+            )?)
         }
         Command::Branch {
             scene,
@@ -181,9 +190,9 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 ParameterArg::Frequency => None,
                 _ => Some(drive_arg(&s, "frequency", *frequency, None)?),
             };
-            branch::branch(
+            questions::branch(
                 &s,
-                &branch::BranchArgs {
+                questions::BranchFlags {
                     parameter: *parameter,
                     from: *from,
                     to: *to,
@@ -207,7 +216,11 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
         } => {
             let s = read_scene(scene)?;
             let f = parse_range("frequencies", frequencies)?;
-            questions::envelope(&s, drive_arg(&s, "bias", *bias, Some(0.0))?, &f)
+            Ok(ask::questions::envelope(
+                &s,
+                drive_arg(&s, "bias", *bias, Some(0.0))?,
+                &f,
+            )?)
         }
         Command::Simulate {
             scene,
@@ -233,20 +246,21 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
                 frequency: drive_arg(&s, "frequency", *frequency, None)?,
                 bias: drive_arg(&s, "bias", *bias, Some(0.0))?,
             };
-            questions::simulate(&s, sine, *duration, *sample_rate, *tolerance)
+            Ok(ask::questions::simulate(
+                &s,
+                sine,
+                *duration,
+                *sample_rate,
+                *tolerance,
+            )?)
         }
     }
 }
 
-/// Makes faer's dense factorisations and eigenvalue problems run on the calling thread, for
-/// the whole process. Every dense matrix here is small (a harmonic-balance Jacobian of at most
-/// a few hundred rows, a monodromy matrix of at most 26), where handing work to rayon's pool
-/// costs more than it saves: measured on 49 frequencies of the VHB 4910 viscous response,
-/// 0.23 s with faer's default (rayon, enabled through diffsol) against 0.13 s sequential
-/// (docs/performance.md). The sweeps' own parallelism (rayon over points) is unaffected. The
-/// `dea` binary and the Python module call it once at start.
+/// Makes faer's dense factorisations run on the calling thread
+/// ([`dea_scene::ask::sequential_dense_algebra`]).
 pub fn sequential_dense_algebra() {
-    faer::set_global_parallelism(faer::Par::Seq);
+    dea_scene::ask::sequential_dense_algebra();
 }
 
 /// Runs the command line and returns the exit status; output goes to stdout or `--output`,

@@ -34,6 +34,7 @@
 //! ## Features
 //! None.
 
+pub mod ask;
 pub mod charts;
 pub mod data;
 pub mod engine;

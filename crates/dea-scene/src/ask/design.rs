@@ -1,11 +1,12 @@
 //! The designer's questions beyond the paper: calibration to measurements (`dea fit`) and
-//! design optimisation (`dea optimise`), each a call of `dea_scene::fit` or
-//! `dea_scene::optimise` with the command's parsing and formatting.
+//! design optimisation (`dea optimise`), each a call of `crate::fit` or
+//! `crate::optimise` with the command's parsing and formatting.
 
 use std::path::Path;
 
-use crate::output::{csv_table, to_json};
-use crate::{CliError, Output, Scene, SceneError};
+use super::output::{csv_table, to_json};
+use super::{AskError, Output};
+use crate::{Scene, SceneError};
 
 /// The drive of `dea fit`'s amplitude or transient data.
 #[derive(Debug, Clone, Copy)]
@@ -26,10 +27,10 @@ pub fn fit(
     data: &Path,
     keys: &[String],
     drive: FitDrive,
-) -> Result<Output, CliError> {
-    use dea_scene::fit::{FitError, Measured, fit as fit_of};
+) -> Result<Output, AskError> {
+    use crate::fit::{FitError, Measured, fit as fit_of};
     let path = data.to_string_lossy();
-    let (header, points) = dea_scene::data::read_measurements(None, &path)?;
+    let (header, points) = crate::data::read_measurements(None, &path)?;
     let measured = Measured::from_data(
         &header,
         points,
@@ -38,16 +39,16 @@ pub fn fit(
         drive.frequency,
     )
     .map_err(|e| match e {
-        SceneError::Missing { key, why } => CliError::NeedsFlag {
-            flag: key.to_string(),
+        SceneError::Missing { key, why } => AskError::NeedsArgument {
+            name: key.to_string(),
             why: why.to_string(),
         },
         other => other.into(),
     })?;
     let [x, y] = measured.header();
     let f = fit_of(scene, keys, &measured).map_err(|e| match e {
-        FitError::Input(s) => CliError::Scene(s),
-        other => CliError::Fit(other),
+        FitError::Input(s) => AskError::Scene(s),
+        other => AskError::Fit(other),
     })?;
     let mut parameters = serde_json::Map::new();
     for (k, v) in &f.parameters {
@@ -87,28 +88,19 @@ pub struct OptimiseDrive {
     pub target: Option<f64>,
 }
 
-/// `dea optimise`: the best design in the box `vary` (each `KEY=LO:HI`) for `objective`
+/// `dea optimise`: the best design in the box `vary` (each key's low and high) for `objective`
 /// under the margin: JSON `parameters` (KEY: value), `objective`, `critical_voltage`,
 /// `margin_active`, `evaluations`, `starts`.
 pub fn optimise(
     scene: &Scene,
-    objective: crate::ObjectiveArg,
-    vary: &[String],
+    objective: crate::optimise::ObjectiveName,
+    vary: &[crate::optimise::Vary],
     drive: OptimiseDrive,
     margin: f64,
     starts: usize,
-) -> Result<Output, CliError> {
-    use crate::ObjectiveArg as O;
-    use dea_scene::optimise::{
-        ObjectiveName as N, Operating, OptimiseError, Vary, optimise as optimise_of,
-    };
-    let name = match objective {
-        O::StaticStroke => N::StaticStroke,
-        O::StrokeBeforeFailure => N::StrokeBeforeFailure,
-        O::ResonantAmplitude => N::ResonantAmplitude,
-        O::NaturalFrequency => N::NaturalFrequency,
-        O::CriticalVoltage => N::CriticalVoltage,
-    };
+) -> Result<Output, AskError> {
+    use crate::optimise::{Operating, OptimiseError, optimise as optimise_of};
+    let name = objective;
     let goal = name
         .with(Operating {
             voltage: drive.voltage,
@@ -117,35 +109,18 @@ pub fn optimise(
             target: drive.target,
         })
         .map_err(|e| match e {
-            SceneError::Missing { key, .. } => CliError::ObjectiveNeeds {
+            SceneError::Missing { key, .. } => AskError::ObjectiveNeeds {
                 objective: name.name(),
-                flag: key.to_string(),
+                name: key.to_string(),
             },
             SceneError::Invalid { key, value, .. } => {
-                CliError::invalid(key, value, "must be finite")
+                AskError::invalid(key, value, "must be finite")
             }
             other => other.into(),
         })?;
-    let boxes = vary
-        .iter()
-        .map(|v| {
-            let bad = || CliError::invalid("vary", v, "must be KEY=LO:HI");
-            let (key, range) = v.split_once('=').ok_or_else(bad)?;
-            let (lo, hi) = range.split_once(':').ok_or_else(bad)?;
-            let (low, high) = (
-                lo.trim().parse().map_err(|_| bad())?,
-                hi.trim().parse().map_err(|_| bad())?,
-            );
-            Ok(Vary {
-                key: key.trim().to_string(),
-                low,
-                high,
-            })
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
-    let o = optimise_of(scene, &boxes, goal, margin, starts).map_err(|e| match e {
-        OptimiseError::Input(s) => CliError::Scene(s),
-        other => CliError::Optimise(other),
+    let o = optimise_of(scene, vary, goal, margin, starts).map_err(|e| match e {
+        OptimiseError::Input(s) => AskError::Scene(s),
+        other => AskError::Optimise(other),
     })?;
     let mut parameters = serde_json::Map::new();
     for (k, v) in &o.parameters {

@@ -6,8 +6,9 @@ use dea_analysis::response::SteadyMethod;
 use dea_analysis::viscous::{creep as creep_of, viscous_modes, viscous_response};
 use dea_dynamics::SineVoltages;
 
-use crate::output::{csv_table, to_json};
-use crate::{CliError, Output, Scene};
+use super::output::{csv_table, to_json};
+use super::{AskError, Output};
+use crate::Scene;
 
 /// `dea creep`: the step response to Φ (`voltage`, V) from rest at D0 with the branches
 /// relaxed there, for `duration` (s) at `sample_rate` (Hz): JSON `voltage`,
@@ -18,7 +19,7 @@ pub fn creep(
     voltage: f64,
     duration: f64,
     sample_rate: f64,
-) -> Result<Output, CliError> {
+) -> Result<Output, AskError> {
     let v = scene.viscous_model()?;
     let c = creep_of(&v, voltage, duration, sample_rate, &scene.viscous_solver()?)?;
     let t = &c.run.trajectory;
@@ -49,7 +50,7 @@ pub fn creep(
 /// JSON `frequency` (Hz), `damped_frequency` (Hz), `damping_ratio`, `overdamped`,
 /// `real_modes` (1/s), `position` (m), `bias` (V); an overdamped vibration has a null damped
 /// frequency and damping ratio (empty CSV cells) and `overdamped` true.
-pub fn modes(scene: &Scene, bias: f64) -> Result<Output, CliError> {
+pub fn modes(scene: &Scene, bias: f64) -> Result<Output, AskError> {
     let m = viscous_modes(&scene.viscous_model()?, bias)?;
     let csv = csv_table(
         "bias,position,frequency,damped_frequency,damping_ratio,overdamped",
@@ -81,7 +82,7 @@ pub fn response(
     voltages: SineVoltages,
     frequencies: &[f64],
     method: SteadyMethod,
-) -> Result<Output, CliError> {
+) -> Result<Output, AskError> {
     let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     let v = scene.viscous_model()?;
     let options = scene.viscous_response_options(method)?;
@@ -120,7 +121,7 @@ pub fn response(
             Err(e) => {
                 // An error that is not about the steady state (a bad argument) is the answer.
                 let failure = dea_analysis::reasons::SteadyFailure::from_error(e)
-                    .ok_or_else(|| CliError::from(e.clone()))?;
+                    .ok_or_else(|| AskError::from(e.clone()))?;
                 let mut cells = vec![f.to_string()];
                 cells.extend(std::iter::repeat_n(
                     String::new(),
