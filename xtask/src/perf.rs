@@ -348,7 +348,7 @@ fn diagram(title: &str, rows: &[Row], floor_error: f64) -> R<String> {
             }
         })
         .collect();
-    chart(title, "log10 median time (s)", "log10 error", &series)
+    chart(title, "log10 median time (s)", "log10 error", &series).map_err(|e| e.to_string())
 }
 
 /// Runs every measurement and writes docs/performance.md's generated section and diagrams.

@@ -3,12 +3,8 @@
 use std::path::PathBuf;
 
 use dea_analysis::AnalysisError;
-use dea_dynamics::{DynamicsError, Event};
-use dea_scene::RunError;
+use dea_dynamics::DynamicsError;
 use dea_scene::ask::AskError;
-use dea_scene::fit::FitError;
-use dea_scene::optimise::OptimiseError;
-use dea_scene::report::ReportError;
 use thiserror::Error;
 
 use crate::SceneError;
@@ -73,50 +69,18 @@ pub enum CliError {
         /// Why.
         source: std::io::Error,
     },
-    /// The run's directory could not be written: exit status 2 where the directory is refused
-    /// (it exists and is not empty, or is not a directory), 1 otherwise.
-    #[error("cannot write the run to {}: {source}", .out.display())]
-    WriteRun {
-        /// The directory given.
-        out: PathBuf,
-        /// Why.
-        source: std::io::Error,
-    },
     /// Standard output could not be written: exit status 1.
     #[error("cannot write to stdout: {0}")]
     Stdout(std::io::Error),
     /// The result could not be encoded as JSON: exit status 1.
     #[error("cannot encode the result: {0}")]
     Encode(#[from] serde_json::Error),
-    /// A run stopped at an event where the question needs the whole run: exit status 1.
-    #[error(
-        "the run stopped at t = {} s: {:?} at D = {} m, Phi = {} V",
-        .0.time, .0.kind, .0.position, .0.voltage
-    )]
-    RunStopped(Event),
-    /// A fit without an answer: exit status 1 (its refusals of input are [`CliError::Scene`]).
+    /// A question of the front door without an answer, kept as its value: a run stopped at
+    /// an event, a fit or an optimisation without an answer, a study that failed, a run's
+    /// files that could not be made or written. Exit status 1, except a run directory that
+    /// is refused (it exists and is not empty, or is not a directory): 2.
     #[error(transparent)]
-    Fit(FitError),
-    /// An optimisation without an answer: exit status 1 (its refusals of input are
-    /// [`CliError::Scene`]).
-    #[error(transparent)]
-    Optimise(OptimiseError),
-    /// A study of `dea run` failed, and nothing was written: exit status 1.
-    #[error("{0}; nothing was written (--keep-going writes the studies that finish)")]
-    StudyFailed(RunError),
-    /// With `--keep-going`, a study failed and the others were written: exit status 1.
-    #[error("study {study:?} failed: {error}; the other studies are in {}", .out.display())]
-    StudiesFailed {
-        /// The first study that failed.
-        study: String,
-        /// Its error, as the run's summary records it.
-        error: String,
-        /// Where the others are.
-        out: PathBuf,
-    },
-    /// The files of a run could not be made: exit status 1.
-    #[error(transparent)]
-    Report(#[from] ReportError),
+    Ask(AskError),
     /// The scene (or a key of it) is invalid, or lacks what the question needs: exit status 2.
     #[error(transparent)]
     Scene(SceneError),
@@ -147,18 +111,12 @@ impl CliError {
             | CliError::NoCsv
             | CliError::Write { .. }
             | CliError::Scene(_) => true,
-            CliError::WriteRun { source, .. } => matches!(
+            CliError::Stdout(_) | CliError::Encode(_) => false,
+            CliError::Ask(AskError::WriteRun { source, .. }) => matches!(
                 source.kind(),
                 std::io::ErrorKind::AlreadyExists | std::io::ErrorKind::InvalidInput
             ),
-            CliError::Stdout(_)
-            | CliError::Encode(_)
-            | CliError::RunStopped(_)
-            | CliError::Fit(_)
-            | CliError::Optimise(_)
-            | CliError::StudyFailed(_)
-            | CliError::StudiesFailed { .. }
-            | CliError::Report(_) => false,
+            CliError::Ask(_) => false,
             CliError::Analysis(e) => refuses_an_argument(e),
         }
     }
@@ -241,18 +199,9 @@ impl From<AskError> for CliError {
                 objective,
                 flag: flag(&name),
             },
-            AskError::Encode(e) => CliError::Encode(e),
-            AskError::RunStopped(event) => CliError::RunStopped(event),
-            AskError::Fit(e) => CliError::Fit(e),
-            AskError::Optimise(e) => CliError::Optimise(e),
-            AskError::StudyFailed(e) => CliError::StudyFailed(e),
-            AskError::StudiesFailed { study, error, out } => {
-                CliError::StudiesFailed { study, error, out }
-            }
-            AskError::Report(e) => CliError::Report(e),
-            AskError::WriteRun { out, source } => CliError::WriteRun { out, source },
             AskError::Scene(e) => CliError::Scene(e),
             AskError::Analysis(e) => CliError::Analysis(e),
+            other => CliError::Ask(other),
         }
     }
 }

@@ -48,7 +48,7 @@ pub enum FigureError {
     Geometry(#[from] GeometryError),
     /// A chart could not be drawn.
     #[error("chart: {0}")]
-    Chart(String),
+    Chart(#[from] dea_scene::plot::DrawError),
     /// A result the figure needs is missing.
     #[error("missing {0}")]
     Missing(&'static str),
