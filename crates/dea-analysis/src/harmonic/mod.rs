@@ -35,9 +35,11 @@ use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
 
 mod balance;
+mod newton;
 mod workspace;
 
 pub(crate) use balance::{Terms, balance, jacobian, project};
+pub(crate) use newton::{Balance, Newton, damped_newton};
 pub(crate) use workspace::Basis;
 pub use workspace::HarmonicWorkspace;
 pub(crate) use workspace::default_samples;
@@ -268,7 +270,7 @@ pub(crate) fn converge_in(
     let h = options.harmonics.get();
     let a = model.actuator();
     let dim = 2 * h + 1;
-    let mut c = match guess {
+    let c = match guess {
         Some(g) if g.len() == dim => g.to_vec(),
         Some(g) => {
             return Err(ParameterError::count(
@@ -291,57 +293,55 @@ pub(crate) fn converge_in(
         .stiffness(a.reference_position(), 0.0)?
         .abs()
         .max(f64::MIN_POSITIVE);
-    let tol = options.tolerance * k0 * l0;
-    let mut evals = 0_u64;
-    let mut res = vec![0.0; dim];
-    let mut iterations = 0;
-    let not_converged = |iterations: usize, residual: f64| AnalysisError::NoPeriodicOrbit {
-        frequency,
-        iterations,
-        residual,
-    };
     let terms = Terms {
         drive: &drive,
         period,
         mass: m,
         damping: zeta,
     };
-    loop {
-        evals +=
-            balance(ws, a, &terms, &c, &mut res).map_err(|e| AnalysisError::OrbitLeavesTravel {
-                frequency,
-                cause: Box::new(e.into()),
-            })?;
-        let worst = res.iter().fold(0.0_f64, |w, x| w.max(x.abs()));
-        if worst <= tol {
-            break;
-        }
-        iterations += 1;
-        if iterations > options.max_iterations || !worst.is_finite() {
-            return Err(not_converged(iterations, worst / (k0 * l0)));
-        }
-        let jac = jacobian(ws, &terms);
-        let rhs = Mat::<f64>::from_fn(dim, 1, |i, _| -res[i]);
-        let delta = jac.partial_piv_lu().solve(&rhs);
-        let step = (0..dim).fold(0.0_f64, |s, i| s.max(delta[(i, 0)].abs()));
-        if !step.is_finite() {
-            return Err(not_converged(iterations, worst / (k0 * l0)));
-        }
-        // Damp steps larger than a tenth of the support length.
-        let scale = if step > 0.1 * l0 {
-            0.1 * l0 / step
-        } else {
-            1.0
-        };
-        for (i, ci) in c.iter_mut().enumerate() {
-            *ci += scale * delta[(i, 0)];
-        }
-    }
+    let (c, iterations, evals) = damped_newton(
+        &mut Elastic {
+            ws,
+            actuator: a,
+            terms: &terms,
+            scale: k0 * l0,
+        },
+        c,
+        &Newton {
+            tolerance: options.tolerance,
+            max_iterations: options.max_iterations,
+            frequency,
+            support_length: l0,
+            position: dim,
+        },
+    )?;
     Ok(Converged {
         coefficients: c,
         iterations,
         force_evaluations: evals,
     })
+}
+
+/// The elastic film's residual: D's coefficients, in N, measured against k0 L0.
+struct Elastic<'a> {
+    ws: &'a mut HarmonicWorkspace,
+    actuator: &'a dea_dynamics::Actuator,
+    terms: &'a Terms<'a>,
+    /// k0 L0, in N.
+    scale: f64,
+}
+
+impl Balance for Elastic<'_> {
+    fn residual(&mut self, c: &[f64], res: &mut [f64]) -> Result<u64, dea_dynamics::DynamicsError> {
+        balance(self.ws, self.actuator, self.terms, c, res)
+    }
+    fn size(&self, res: &[f64]) -> f64 {
+        res.iter().fold(0.0_f64, |w, x| w.max(x.abs())) / self.scale
+    }
+    fn step(&mut self, res: &[f64]) -> Mat<f64> {
+        let rhs = Mat::<f64>::from_fn(res.len(), 1, |i, _| -res[i]);
+        jacobian(self.ws, self.terms).partial_piv_lu().solve(&rhs)
+    }
 }
 
 /// The orbit of converged coefficients: its extremes, residual on the fine grid and start.

@@ -39,9 +39,11 @@ use serde::{Deserialize, Serialize};
 use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{HarmonicWorkspace, Harmonics, series_extremes};
+use crate::harmonic::{
+    Balance, HarmonicWorkspace, Harmonics, Newton, damped_newton, series_extremes,
+};
 use crate::statics::{EquilibriumOptions, equilibrium};
-use balance::{Samples, balance_of, coefficients_of, solve_by_pairs};
+use balance::{Balance as ViscousBalance, Samples, balance_of, coefficients_of, solve_by_pairs};
 
 /// Options of viscous harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -191,7 +193,7 @@ pub(super) fn converge(
     let nz = viscous.internal_states();
     let dim = 2 * options.harmonics.get() + 1;
     let size = (1 + nz) * dim;
-    let mut c = match guess {
+    let c = match guess {
         Some(g) if g.len() == size => g.to_vec(),
         Some(g) => {
             return Err(ParameterError::count(
@@ -217,50 +219,56 @@ pub(super) fn converge(
         .stiffness(a.reference_position(), 0.0)?
         .abs()
         .max(f64::MIN_POSITIVE);
-    let mut samples = Samples::new(nz, ws.coarse.n);
-    let mut res = vec![0.0; size];
-    let (mut iterations, mut evaluations) = (0, 0_u64);
-    let leaves = |e: dea_dynamics::DynamicsError| AnalysisError::OrbitLeavesTravel {
-        frequency,
-        cause: Box::new(e.into()),
-    };
-    loop {
-        p.evaluate(&ws.coarse, &c, &mut samples).map_err(leaves)?;
-        evaluations += ws.coarse.n as u64;
-        coefficients_of(ws, &samples.residual, &mut res);
-        // The force rows relative to k0 L0, the flow rows as they are.
-        let worst = res[..dim]
-            .iter()
-            .fold(0.0_f64, |w, x| w.max(x.abs() / (k0 * l0)))
-            .max(res[dim..].iter().fold(0.0_f64, |w, x| w.max(x.abs())));
-        if worst <= options.tolerance {
-            return Ok((c, iterations, evaluations));
-        }
-        iterations += 1;
-        let not_converged = AnalysisError::NoPeriodicOrbit {
+    let samples = Samples::new(nz, ws.coarse.n);
+    damped_newton(
+        &mut Viscous {
+            ws,
+            balance: &p,
+            samples,
+            scale: k0 * l0,
+            position: dim,
+        },
+        c,
+        &Newton {
+            tolerance: options.tolerance,
+            max_iterations: options.max_iterations,
             frequency,
-            iterations,
-            residual: worst,
-        };
-        if iterations > options.max_iterations || !worst.is_finite() {
-            return Err(not_converged);
-        }
-        let jac = p.jacobian(ws, &samples);
-        let rhs = Mat::<f64>::from_fn(size, 1, |i, _| -res[i]);
-        let delta = solve_by_pairs(&jac, &rhs, dim);
-        let step = (0..dim).fold(0.0_f64, |s, i| s.max(delta[(i, 0)].abs()));
-        if (0..size).any(|i| !delta[(i, 0)].is_finite()) {
-            return Err(not_converged);
-        }
-        // Damp steps that move D by more than a tenth of the support length.
-        let scale = if step > 0.1 * l0 {
-            0.1 * l0 / step
-        } else {
-            1.0
-        };
-        for (i, ci) in c.iter_mut().enumerate() {
-            *ci += scale * delta[(i, 0)];
-        }
+            support_length: l0,
+            position: dim,
+        },
+    )
+}
+
+/// The viscous film's residual: D's coefficients, in N, measured against k0 L0, then each
+/// internal state's flow, as it is.
+struct Viscous<'a> {
+    ws: &'a mut HarmonicWorkspace,
+    balance: &'a ViscousBalance<'a>,
+    samples: Samples,
+    /// k0 L0, in N.
+    scale: f64,
+    /// D's coefficients, 2H + 1.
+    position: usize,
+}
+
+impl Balance for Viscous<'_> {
+    fn residual(&mut self, c: &[f64], res: &mut [f64]) -> Result<u64, dea_dynamics::DynamicsError> {
+        self.balance
+            .evaluate(&self.ws.coarse, c, &mut self.samples)?;
+        coefficients_of(self.ws, &self.samples.residual, res);
+        Ok(self.ws.coarse.n as u64)
+    }
+    fn size(&self, res: &[f64]) -> f64 {
+        let (force, flow) = res.split_at(self.position);
+        force
+            .iter()
+            .fold(0.0_f64, |w, x| w.max(x.abs() / self.scale))
+            .max(flow.iter().fold(0.0_f64, |w, x| w.max(x.abs())))
+    }
+    fn step(&mut self, res: &[f64]) -> Mat<f64> {
+        let jac = self.balance.jacobian(self.ws, &self.samples);
+        let rhs = Mat::<f64>::from_fn(res.len(), 1, |i, _| -res[i]);
+        solve_by_pairs(&jac, &rhs, self.position)
     }
 }
 
