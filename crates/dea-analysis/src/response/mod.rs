@@ -202,7 +202,9 @@ impl<'o> Solver<'o> {
                 },
                 HarmonicWorkspace::new(h)?,
             ),
-            SteadyMethod::Tolerance(t) => Engine::Tolerance(ToleranceSolver::new(t)?),
+            SteadyMethod::Tolerance(t) => {
+                Engine::Tolerance(ToleranceSolver::new(t, options.shooting)?)
+            }
             SteadyMethod::Shooting => Engine::Shooting,
         };
         Ok(Self { options, engine })

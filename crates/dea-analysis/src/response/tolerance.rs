@@ -120,14 +120,18 @@ pub(super) enum Found {
 /// rung, built when first needed) and the rung the last point started from.
 pub(super) struct ToleranceSolver {
     tolerance: f64,
+    /// The caller's shooting options, for the fallback (its rtol, atol and Newton tolerance
+    /// set from the target).
+    shooting: ShootingOptions,
     workspaces: Vec<Option<HarmonicWorkspace>>,
     level: usize,
 }
 
 impl ToleranceSolver {
-    pub(super) fn new(tolerance: f64) -> Result<Self, AnalysisError> {
+    pub(super) fn new(tolerance: f64, shooting: ShootingOptions) -> Result<Self, AnalysisError> {
         Ok(Self {
             tolerance: check_tolerance(tolerance)?,
+            shooting,
             workspaces: LADDER.iter().map(|_| None).collect(),
             level: 0,
         })
@@ -248,7 +252,7 @@ impl ToleranceSolver {
         hint: Option<f64>,
     ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
         let l0 = model.actuator().geometry().support_length();
-        let base = ShootingOptions::default();
+        let base = self.shooting;
         let mut stats = dea_dynamics::RunStats::default();
         let (mut orbit, accuracy) = shoot_to_tolerance(
             self.tolerance,
