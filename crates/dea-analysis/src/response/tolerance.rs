@@ -384,3 +384,43 @@ pub(crate) fn resized(c: &[f64], h: usize) -> Vec<f64> {
     out[..n].copy_from_slice(&c[..n]);
     out
 }
+
+#[cfg(test)]
+mod tests {
+    #![allow(clippy::unwrap_used)]
+    use dea_dynamics::{Method, Model, SolverOptions};
+
+    use super::{Found, ShootingOptions, ToleranceSolver};
+    use crate::forcing::{Sine, SineForcing};
+
+    /// The shooting fallback runs with the caller's options, its rtol, atol and Newton
+    /// tolerance aside: a BDF given by the caller factors iteration matrices, which the
+    /// default DOP853 never does.
+    #[test]
+    fn the_shooting_fallback_keeps_the_callers_method() {
+        let forcing = SineForcing::new(Sine {
+            bias: 0.0,
+            amplitude: 2000.0,
+            frequency: 24.0,
+        })
+        .unwrap();
+        let factorisations = |method: Method| {
+            let shooting = ShootingOptions {
+                solver: SolverOptions {
+                    method,
+                    ..SolverOptions::default()
+                },
+                ..ShootingOptions::default()
+            };
+            let solver = ToleranceSolver::new(1e-6, shooting).unwrap();
+            let (found, accuracy) = solver.shoot(&Model::paper(), &forcing, None, None).unwrap();
+            assert!(accuracy.error_estimate <= 1e-6);
+            match found {
+                Found::Shooting(o) => o.stats.factorisations,
+                Found::Harmonic(_) => panic!("the fallback shoots"),
+            }
+        };
+        assert_eq!(factorisations(Method::Dop853), 0);
+        assert!(factorisations(Method::Bdf) > 0);
+    }
+}
