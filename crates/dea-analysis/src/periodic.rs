@@ -69,6 +69,14 @@ pub trait PeriodicModel {
     /// The time in which a free motion's amplitude falls by e at drive frequency `frequency`
     /// (2M/ζ for a damped block), in s.
     fn decay_time(&self, frequency: f64) -> f64;
+
+    /// Checks a forcing before its orbits are sought where its voltages change along a
+    /// branch (the film's static failure below the peak voltage); by default every forcing
+    /// is admissible.
+    fn check_forcing(&self, forcing: &crate::forcing::SineForcing) -> Result<(), AnalysisError> {
+        let _ = forcing;
+        Ok(())
+    }
 }
 
 /// How Newton's method on a period map is run.

@@ -298,6 +298,10 @@ impl PeriodicModel for Model {
     fn decay_time(&self, frequency: f64) -> f64 {
         2.0 * self.mass() / self.damping().at_frequency(frequency).max(1e-12)
     }
+
+    fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
+        forcing.check_below_failure(self)
+    }
 }
 
 /// A run from state x at t = 0, sampled at `times`, stopping only at a frame: the film's

@@ -10,9 +10,9 @@ use super::{BranchProblem, Evaluation};
 use crate::error::AnalysisError;
 use crate::floquet::Multiplier;
 use crate::forcing::SineForcing;
+use crate::harmonic::problem::residual_and_jacobian;
 use crate::harmonic::{
-    HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, Terms, balance,
-    harmonic_balance_in, jacobian,
+    Elastic, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, harmonic_balance_in,
 };
 use crate::hill::hill_multipliers;
 
@@ -97,25 +97,19 @@ impl<'m> HarmonicBranch<'m> {
             forcing.check_below_failure(self.model)?;
         }
         let period = self.family.period(p)?;
-        let drive = forcing.to_drive();
-        let terms = Terms {
-            drive: &drive,
-            period,
-            mass: self.model.mass(),
-            damping: self.model.damping().at_frequency(forcing.frequency()),
-        };
+        let problem = Elastic::new(self.model, &forcing, period)?;
         let c = self.coefficients(u);
-        let mut res = vec![0.0; u.len()];
-        self.force_evaluations +=
-            balance(&mut self.ws, self.model.actuator(), &terms, &c, &mut res).map_err(|e| {
+        let (res, jac, evaluations) =
+            residual_and_jacobian(&mut self.ws, &problem, &c).map_err(|e| {
                 AnalysisError::OrbitLeavesTravel {
                     frequency: forcing.frequency(),
                     cause: Box::new(e.into()),
                 }
             })?;
-        let jac = jacobian(&self.ws, &terms);
+        self.force_evaluations += evaluations;
+        let damping = self.model.damping().at_frequency(forcing.frequency());
         let scale = 1.0 / (self.k0 * self.l0);
-        Ok((res.iter().map(|r| r * scale).collect(), jac, terms.damping))
+        Ok((res.iter().map(|r| r * scale).collect(), jac, damping))
     }
 }
 

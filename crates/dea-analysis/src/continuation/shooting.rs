@@ -1,10 +1,9 @@
-//! The actuator's periodic orbits as a shooting problem for continuation: u is the start
-//! (D, Ḋ) scaled by L0 and L0·ω_ref, G(u, p) = P(u) − u for the period map P over one (or,
-//! doubled, two) periods, and ∂G/∂u = M − I from the variational equations.
+//! A film model's periodic orbits as a shooting problem for continuation: u is the start
+//! scaled state by state (the actuator's (D, Ḋ) by L0 and L0·2πf), G(u, p) = P(u) − u for the
+//! period map P over one (or, doubled, two) periods, and ∂G/∂u = M − I from the variational
+//! equations.
 
-use std::f64::consts::TAU;
-
-use dea_dynamics::{Model, RunStats, SolverOptions, flow_map};
+use dea_dynamics::{Model, RunStats, SolverOptions};
 use faer::Mat;
 use serde::{Deserialize, Serialize};
 
@@ -13,6 +12,7 @@ use crate::error::AnalysisError;
 use crate::floquet::{Multiplier, multipliers};
 use crate::forcing::Sine;
 use crate::forcing::{SineDrive, SineForcing};
+use crate::periodic::PeriodicModel;
 
 /// The drive parameter a branch is continued in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -79,40 +79,66 @@ impl DriveFamily {
     }
 }
 
-/// The actuator's period map as a [`BranchProblem`].
-#[derive(Debug, Clone)]
-pub struct ShootingBranch<'m> {
-    model: &'m Model,
+/// A film model's period map as a [`BranchProblem`]: the actuator's by default, any
+/// [`PeriodicModel`] (the viscous film, the tests' reference oscillators) alike.
+pub struct ShootingBranch<'m, M: PeriodicModel = Model> {
+    model: &'m M,
     family: DriveFamily,
     periods: u32,
     solver: SolverOptions,
-    l0: f64,
-    vscale: f64,
+    /// Each state's unit in u: the model's residual scale at the period 1/f of the family's
+    /// frequency.
+    scales: Vec<f64>,
     /// The monodromy matrix of the last evaluation and where it was taken.
-    last: Option<(Vec<f64>, f64, [[f64; 2]; 2])>,
+    last: Option<(Vec<f64>, f64, Vec<Vec<f64>>)>,
     /// The cost of the integrations so far.
     pub stats: RunStats,
 }
 
-impl<'m> ShootingBranch<'m> {
+impl<M: PeriodicModel> Clone for ShootingBranch<'_, M> {
+    fn clone(&self) -> Self {
+        Self {
+            model: self.model,
+            family: self.family,
+            periods: self.periods,
+            solver: self.solver,
+            scales: self.scales.clone(),
+            last: self.last.clone(),
+            stats: self.stats,
+        }
+    }
+}
+
+impl<M: PeriodicModel> std::fmt::Debug for ShootingBranch<'_, M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("ShootingBranch")
+            .field("family", &self.family)
+            .field("periods", &self.periods)
+            .field("scales", &self.scales)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'m, M: PeriodicModel> ShootingBranch<'m, M> {
     /// The period map of `model` under the drive `family` over one period, integrated with
-    /// `solver`; velocities are scaled by L0·2π·f at the family's frequency.
+    /// `solver`; each state is scaled by the model's residual scale at the period 1/f of the
+    /// family's frequency (L0 and L0·2π·f for the actuator).
     pub fn new(
-        model: &'m Model,
+        model: &'m M,
         family: DriveFamily,
         solver: SolverOptions,
     ) -> Result<Self, AnalysisError> {
         solver.validate()?;
         dea_numerics::check::positive("scale", family.scale)?;
-        let l0 = model.actuator().geometry().support_length();
         let f = dea_numerics::check::positive("frequency", family.frequency)?;
         Ok(Self {
             model,
             family,
             periods: 1,
             solver,
-            l0,
-            vscale: l0 * TAU * f,
+            scales: (0..model.states())
+                .map(|i| model.scale(i, 1.0 / f))
+                .collect(),
             last: None,
             stats: RunStats::default(),
         })
@@ -130,53 +156,47 @@ impl<'m> ShootingBranch<'m> {
         self.periods
     }
 
-    /// The physical start (D, Ḋ) of scaled unknowns u.
+    /// The physical start (D, Ḋ, …) of scaled unknowns u.
     #[must_use]
-    pub fn state(&self, u: &[f64]) -> [f64; 2] {
-        [u[0] * self.l0, u[1] * self.vscale]
+    pub fn state(&self, u: &[f64]) -> Vec<f64> {
+        u.iter().zip(&self.scales).map(|(u, s)| u * s).collect()
     }
 
-    /// The scaled unknowns of a physical start (D, Ḋ).
+    /// The scaled unknowns of a physical start (D, Ḋ, …).
     #[must_use]
-    pub fn unknowns(&self, x: [f64; 2]) -> Vec<f64> {
-        vec![x[0] / self.l0, x[1] / self.vscale]
+    pub fn unknowns(&self, x: &[f64]) -> Vec<f64> {
+        x.iter().zip(&self.scales).map(|(x, s)| x / s).collect()
     }
-}
 
-impl ShootingBranch<'_> {
     /// G, ∂G/∂u and the monodromy matrix M at (u, p).
-    fn map(&mut self, u: &[f64], p: f64) -> Result<(Evaluation, [[f64; 2]; 2]), AnalysisError> {
+    fn map(&mut self, u: &[f64], p: f64) -> Result<(Evaluation, Vec<Vec<f64>>), AnalysisError> {
         let forcing = self.family.forcing(p)?;
         if self.family.parameter != DriveParameter::Frequency {
-            forcing.check_below_failure(self.model)?;
+            self.model.check_forcing(&forcing)?;
         }
         let period = self.family.period(p)? * f64::from(self.periods);
         let x = self.state(u);
-        let map = flow_map(
-            self.model,
-            &forcing.to_drive(),
-            0.0,
-            x,
-            period,
-            &self.solver,
-        )?;
+        let map = self
+            .model
+            .period_map(&forcing.to_drive(), &x, period, &self.solver)?;
         self.stats = self.stats + map.stats;
         let j = map.jacobian;
-        // G = S(P(x) − x) with S = diag(1/L0, 1/vscale); ∂G/∂u = S (M − I) S⁻¹.
-        let s = [1.0 / self.l0, 1.0 / self.vscale];
-        let inv = [self.l0, self.vscale];
-        let residual = vec![(map.state[0] - x[0]) * s[0], (map.state[1] - x[1]) * s[1]];
-        let jacobian = Mat::<f64>::from_fn(2, 2, |r, c| {
-            s[r] * (j[r][c] - if r == c { 1.0 } else { 0.0 }) * inv[c]
+        // G = S⁻¹(P(x) − x) with S = diag(scales); ∂G/∂u = S⁻¹ (M − I) S.
+        let s = &self.scales;
+        let residual = (0..x.len())
+            .map(|i| (map.state[i] - x[i]) * (1.0 / s[i]))
+            .collect();
+        let jacobian = Mat::<f64>::from_fn(x.len(), x.len(), |r, c| {
+            (1.0 / s[r]) * (j[r][c] - if r == c { 1.0 } else { 0.0 }) * s[c]
         });
-        self.last = Some((u.to_vec(), p, j));
+        self.last = Some((u.to_vec(), p, j.clone()));
         Ok((Evaluation { residual, jacobian }, j))
     }
 }
 
-impl BranchProblem for ShootingBranch<'_> {
+impl<M: PeriodicModel> BranchProblem for ShootingBranch<'_, M> {
     fn dimension(&self) -> usize {
-        2
+        self.scales.len()
     }
 
     fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
@@ -186,14 +206,14 @@ impl BranchProblem for ShootingBranch<'_> {
     fn multipliers(&mut self, u: &[f64], p: f64) -> Result<Vec<Multiplier>, AnalysisError> {
         #[allow(clippy::float_cmp)] // the same point, bit for bit, as the last evaluation
         let j = match &self.last {
-            Some((lu, lp, j)) if lu.as_slice() == u && *lp == p => *j,
+            Some((lu, lp, j)) if lu.as_slice() == u && *lp == p => j.clone(),
             _ => self.map(u, p)?.1,
         };
-        Ok(multipliers(j).to_vec())
+        eigenvalues(&j)
     }
 }
 
-impl PeriodMap for ShootingBranch<'_> {
+impl<M: PeriodicModel> PeriodMap for ShootingBranch<'_, M> {
     fn doubled(&self) -> Self {
         Self {
             periods: 2 * self.periods,
@@ -202,4 +222,22 @@ impl PeriodMap for ShootingBranch<'_> {
             ..self.clone()
         }
     }
+}
+
+/// The eigenvalues of a monodromy matrix (rows), largest modulus first: in closed form for
+/// two states, by faer's eigen-solver for more.
+fn eigenvalues(j: &[Vec<f64>]) -> Result<Vec<Multiplier>, AnalysisError> {
+    let n = j.len();
+    if n == 2 {
+        return Ok(multipliers([[j[0][0], j[0][1]], [j[1][0], j[1][1]]]).to_vec());
+    }
+    let m = Mat::<f64>::from_fn(n, n, |r, c| j[r][c]);
+    let mut out: Vec<Multiplier> = m
+        .eigenvalues()
+        .map_err(|_| AnalysisError::ViscousEigenvalues { size: n })?
+        .iter()
+        .map(|c| Multiplier { re: c.re, im: c.im })
+        .collect();
+    out.sort_by(|p, q| q.modulus().total_cmp(&p.modulus()));
+    Ok(out)
 }

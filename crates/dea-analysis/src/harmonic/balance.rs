@@ -1,121 +1,14 @@
-//! The balance's residual in Fourier coefficients (AFT: evaluated in time, transformed by FFT)
-//! and its Jacobian, shared by Newton's method ([`super::harmonic_balance_in`]) and the
-//! continuation's harmonic-balance problem.
+//! The projection of a signal onto the Fourier basis: each block of harmonic balance's
+//! Jacobian ([`super::problem`]).
 
-use std::f64::consts::TAU;
-
-use dea_dynamics::{Actuator, Drive, DynamicsError};
 use faer::Mat;
 use rustfft::num_complex::Complex;
 
 use super::HarmonicWorkspace;
 
-/// The terms of the balance M D̈ + ζ Ḋ + R(D, Φ(τ)) at one forcing.
-pub(crate) struct Terms<'d> {
-    /// Φ(t).
-    pub(crate) drive: &'d Drive,
-    /// The orbit's period T, in s; ω = 2π/T.
-    pub(crate) period: f64,
-    /// M, in kg.
-    pub(crate) mass: f64,
-    /// ζ, in N s/m.
-    pub(crate) damping: f64,
-}
-
-/// The first 2H + 1 Fourier coefficients of the balance's residual for the series `c`, into
-/// `res` (N), by FFT of its values on the workspace's grid; leaves ∂R/∂D at each sample in the
-/// workspace for [`jacobian`]. Returns the number of force evaluations.
-pub(crate) fn balance(
-    ws: &mut HarmonicWorkspace,
-    a: &Actuator,
-    terms: &Terms<'_>,
-    c: &[f64],
-    res: &mut [f64],
-) -> Result<u64, DynamicsError> {
-    let HarmonicWorkspace {
-        coarse,
-        fft,
-        buf,
-        residual: r,
-        stiffness: kj,
-        ..
-    } = ws;
-    let (n, h) = (coarse.n, coarse.h);
-    let omega = TAU / terms.period;
-    #[allow(clippy::cast_precision_loss)]
-    let nf = n as f64;
-    for j in 0..n {
-        let [d, v, acc] = coarse.state(c, omega, j);
-        #[allow(clippy::cast_precision_loss)]
-        let tau = terms.period * j as f64 / nf;
-        let phi = terms.drive.voltage(tau);
-        let s = a.split(d)?;
-        r[j] = terms.mass * acc + terms.damping * v + s.restoring_force(phi);
-        kj[j] = s.stiffness(phi);
-    }
-    for (b, &x) in buf.iter_mut().zip(r.iter()) {
-        *b = Complex::new(x, 0.0);
-    }
-    fft.process(buf);
-    res[0] = buf[0].re / nf;
-    for k in 1..=h {
-        res[2 * k - 1] = 2.0 * buf[k].re / nf;
-        res[2 * k] = -2.0 * buf[k].im / nf;
-    }
-    #[allow(clippy::cast_possible_truncation)]
-    Ok(n as u64)
-}
-
-/// The Jacobian of [`balance`]'s coefficients in the series' coefficients, in N/m: the
-/// projection of ∂R/∂D (left in the workspace by the last [`balance`]) onto the basis plus
-/// the linear part, diagonal per harmonic. It represents p ↦ M p̈ + ζ ṗ + ∂R/∂D(τ) p.
-pub(crate) fn jacobian(ws: &HarmonicWorkspace, terms: &Terms<'_>) -> Mat<f64> {
-    let (coarse, kj) = (&ws.coarse, &ws.stiffness);
-    let (n, h) = (coarse.n, coarse.h);
-    let dim = 2 * h + 1;
-    let omega = TAU / terms.period;
-    #[allow(clippy::cast_precision_loss)]
-    let nf = n as f64;
-    let basis = |j: usize, col: usize| -> f64 {
-        if col == 0 {
-            1.0
-        } else {
-            let k = col.div_ceil(2);
-            if col % 2 == 1 {
-                coarse.cos[j * h + k - 1]
-            } else {
-                coarse.sin[j * h + k - 1]
-            }
-        }
-    };
-    let mut jac = Mat::<f64>::zeros(dim, dim);
-    for row in 0..dim {
-        let w = if row == 0 { 1.0 / nf } else { 2.0 / nf };
-        for col in 0..dim {
-            let sum: f64 = kj
-                .iter()
-                .enumerate()
-                .map(|(j, k)| basis(j, row) * k * basis(j, col))
-                .sum();
-            jac[(row, col)] = w * sum;
-        }
-    }
-    let (m, zeta) = (terms.mass, terms.damping);
-    for k in 1..=h {
-        #[allow(clippy::cast_precision_loss)]
-        let kw = k as f64 * omega;
-        let (ia, ib) = (2 * k - 1, 2 * k);
-        jac[(ia, ia)] -= m * kw * kw;
-        jac[(ia, ib)] += zeta * kw;
-        jac[(ib, ib)] -= m * kw * kw;
-        jac[(ib, ia)] -= zeta * kw;
-    }
-    jac
-}
-
 /// Adds `scale` times the projection of the signal `g` (its N samples on the workspace's grid)
 /// onto the basis to the (2H + 1)-square block of `jac` at (`row`, `col`): the matrix of
-/// p ↦ g(τ) p(τ) on the series' coefficients, as [`jacobian`] builds for ∂R/∂D. It is computed
+/// p ↦ g(τ) p(τ) on the series' coefficients (for ∂R/∂D, say). It is computed
 /// from g's own Fourier coefficients up to 2H (a product of two basis functions is a sum of
 /// two harmonics, and 2H < N keeps the grid's sums exact), in O(H²) after one FFT instead of
 /// O(N H²). Uses the workspace's FFT buffer.
@@ -176,6 +69,58 @@ pub(crate) fn project(
                 (true, true) => 0.5 * (gc(k - l) - gc(k + l)),
             };
             jac[(row + r, col + c)] += w * mean;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::TAU;
+
+    use super::*;
+    use crate::harmonic::Harmonics;
+
+    /// The projection from g's Fourier coefficients equals the direct sums over the grid.
+    #[test]
+    fn projection_equals_the_direct_sums() {
+        let mut ws = HarmonicWorkspace::new(Harmonics::new(5).unwrap()).unwrap();
+        let n = ws.coarse.n;
+        #[allow(clippy::cast_precision_loss)]
+        let g: Vec<f64> = (0..n)
+            .map(|j| {
+                let x = TAU * j as f64 / n as f64;
+                1.3 + (2.0 * x).cos() - 0.7 * (3.0 * x).sin()
+                    + 0.2 * (9.0 * x).cos()
+                    + 0.01 * (j % 3) as f64
+            })
+            .collect();
+        let dim = 11;
+        let mut jac = Mat::<f64>::zeros(dim + 2, dim + 3);
+        project(&mut ws, &g, &mut jac, (2, 3), 2.0);
+        let basis = |j: usize, i: usize| -> f64 {
+            if i == 0 {
+                1.0
+            } else {
+                let k = i.div_ceil(2);
+                if i % 2 == 1 {
+                    ws.coarse.cos[j * 5 + k - 1]
+                } else {
+                    ws.coarse.sin[j * 5 + k - 1]
+                }
+            }
+        };
+        #[allow(clippy::cast_precision_loss)]
+        for r in 0..dim {
+            let w = if r == 0 { 1.0 } else { 2.0 } / n as f64;
+            for c in 0..dim {
+                let direct: f64 = (0..n).map(|j| basis(j, r) * g[j] * basis(j, c)).sum();
+                let got = jac[(2 + r, 3 + c)];
+                assert!(
+                    (got - 2.0 * w * direct).abs() < 1e-13,
+                    "({r}, {c}): {got} against {}",
+                    2.0 * w * direct
+                );
+            }
         }
     }
 }

@@ -27,19 +27,21 @@ use std::f64::consts::TAU;
 
 use dea_dynamics::Model;
 use dea_numerics::{ParameterError, check};
-use faer::Mat;
-use faer::linalg::solvers::Solve;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
 
 mod balance;
+mod elastic;
 mod newton;
+pub mod problem;
 mod workspace;
 
-pub(crate) use balance::{Terms, balance, jacobian, project};
-pub(crate) use newton::{Balance, Newton, damped_newton};
+pub(crate) use balance::project;
+pub(crate) use elastic::{Elastic, converge_in, orbit_of};
+pub(crate) use problem::Converged;
+pub use problem::{Block, HarmonicProblem, HarmonicSolution, Rates, harmonic_balance_of};
 pub(crate) use workspace::Basis;
 pub use workspace::HarmonicWorkspace;
 pub(crate) use workspace::default_samples;
@@ -234,175 +236,23 @@ pub fn harmonic_balance_in(
     options: &HarmonicOptions,
 ) -> Result<HarmonicOrbit, AnalysisError> {
     let converged = converge_in(ws, model, forcing, guess, options)?;
-    Ok(orbit_of(ws, model, forcing, converged))
+    orbit_of(ws, model, forcing, converged)
 }
 
-/// Newton's converged Fourier coefficients, before the orbit's extremes and error estimate.
-pub(crate) struct Converged {
-    /// [a0, a1, b1, ..., aH, bH], in m.
-    pub(crate) coefficients: Vec<f64>,
-    /// Newton iterations taken.
-    pub(crate) iterations: usize,
-    /// Evaluations of the force balance.
-    pub(crate) force_evaluations: u64,
-}
-
-/// Newton's method of [`harmonic_balance_in`], without the orbit's extremes.
-pub(crate) fn converge_in(
-    ws: &mut HarmonicWorkspace,
-    model: &Model,
-    forcing: &SineForcing,
-    guess: Option<&[f64]>,
-    options: &HarmonicOptions,
-) -> Result<Converged, AnalysisError> {
-    options.validate()?;
-    if ws.harmonics() != options.harmonics.get() {
-        return Err(ParameterError::count(
+/// Checks that `ws` was built for `harmonics`.
+pub(crate) fn check_workspace(
+    ws: &HarmonicWorkspace,
+    harmonics: Harmonics,
+) -> Result<(), AnalysisError> {
+    if ws.harmonics() == harmonics.get() {
+        Ok(())
+    } else {
+        Err(ParameterError::count(
             "harmonics",
-            options.harmonics.get(),
+            harmonics.get(),
             "equal to the workspace's number of harmonics",
         )
-        .into());
-    }
-    forcing.check_below_failure(model)?;
-    let (frequency, period) = (forcing.frequency(), forcing.period());
-    let drive = forcing.to_drive();
-    let h = options.harmonics.get();
-    let a = model.actuator();
-    let dim = 2 * h + 1;
-    let c = match guess {
-        Some(g) if g.len() == dim => g.to_vec(),
-        Some(g) => {
-            return Err(ParameterError::count(
-                "guess",
-                g.len(),
-                "2H + 1 Fourier coefficients, H the options' harmonics",
-            )
-            .into());
-        }
-        None => {
-            let mut c = vec![0.0; dim];
-            c[0] = forcing.rms_position(model)?;
-            c
-        }
-    };
-    let m = model.mass();
-    let zeta = model.damping().at_frequency(frequency);
-    let l0 = a.geometry().support_length();
-    let k0 = a
-        .stiffness(a.reference_position(), 0.0)?
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    let terms = Terms {
-        drive: &drive,
-        period,
-        mass: m,
-        damping: zeta,
-    };
-    let (c, iterations, evals) = damped_newton(
-        &mut Elastic {
-            ws,
-            actuator: a,
-            terms: &terms,
-            scale: k0 * l0,
-        },
-        c,
-        &Newton {
-            tolerance: options.tolerance,
-            max_iterations: options.max_iterations,
-            frequency,
-            support_length: l0,
-            position: dim,
-        },
-    )?;
-    Ok(Converged {
-        coefficients: c,
-        iterations,
-        force_evaluations: evals,
-    })
-}
-
-/// The elastic film's residual: D's coefficients, in N, measured against k0 L0.
-struct Elastic<'a> {
-    ws: &'a mut HarmonicWorkspace,
-    actuator: &'a dea_dynamics::Actuator,
-    terms: &'a Terms<'a>,
-    /// k0 L0, in N.
-    scale: f64,
-}
-
-impl Balance for Elastic<'_> {
-    fn residual(&mut self, c: &[f64], res: &mut [f64]) -> Result<u64, dea_dynamics::DynamicsError> {
-        balance(self.ws, self.actuator, self.terms, c, res)
-    }
-    fn size(&self, res: &[f64]) -> f64 {
-        res.iter().fold(0.0_f64, |w, x| w.max(x.abs())) / self.scale
-    }
-    fn step(&mut self, res: &[f64]) -> Mat<f64> {
-        let rhs = Mat::<f64>::from_fn(res.len(), 1, |i, _| -res[i]);
-        jacobian(self.ws, self.terms).partial_piv_lu().solve(&rhs)
-    }
-}
-
-/// The orbit of converged coefficients: its extremes, residual on the fine grid and start.
-pub(crate) fn orbit_of(
-    ws: &HarmonicWorkspace,
-    model: &Model,
-    forcing: &SineForcing,
-    converged: Converged,
-) -> HarmonicOrbit {
-    let Converged {
-        coefficients: c,
-        iterations,
-        force_evaluations: mut evals,
-    } = converged;
-    let (frequency, period, bias) = (forcing.frequency(), forcing.period(), forcing.bias());
-    let drive = forcing.to_drive();
-    let omega = TAU / period;
-    let a = model.actuator();
-    let n = ws.fine.n / 8;
-    let m = model.mass();
-    let zeta = model.damping().at_frequency(frequency);
-    let k0 = a
-        .stiffness(a.reference_position(), 0.0)
-        .map_or(f64::MIN_POSITIVE, f64::abs)
-        .max(f64::MIN_POSITIVE);
-    // The residual on a grid eight times finer.
-    #[allow(clippy::cast_precision_loss)]
-    let nfine = (8 * n) as f64;
-    let mut rmax = 0.0_f64;
-    for j in 0..8 * n {
-        let [d, v, acc] = ws.fine.state(&c, omega, j);
-        #[allow(clippy::cast_precision_loss)]
-        let tau = period * j as f64 / nfine;
-        if let Ok(s) = a.split(d) {
-            evals += 1;
-            rmax = rmax.max((m * acc + zeta * v + s.restoring_force(drive.voltage(tau))).abs());
-        }
-    }
-    let (max, min) = series_extremes(ws, &c, period);
-    let k_mean = a
-        .stiffness(
-            c[0].clamp(a.evaluable_travel().0, a.evaluable_travel().1),
-            bias,
-        )
-        .unwrap_or(k0)
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    let [d0, v0, _] = ws.coarse.state(&c, omega, 0);
-    HarmonicOrbit {
-        frequency,
-        period,
-        amplitude: 0.5 * (max - min),
-        mean: c[0],
-        max,
-        min,
-        start: [d0, v0],
-        residual_force: rmax,
-        error_estimate: rmax / k_mean,
-        iterations,
-        force_evaluations: evals,
-        coefficients: c,
+        .into())
     }
 }
 

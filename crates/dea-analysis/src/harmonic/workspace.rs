@@ -58,8 +58,6 @@ pub struct HarmonicWorkspace {
     pub(crate) fine: Basis,
     pub(crate) fft: std::sync::Arc<dyn Fft<f64>>,
     pub(crate) buf: Vec<Complex<f64>>,
-    pub(super) residual: Vec<f64>,
-    pub(super) stiffness: Vec<f64>,
 }
 
 impl std::fmt::Debug for HarmonicWorkspace {
@@ -98,8 +96,6 @@ impl HarmonicWorkspace {
             fine: Basis::new(h, 8 * n),
             fft: FftPlanner::new().plan_fft_forward(samples),
             buf: vec![Complex::new(0.0, 0.0); samples],
-            residual: vec![0.0; samples],
-            stiffness: vec![0.0; samples],
         })
     }
 

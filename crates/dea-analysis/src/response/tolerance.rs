@@ -179,7 +179,7 @@ impl ToleranceSolver {
                         level
                     };
                     fine.force_evaluations = evaluations;
-                    let orbit = orbit_of(self.workspace(fine_level)?, model, forcing, fine);
+                    let orbit = orbit_of(self.workspace(fine_level)?, model, forcing, fine)?;
                     let accuracy = SteadyAccuracy {
                         tolerance: self.tolerance,
                         chosen: ChosenMethod::HarmonicBalance {

@@ -211,7 +211,7 @@ impl<'m> BranchTracer<'m> {
             }
             Problem::Shooting(p) => {
                 let orbit = periodic_orbit(self.model, forcing, None, &self.options.shooting)?;
-                p.unknowns(orbit.start)
+                p.unknowns(&orbit.start)
             }
         })
     }
@@ -238,6 +238,7 @@ impl<'m> BranchTracer<'m> {
                 // The branch point is an orbit already (Newton at fixed frequency would stall
                 // at a fold, where M − I is singular): sample it.
                 let x = p.state(&b.state);
+                let x = [x[0], x[1]];
                 let period = self.family.period(b.parameter)?;
                 let o = sample_orbit(
                     self.model,

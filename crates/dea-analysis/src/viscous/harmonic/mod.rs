@@ -29,21 +29,16 @@
 
 mod balance;
 
-use std::f64::consts::TAU;
-
 use dea_dynamics::{RunStats, SolverOptions, ViscousModel, viscous_flow_map};
-use dea_numerics::{ParameterError, check};
-use faer::Mat;
+use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{
-    Balance, HarmonicWorkspace, Harmonics, Newton, damped_newton, series_extremes,
-};
+use crate::harmonic::{Converged, HarmonicWorkspace, Harmonics, check_workspace, problem};
 use crate::statics::{EquilibriumOptions, equilibrium};
-use balance::{Balance as ViscousBalance, Samples, balance_of, coefficients_of, solve_by_pairs};
+use balance::balance_of;
 
 /// Options of viscous harmonic balance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -179,34 +174,16 @@ pub(super) fn converge(
     options: &ViscousHarmonicOptions,
 ) -> Result<(Vec<f64>, usize, u64), AnalysisError> {
     options.validate()?;
-    if ws.harmonics() != options.harmonics.get() {
-        return Err(ParameterError::count(
-            "harmonics",
-            options.harmonics.get(),
-            "equal to the workspace's number of harmonics",
-        )
-        .into());
-    }
-    let frequency = forcing.frequency();
+    check_workspace(ws, options.harmonics)?;
     let p = balance_of(viscous, forcing)?;
-    let a = viscous.model().actuator();
-    let nz = viscous.internal_states();
-    let dim = 2 * options.harmonics.get() + 1;
-    let size = (1 + nz) * dim;
-    let c = match guess {
-        Some(g) if g.len() == size => g.to_vec(),
-        Some(g) => {
-            return Err(ParameterError::count(
-                "guess",
-                g.len(),
-                "(1 + 4 branches)(2H + 1) Fourier coefficients, H the options' harmonics",
-            )
-            .into());
-        }
+    let guess = match guess {
+        Some(g) => g.to_vec(),
         None => {
+            let dim = 2 * options.harmonics.get() + 1;
+            let a = viscous.model().actuator();
             let rms = forcing.drive().rms_voltage();
             let d = equilibrium(a, rms, &EquilibriumOptions::default())?.position;
-            let mut c = vec![0.0; size];
+            let mut c = vec![0.0; (1 + viscous.internal_states()) * dim];
             c[0] = d;
             for (i, zi) in viscous.relaxed_at(d)?.into_iter().enumerate() {
                 c[(1 + i) * dim] = zi;
@@ -214,62 +191,8 @@ pub(super) fn converge(
             c
         }
     };
-    let l0 = a.geometry().support_length();
-    let k0 = a
-        .stiffness(a.reference_position(), 0.0)?
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    let samples = Samples::new(nz, ws.coarse.n);
-    damped_newton(
-        &mut Viscous {
-            ws,
-            balance: &p,
-            samples,
-            scale: k0 * l0,
-            position: dim,
-        },
-        c,
-        &Newton {
-            tolerance: options.tolerance,
-            max_iterations: options.max_iterations,
-            frequency,
-            support_length: l0,
-            position: dim,
-        },
-    )
-}
-
-/// The viscous film's residual: D's coefficients, in N, measured against k0 L0, then each
-/// internal state's flow, as it is.
-struct Viscous<'a> {
-    ws: &'a mut HarmonicWorkspace,
-    balance: &'a ViscousBalance<'a>,
-    samples: Samples,
-    /// k0 L0, in N.
-    scale: f64,
-    /// D's coefficients, 2H + 1.
-    position: usize,
-}
-
-impl Balance for Viscous<'_> {
-    fn residual(&mut self, c: &[f64], res: &mut [f64]) -> Result<u64, dea_dynamics::DynamicsError> {
-        self.balance
-            .evaluate(&self.ws.coarse, c, &mut self.samples)?;
-        coefficients_of(self.ws, &self.samples.residual, res);
-        Ok(self.ws.coarse.n as u64)
-    }
-    fn size(&self, res: &[f64]) -> f64 {
-        let (force, flow) = res.split_at(self.position);
-        force
-            .iter()
-            .fold(0.0_f64, |w, x| w.max(x.abs() / self.scale))
-            .max(flow.iter().fold(0.0_f64, |w, x| w.max(x.abs())))
-    }
-    fn step(&mut self, res: &[f64]) -> Mat<f64> {
-        let jac = self.balance.jacobian(self.ws, &self.samples);
-        let rhs = Mat::<f64>::from_fn(res.len(), 1, |i, _| -res[i]);
-        solve_by_pairs(&jac, &rhs, self.position)
-    }
+    let c = problem::converge(ws, &p, guess, options.tolerance, options.max_iterations)?;
+    Ok((c.coefficients, c.iterations, c.force_evaluations))
 }
 
 /// The orbit of converged coefficients: extremes, error estimate, start and multipliers.
@@ -284,42 +207,28 @@ pub(super) fn orbit_of(
 ) -> Result<ViscousHarmonicOrbit, AnalysisError> {
     let p = balance_of(viscous, forcing)?;
     let (frequency, period) = (forcing.frequency(), forcing.period());
-    let a = viscous.model().actuator();
-    let nz = viscous.internal_states();
-    let dim = 2 * ws.harmonics() + 1;
-    // The residuals on the fine grid; where a sample cannot be evaluated the orbit leaves
-    // the travel between the coarse samples.
-    let mut fine = Samples::new(nz, ws.fine.n);
-    p.evaluate(&ws.fine, &c, &mut fine)
-        .map_err(|e| AnalysisError::OrbitLeavesTravel {
+    let s = problem::finish(
+        ws,
+        &p,
+        Converged {
+            coefficients: c,
+            iterations,
+            force_evaluations: evaluations,
+        },
+    );
+    // Where a sample of the fine grid cannot be evaluated the orbit leaves the travel between
+    // the coarse samples.
+    if let Some((_, e)) = s.unevaluated {
+        return Err(AnalysisError::OrbitLeavesTravel {
             frequency,
             cause: Box::new(e.into()),
-        })?;
-    let (max, min) = series_extremes(ws, &c[..dim], period);
-    let (lo, hi) = a.evaluable_travel();
-    let k_mean = a
-        .stiffness(c[0].clamp(lo, hi), forcing.bias())
-        .map_or(f64::MIN_POSITIVE, f64::abs)
-        .max(f64::MIN_POSITIVE);
-    let mut residual_force = 0.0_f64;
-    let mut error = 0.0_f64;
-    for j in 0..ws.fine.n {
-        let force = fine.residual[0][j].abs();
-        let from_flow: f64 = (0..nz)
-            .map(|i| (fine.force_z[i][j] * fine.residual[1 + i][j]).abs())
-            .sum();
-        residual_force = residual_force.max(force);
-        error = error.max((force + from_flow) / k_mean);
+        });
     }
-    let omega = TAU / period;
-    let [d0, v0, _] = ws.coarse.state(&c[..dim], omega, 0);
-    let mut start = vec![d0, v0];
-    start.extend((0..nz).map(|i| ws.coarse.state(&c[(1 + i) * dim..(2 + i) * dim], omega, 0)[0]));
     let map = viscous_flow_map(
         viscous,
         &p.drive,
         0.0,
-        &start,
+        &s.start,
         period,
         &options.stability_solver,
     )?;
@@ -327,18 +236,18 @@ pub(super) fn orbit_of(
     Ok(ViscousHarmonicOrbit {
         frequency,
         period,
-        amplitude: 0.5 * (max - min),
-        mean: c[0],
-        max,
-        min,
-        start,
+        amplitude: s.amplitude,
+        mean: s.mean,
+        max: s.max,
+        min: s.min,
+        start: s.start,
         stable: multipliers.first().is_some_and(|m| *m < 1.0),
         multipliers,
-        residual_force,
-        error_estimate: error,
-        iterations,
-        force_evaluations: evaluations + ws.fine.n as u64,
+        residual_force: s.residual_force,
+        error_estimate: s.error_estimate,
+        iterations: s.iterations,
+        force_evaluations: s.force_evaluations,
         stats: map.stats,
-        coefficients: c,
+        coefficients: s.coefficients,
     })
 }
