@@ -12,7 +12,8 @@ use crate::floquet::Multiplier;
 use crate::forcing::SineForcing;
 use crate::harmonic::problem::residual_and_jacobian;
 use crate::harmonic::{
-    Elastic, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, harmonic_balance_in,
+    ElasticProblem, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics,
+    harmonic_balance_in,
 };
 use crate::hill::hill_multipliers;
 
@@ -97,7 +98,7 @@ impl<'m> HarmonicBranch<'m> {
             forcing.check_below_failure(self.model)?;
         }
         let period = self.family.period(p)?;
-        let problem = Elastic::new(self.model, &forcing, period)?;
+        let problem = ElasticProblem::new(self.model, &forcing, period)?;
         let c = self.coefficients(u);
         let (res, jac, evaluations) =
             residual_and_jacobian(&mut self.ws, &problem, &c).map_err(|e| {

@@ -1,17 +1,18 @@
 //! The elastic film's harmonic-balance problem: D's balance M D̈ + ζ Ḋ + R(D, Φ(τ)) alone, no
-//! internal states ([`super::problem`] solves it).
+//! internal states ([`super::problem`] solves it), the [`HarmonicModel`] of [`Model`].
 
 use std::ops::Range;
 
 use dea_dynamics::{Actuator, Drive, DynamicsError, Model};
 
-use super::problem::{self, Block, Converged, HarmonicProblem, HarmonicSolution, Rates};
+use super::problem::{Block, Converged, HarmonicProblem, Rates};
+use super::solution::{HarmonicModel, HarmonicSolution, converge_model, finish};
 use super::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, check_workspace};
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
 
-/// The elastic actuator under one sine forcing.
-pub(crate) struct Elastic<'a> {
+/// The elastic actuator under one sine forcing: its [`HarmonicProblem`].
+pub struct ElasticProblem<'a> {
     actuator: &'a Actuator,
     drive: Drive,
     bias: f64,
@@ -20,7 +21,7 @@ pub(crate) struct Elastic<'a> {
     k0: f64,
 }
 
-impl<'a> Elastic<'a> {
+impl<'a> ElasticProblem<'a> {
     /// `model` under `forcing`, at the parameters of a continuation's drive family: the period
     /// may differ from the forcing's own.
     pub(crate) fn new(
@@ -51,7 +52,7 @@ impl<'a> Elastic<'a> {
     }
 }
 
-impl HarmonicProblem for Elastic<'_> {
+impl HarmonicProblem for ElasticProblem<'_> {
     fn block(&self) -> Block {
         self.block
     }
@@ -82,9 +83,26 @@ impl HarmonicProblem for Elastic<'_> {
     }
 }
 
-/// Newton's method of [`super::harmonic_balance_in`], without the orbit's extremes: the
-/// forcing checked below failure, the guess by default the equilibrium at the drive's
-/// root-mean-square voltage.
+impl HarmonicModel for Model {
+    type Problem<'a> = ElasticProblem<'a>;
+
+    fn problem(&self, forcing: &SineForcing) -> Result<ElasticProblem<'_>, AnalysisError> {
+        forcing.check_below_failure(self)?;
+        ElasticProblem::new(self, forcing, forcing.period())
+    }
+
+    fn first_guess(
+        &self,
+        forcing: &SineForcing,
+        harmonics: usize,
+    ) -> Result<Vec<f64>, AnalysisError> {
+        let mut c = vec![0.0; 2 * harmonics + 1];
+        c[0] = forcing.rms_position(self)?;
+        Ok(c)
+    }
+}
+
+/// Newton's method of [`super::harmonic_balance_in`], without the orbit's extremes.
 pub(crate) fn converge_in(
     ws: &mut HarmonicWorkspace,
     model: &Model,
@@ -94,22 +112,12 @@ pub(crate) fn converge_in(
 ) -> Result<Converged, AnalysisError> {
     options.validate()?;
     check_workspace(ws, options.harmonics)?;
-    forcing.check_below_failure(model)?;
-    let guess = match guess {
-        Some(g) => g.to_vec(),
-        None => {
-            let mut c = vec![0.0; 2 * options.harmonics.get() + 1];
-            c[0] = forcing.rms_position(model)?;
-            c
-        }
-    };
-    let elastic = Elastic::new(model, forcing, forcing.period())?;
-    problem::converge(
+    converge_model(
         ws,
-        &elastic,
+        model,
+        forcing,
         guess,
-        options.tolerance,
-        options.max_iterations,
+        (options.tolerance, options.max_iterations),
     )
 }
 
@@ -120,8 +128,8 @@ pub(crate) fn orbit_of(
     forcing: &SineForcing,
     converged: Converged,
 ) -> Result<HarmonicOrbit, AnalysisError> {
-    let elastic = Elastic::new(model, forcing, forcing.period())?;
-    Ok(orbit(forcing, problem::finish(ws, &elastic, converged)))
+    let elastic = ElasticProblem::new(model, forcing, forcing.period())?;
+    Ok(orbit(forcing, finish(ws, &elastic, converged)))
 }
 
 /// The elastic orbit of a solution. A fine-grid sample the film cannot evaluate is left out

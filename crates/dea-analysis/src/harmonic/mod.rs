@@ -36,12 +36,16 @@ mod balance;
 mod elastic;
 mod newton;
 pub mod problem;
+mod solution;
 mod workspace;
 
 pub(crate) use balance::project;
-pub(crate) use elastic::{Elastic, converge_in, orbit_of};
+pub use elastic::ElasticProblem;
+pub(crate) use elastic::{converge_in, orbit_of};
 pub(crate) use problem::Converged;
-pub use problem::{Block, HarmonicProblem, HarmonicSolution, Rates, harmonic_balance_of};
+pub use problem::{Block, HarmonicProblem, Rates};
+pub use solution::{HarmonicModel, HarmonicSolution, harmonic_balance_of};
+pub(crate) use solution::{converge_model, finish};
 pub(crate) use workspace::Basis;
 pub use workspace::HarmonicWorkspace;
 pub(crate) use workspace::default_samples;

@@ -23,6 +23,7 @@ use crate::margins::{OrbitMargins, orbit_margins};
 pub use crate::reasons::{FailedPoint, SteadyFailure};
 use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
 
+pub(crate) mod ladder;
 pub mod tolerance;
 
 pub use tolerance::{ChosenMethod, STEADY_TOLERANCE_FLOOR, SteadyAccuracy};

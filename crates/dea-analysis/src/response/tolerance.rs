@@ -37,11 +37,10 @@ use serde::{Deserialize, Serialize};
 use crate::accuracy::refine;
 use crate::error::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{
-    Converged, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics, converge_in,
-    default_samples, orbit_of, sampled_amplitude,
-};
+use crate::harmonic::{HarmonicOptions, HarmonicOrbit, orbit_of};
 use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
+
+use super::ladder::{Ladder, Neighbour, newton_tolerance, round_off};
 
 /// The smallest relative target that double precision delivers for the amplitude and the mean
 /// (the shooting fallback's sampled extremes are good to about 1e-10 of the amplitude).
@@ -49,13 +48,6 @@ pub const STEADY_TOLERANCE_FLOOR: f64 = 1e-10;
 
 /// The smallest rtol of the shooting fallback.
 pub(crate) const SHOOTING_RTOL_FLOOR: f64 = 1e-13;
-
-/// The numbers of harmonics tried, in order.
-pub(crate) const LADDER: [usize; 11] = [1, 2, 4, 6, 8, 12, 16, 24, 32, 48, 64];
-
-/// Newton's tolerance in harmonic balance and shooting, as a fraction of L0, is kept between
-/// these: the lower one is about a hundred round-offs of the force balance.
-const NEWTON_TOLERANCE: (f64, f64) = (1e-15, 1e-12);
 
 /// The method and settings that met a tolerance.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -116,15 +108,14 @@ pub(super) enum Found {
     Shooting(PeriodicOrbit),
 }
 
-/// What a response to a tolerance keeps between points: the workspaces built so far (one per
-/// rung, built when first needed) and the rung the last point started from.
+/// What a response to a tolerance keeps between points: the ladder (its workspaces and the
+/// rung the last point started from) and the caller's shooting options.
 pub(super) struct ToleranceSolver {
     tolerance: f64,
     /// The caller's shooting options, for the fallback (its rtol, atol and Newton tolerance
     /// set from the target).
     shooting: ShootingOptions,
-    workspaces: Vec<Option<HarmonicWorkspace>>,
-    level: usize,
+    ladder: Option<Ladder>,
 }
 
 impl ToleranceSolver {
@@ -132,8 +123,7 @@ impl ToleranceSolver {
         Ok(Self {
             tolerance: check_tolerance(tolerance)?,
             shooting,
-            workspaces: LADDER.iter().map(|_| None).collect(),
-            level: 0,
+            ladder: None,
         })
     }
 
@@ -146,101 +136,33 @@ impl ToleranceSolver {
         near: Option<(&[f64], [f64; 2], f64)>,
     ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
         let l0 = model.actuator().geometry().support_length();
-        let mut level = self.level;
-        let guess = near.map(|(c, ..)| resized(c, LADDER[level]));
-        let hint = near.map(|(.., a)| a);
-        let mut evaluations = 0;
-        if let Ok((mut coarse, _)) = self.converge(level, model, forcing, guess.as_deref(), hint) {
-            evaluations += coarse.force_evaluations;
-            while level + 1 < LADDER.len() {
-                let fine_level = level + 1;
-                let guess = resized(&coarse.coefficients, LADDER[fine_level]);
-                let hint = Some(self.amplitude(level, &coarse.coefficients)?);
-                let Ok((mut fine, newton)) =
-                    self.converge(fine_level, model, forcing, Some(&guess), hint)
-                else {
-                    break;
-                };
-                evaluations += fine.force_evaluations;
-                let amplitude = self.amplitude(fine_level, &fine.coefficients)?;
-                let floor = round_off(fine.coefficients[0], amplitude)
-                    .max(newton * l0 / amplitude.max(f64::MIN_POSITIVE));
-                if floor > self.tolerance {
-                    // More harmonics cannot help: Newton's floor or round-off is the error.
-                    break;
-                }
-                let estimate =
-                    coefficient_difference(&coarse.coefficients, &fine.coefficients, amplitude)
-                        .max(floor);
-                if estimate <= self.tolerance {
-                    self.level = if estimate < 1e-3 * self.tolerance {
-                        level.saturating_sub(1)
-                    } else {
-                        level
-                    };
-                    fine.force_evaluations = evaluations;
-                    let orbit = orbit_of(self.workspace(fine_level)?, model, forcing, fine)?;
-                    let accuracy = SteadyAccuracy {
-                        tolerance: self.tolerance,
-                        chosen: ChosenMethod::HarmonicBalance {
-                            harmonics: LADDER[fine_level],
-                        },
-                        error_estimate: estimate,
-                    };
-                    return Ok((Found::Harmonic(orbit), accuracy));
-                }
-                level = fine_level;
-                coarse = fine;
-            }
+        let (tolerance, iterations) = (self.tolerance, HarmonicOptions::default().max_iterations);
+        let ladder = self
+            .ladder
+            .get_or_insert_with(|| Ladder::new(tolerance, l0, iterations));
+        let neighbour = near.map(|(c, _, amplitude)| Neighbour {
+            coefficients: c,
+            harmonics: (c.len() - 1) / 2,
+            amplitude,
+        });
+        if let Some(climbed) = ladder.climb(model, forcing, neighbour)? {
+            let ws = ladder.workspace(climbed.harmonics)?;
+            let orbit = orbit_of(ws, model, forcing, climbed.converged)?;
+            let accuracy = SteadyAccuracy {
+                tolerance,
+                chosen: ChosenMethod::HarmonicBalance {
+                    harmonics: climbed.harmonics,
+                },
+                error_estimate: climbed.estimate,
+            };
+            return Ok((Found::Harmonic(orbit), accuracy));
         }
-        self.shoot(model, forcing, near.map(|(_, s, _)| s), hint)
-    }
-
-    /// The workspace of rung `level` (twice the default samples), built when first needed.
-    fn workspace(&mut self, level: usize) -> Result<&mut HarmonicWorkspace, AnalysisError> {
-        let h = LADDER[level];
-        Ok(match &mut self.workspaces[level] {
-            Some(ws) => ws,
-            slot => slot.insert(HarmonicWorkspace::with_samples(
-                Harmonics::trusted(h),
-                2 * default_samples(h),
-            )?),
-        })
-    }
-
-    /// The sampled amplitude of coefficients at rung `level`.
-    fn amplitude(&mut self, level: usize, c: &[f64]) -> Result<f64, AnalysisError> {
-        Ok(sampled_amplitude(self.workspace(level)?, c))
-    }
-
-    /// Newton's method of harmonic balance at rung `level`, its tolerance set from the
-    /// amplitude (the hint's, or, without one, polished once the amplitude is known); the
-    /// coefficients and the Newton tolerance used (a fraction of k0 L0).
-    fn converge(
-        &mut self,
-        level: usize,
-        model: &Model,
-        forcing: &SineForcing,
-        guess: Option<&[f64]>,
-        hint: Option<f64>,
-    ) -> Result<(Converged, f64), AnalysisError> {
-        let (l0, tol) = (model.actuator().geometry().support_length(), self.tolerance);
-        let h = LADDER[level];
-        let ws = self.workspace(level)?;
-        let newton = |amplitude: Option<f64>| HarmonicOptions {
-            harmonics: Harmonics::trusted(h),
-            tolerance: newton_tolerance(tol, amplitude, l0),
-            ..HarmonicOptions::default()
-        };
-        let first = newton(hint);
-        let o = converge_in(ws, model, forcing, guess, &first)?;
-        let needed = newton(Some(sampled_amplitude(ws, &o.coefficients)));
-        if needed.tolerance < first.tolerance {
-            let mut polished = converge_in(ws, model, forcing, Some(&o.coefficients), &needed)?;
-            polished.force_evaluations += o.force_evaluations;
-            return Ok((polished, needed.tolerance));
-        }
-        Ok((o, first.tolerance))
+        self.shoot(
+            model,
+            forcing,
+            near.map(|(_, s, _)| s),
+            near.map(|(.., a)| a),
+        )
     }
 
     /// Shooting to the tolerance by a pair of runs, tightened until they agree.
@@ -338,51 +260,11 @@ pub(crate) fn shoot_to_tolerance<O>(
     Ok((r.answer, accuracy))
 }
 
-/// Newton's tolerance (a fraction of L0) for a relative target on an orbit of `amplitude`.
-pub(crate) fn newton_tolerance(tolerance: f64, amplitude: Option<f64>, l0: f64) -> f64 {
-    amplitude.map_or(NEWTON_TOLERANCE.1, |a| {
-        (1e-3 * tolerance * a / l0).clamp(NEWTON_TOLERANCE.0, NEWTON_TOLERANCE.1)
-    })
-}
-
-/// The relative error in an amplitude that the round-off of D itself makes: a few units in the
-/// last place of the mean position, over the amplitude. An estimate is never below it.
-pub(crate) fn round_off(mean: f64, amplitude: f64) -> f64 {
-    4.0 * f64::EPSILON * mean.abs() / amplitude.max(f64::MIN_POSITIVE)
-}
-
 /// The larger relative difference of amplitude and mean between two answers, relative to the
 /// second.
 pub(crate) fn relative_difference(a: (f64, f64), b: (f64, f64)) -> f64 {
     let rel = |x: f64, y: f64| (x - y).abs() / y.abs().max(f64::MIN_POSITIVE);
     rel(a.0, b.0).max(rel(a.1, b.1))
-}
-
-/// The larger of the bound Σₖ |Δcₖ| on the change of D − a0 over the cycle (which bounds the
-/// change of the amplitude) relative to `amplitude`, and the relative change of the mean a0,
-/// between two series (the shorter padded with zeros).
-pub(crate) fn coefficient_difference(a: &[f64], b: &[f64], amplitude: f64) -> f64 {
-    let at = |c: &[f64], i: usize| c.get(i).copied().unwrap_or(0.0);
-    let harmonics = (a.len().max(b.len()) - 1) / 2;
-    let change: f64 = (1..=harmonics)
-        .map(|k| {
-            let (da, db) = (
-                at(a, 2 * k - 1) - at(b, 2 * k - 1),
-                at(a, 2 * k) - at(b, 2 * k),
-            );
-            da.hypot(db)
-        })
-        .sum();
-    let mean = (a[0] - b[0]).abs() / b[0].abs().max(f64::MIN_POSITIVE);
-    (change / amplitude.max(f64::MIN_POSITIVE)).max(mean)
-}
-
-/// Fourier coefficients [a0, a1, b1, …] cut or padded with zeros to `h` harmonics.
-pub(crate) fn resized(c: &[f64], h: usize) -> Vec<f64> {
-    let mut out = vec![0.0; 2 * h + 1];
-    let n = out.len().min(c.len());
-    out[..n].copy_from_slice(&c[..n]);
-    out
 }
 
 #[cfg(test)]

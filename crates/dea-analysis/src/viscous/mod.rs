@@ -22,7 +22,7 @@ mod orbit;
 mod steady;
 
 pub use harmonic::{
-    ViscousHarmonicOptions, ViscousHarmonicOrbit, viscous_harmonic_balance,
+    ViscousHarmonicOptions, ViscousHarmonicOrbit, ViscousProblem, viscous_harmonic_balance,
     viscous_harmonic_balance_in,
 };
 pub use orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit};

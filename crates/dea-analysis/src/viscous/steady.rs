@@ -19,11 +19,11 @@ use super::harmonic::{ViscousHarmonicOptions, converge, orbit_of};
 use super::orbit::{ViscousOrbit, ViscousShootingOptions, viscous_orbit};
 use crate::AnalysisError;
 use crate::forcing::{SineDrive, SineForcing};
-use crate::harmonic::{HarmonicWorkspace, Harmonics, default_samples, sampled_amplitude};
+use crate::harmonic::{Converged, HarmonicWorkspace, Harmonics};
 use crate::response::SteadyMethod;
+use crate::response::ladder::{Ladder, Neighbour, blocks_resized};
 use crate::response::tolerance::{
-    ChosenMethod, LADDER, SteadyAccuracy, check_tolerance, coefficient_difference,
-    newton_tolerance, resized, round_off, shoot_to_tolerance,
+    ChosenMethod, SteadyAccuracy, check_tolerance, shoot_to_tolerance,
 };
 
 /// Options of a viscous frequency response.
@@ -90,10 +90,10 @@ struct Near {
 struct Solver<'v> {
     viscous: &'v ViscousModel,
     options: ViscousResponseOptions,
-    /// One workspace per number of harmonics used (for a tolerance, one per rung).
-    workspaces: Vec<(usize, HarmonicWorkspace)>,
-    /// The rung the last point started from (tolerance only).
-    level: usize,
+    /// The workspace of harmonic balance with the method's harmonics.
+    workspace: Option<HarmonicWorkspace>,
+    /// The ladder of harmonics (tolerance only), built at the first point.
+    ladder: Option<Ladder>,
     near: Option<Near>,
 }
 
@@ -116,45 +116,25 @@ impl<'v> Solver<'v> {
         Ok(Self {
             viscous,
             options: *options,
-            workspaces: Vec::new(),
-            level: 0,
+            workspace: None,
+            ladder: None,
             near: None,
         })
     }
 
-    /// The workspace for `h` harmonics on `samples` samples, built when first needed.
-    fn workspace(
-        &mut self,
-        h: usize,
-        samples: usize,
-    ) -> Result<&mut HarmonicWorkspace, AnalysisError> {
-        let i = match self
-            .workspaces
-            .iter()
-            .position(|(k, ws)| *k == h && ws.samples() == samples)
-        {
-            Some(i) => i,
-            None => {
-                self.workspaces.push((
-                    h,
-                    HarmonicWorkspace::with_samples(Harmonics::trusted(h), samples)?,
-                ));
-                self.workspaces.len() - 1
-            }
-        };
-        Ok(&mut self.workspaces[i].1)
+    /// The workspace for `h` harmonics, the method's, built when first needed (a response's
+    /// method has one number of harmonics).
+    fn workspace(&mut self, h: usize) -> Result<&mut HarmonicWorkspace, AnalysisError> {
+        Ok(match &mut self.workspace {
+            Some(ws) => ws,
+            slot => slot.insert(HarmonicWorkspace::new(Harmonics::trusted(h))?),
+        })
     }
 
     /// The guess for `h` harmonics from the last point's coefficients.
     fn guess(&self, h: usize) -> Option<Vec<f64>> {
         let (c, from) = self.near.as_ref()?.coefficients.as_ref()?;
-        let blocks = c.len() / (2 * from + 1);
-        Some(
-            c.chunks(2 * from + 1)
-                .take(blocks)
-                .flat_map(|b| resized(b, h))
-                .collect(),
-        )
+        Some(blocks_resized(c, *from, h))
     }
 
     fn steady(&mut self, forcing: &SineForcing) -> Result<ViscousOrbit, AnalysisError> {
@@ -200,7 +180,7 @@ impl<'v> Solver<'v> {
         };
         let guess = self.guess(h);
         let viscous = self.viscous;
-        let ws = self.workspace(h, default_samples(h))?;
+        let ws = self.workspace(h)?;
         let (c, iterations, evaluations) =
             converge(ws, viscous, forcing, guess.as_deref(), &options)?;
         let o = orbit_of(ws, viscous, forcing, c, iterations, evaluations, &options)?;
@@ -209,108 +189,58 @@ impl<'v> Solver<'v> {
     }
 
     /// The orbit to a relative `tolerance` on its amplitude and mean, and its coefficients
-    /// when harmonic balance found it.
+    /// when harmonic balance found it: the ladder of harmonics, shooting where it cannot.
     fn within_tolerance(
         &mut self,
         forcing: &SineForcing,
         tolerance: f64,
     ) -> Result<(ViscousOrbit, Option<Series>), AnalysisError> {
         let l0 = self.viscous.model().actuator().geometry().support_length();
+        let iterations = self.options.harmonic.max_iterations;
+        let ladder = self
+            .ladder
+            .get_or_insert_with(|| Ladder::new(tolerance, l0, iterations));
         let hint = self.near.as_ref().map(|n| n.amplitude);
-        let mut level = self.level;
-        let mut coarse = self.rung(forcing, level, self.guess(LADDER[level]), tolerance, hint);
-        while let Ok((c_coarse, a_coarse, _)) = &coarse {
-            if level + 1 == LADDER.len() {
-                break;
-            }
-            let (h, fine_h) = (LADDER[level], LADDER[level + 1]);
-            let guess: Vec<f64> = c_coarse
-                .chunks(2 * h + 1)
-                .flat_map(|b| resized(b, fine_h))
-                .collect();
-            let Ok((c_fine, amplitude, newton)) =
-                self.rung(forcing, level + 1, Some(guess), tolerance, Some(*a_coarse))
-            else {
-                break;
+        let neighbour = self.near.as_ref().and_then(|n| {
+            let (c, h) = n.coefficients.as_ref()?;
+            Some(Neighbour {
+                coefficients: c,
+                harmonics: *h,
+                amplitude: n.amplitude,
+            })
+        });
+        if let Some(climbed) = ladder.climb(self.viscous, forcing, neighbour)? {
+            let h = climbed.harmonics;
+            let options = ViscousHarmonicOptions {
+                harmonics: Harmonics::trusted(h),
+                ..self.options.harmonic
             };
-            let floor =
-                round_off(c_fine[0], amplitude).max(newton * l0 / amplitude.max(f64::MIN_POSITIVE));
-            if floor > tolerance {
-                break;
-            }
-            let estimate = coefficient_difference(
-                &c_coarse[..2 * h + 1],
-                &c_fine[..2 * fine_h + 1],
-                amplitude,
-            )
-            .max(floor);
-            if estimate <= tolerance {
-                self.level = if estimate < 1e-3 * tolerance {
-                    level.saturating_sub(1)
-                } else {
-                    level
-                };
-                let options = self.harmonic_options(fine_h, tolerance, Some(amplitude));
-                let viscous = self.viscous;
-                let ws = self.workspace(fine_h, 2 * default_samples(fine_h))?;
-                let o = orbit_of(ws, viscous, forcing, c_fine.clone(), 0, 0, &options)?;
-                let accuracy = SteadyAccuracy {
-                    tolerance,
-                    chosen: ChosenMethod::HarmonicBalance { harmonics: fine_h },
-                    error_estimate: estimate,
-                };
-                return Ok((
-                    ViscousOrbit::from_harmonic(o, Some(accuracy)),
-                    Some((c_fine, fine_h)),
-                ));
-            }
-            level += 1;
-            coarse = Ok((c_fine, amplitude, newton));
+            let ws = ladder.workspace(h)?;
+            let Converged {
+                coefficients,
+                iterations,
+                force_evaluations,
+            } = climbed.converged;
+            let o = orbit_of(
+                ws,
+                self.viscous,
+                forcing,
+                coefficients.clone(),
+                iterations,
+                force_evaluations,
+                &options,
+            )?;
+            let accuracy = SteadyAccuracy {
+                tolerance,
+                chosen: ChosenMethod::HarmonicBalance { harmonics: h },
+                error_estimate: climbed.estimate,
+            };
+            return Ok((
+                ViscousOrbit::from_harmonic(o, Some(accuracy)),
+                Some((coefficients, h)),
+            ));
         }
         Ok((self.shoot_to_tolerance(forcing, tolerance, hint)?, None))
-    }
-
-    /// Harmonic-balance options for `h` harmonics with Newton's tolerance set from the target
-    /// and the amplitude.
-    fn harmonic_options(
-        &self,
-        h: usize,
-        tolerance: f64,
-        amplitude: Option<f64>,
-    ) -> ViscousHarmonicOptions {
-        let l0 = self.viscous.model().actuator().geometry().support_length();
-        ViscousHarmonicOptions {
-            harmonics: Harmonics::trusted(h),
-            tolerance: newton_tolerance(tolerance, amplitude, l0),
-            ..self.options.harmonic
-        }
-    }
-
-    /// Newton's method at rung `level` (twice the default samples): the coefficients, their
-    /// sampled amplitude and the Newton tolerance used (re-converged once the amplitude is
-    /// known, when it asks for a tighter one).
-    fn rung(
-        &mut self,
-        forcing: &SineForcing,
-        level: usize,
-        guess: Option<Vec<f64>>,
-        tolerance: f64,
-        hint: Option<f64>,
-    ) -> Result<(Vec<f64>, f64, f64), AnalysisError> {
-        let h = LADDER[level];
-        let first = self.harmonic_options(h, tolerance, hint);
-        let viscous = self.viscous;
-        let ws = self.workspace(h, 2 * default_samples(h))?;
-        let (c, ..) = converge(ws, viscous, forcing, guess.as_deref(), &first)?;
-        let amplitude = sampled_amplitude(ws, &c[..2 * h + 1]);
-        let needed = self.harmonic_options(h, tolerance, Some(amplitude));
-        if needed.tolerance < first.tolerance {
-            let ws = self.workspace(h, 2 * default_samples(h))?;
-            let (c, ..) = converge(ws, viscous, forcing, Some(&c), &needed)?;
-            let amplitude = sampled_amplitude(ws, &c[..2 * h + 1]);
-            return Ok((c, amplitude, needed.tolerance));
-        }
-        Ok((c, amplitude, first.tolerance))
     }
 
     /// Shooting to the tolerance by a pair of runs, tightened until they agree.

@@ -9,10 +9,11 @@ use dea_dynamics::{DynamicsError, ViscousModel};
 use crate::AnalysisError;
 use crate::failure::{FailureOptions, check_below_failure};
 use crate::forcing::SineForcing;
-use crate::harmonic::{Block, HarmonicProblem, Rates};
+use crate::harmonic::{Block, HarmonicModel, HarmonicProblem, Rates};
+use crate::statics::{EquilibriumOptions, equilibrium};
 
-/// A viscous actuator under one sine forcing.
-pub(super) struct Viscous<'v> {
+/// A viscous actuator under one sine forcing: its [`HarmonicProblem`].
+pub struct ViscousProblem<'v> {
     viscous: &'v ViscousModel,
     pub(super) drive: dea_dynamics::Drive,
     bias: f64,
@@ -23,7 +24,7 @@ pub(super) struct Viscous<'v> {
     pairs: Vec<Range<usize>>,
 }
 
-impl HarmonicProblem for Viscous<'_> {
+impl HarmonicProblem for ViscousProblem<'_> {
     fn block(&self) -> Block {
         self.block
     }
@@ -68,11 +69,38 @@ impl HarmonicProblem for Viscous<'_> {
     }
 }
 
+impl HarmonicModel for ViscousModel {
+    type Problem<'a> = ViscousProblem<'a>;
+
+    fn problem(&self, forcing: &SineForcing) -> Result<ViscousProblem<'_>, AnalysisError> {
+        balance_of(self, forcing)
+    }
+
+    /// The relaxed equilibrium under the root-mean-square voltage with the branches relaxed
+    /// there.
+    fn first_guess(
+        &self,
+        forcing: &SineForcing,
+        harmonics: usize,
+    ) -> Result<Vec<f64>, AnalysisError> {
+        let dim = 2 * harmonics + 1;
+        let a = self.model().actuator();
+        let rms = forcing.drive().rms_voltage();
+        let d = equilibrium(a, rms, &EquilibriumOptions::default())?.position;
+        let mut c = vec![0.0; (1 + self.internal_states()) * dim];
+        c[0] = d;
+        for (i, zi) in self.relaxed_at(d)?.into_iter().enumerate() {
+            c[(1 + i) * dim] = zi;
+        }
+        Ok(c)
+    }
+}
+
 /// The problem of `viscous` under `forcing` (checked below failure).
 pub(super) fn balance_of<'v>(
     viscous: &'v ViscousModel,
     forcing: &SineForcing,
-) -> Result<Viscous<'v>, AnalysisError> {
+) -> Result<ViscousProblem<'v>, AnalysisError> {
     let model = viscous.model();
     let a = model.actuator();
     check_below_failure(
@@ -86,7 +114,7 @@ pub(super) fn balance_of<'v>(
         .abs()
         .max(f64::MIN_POSITIVE);
     let l0 = a.geometry().support_length();
-    Ok(Viscous {
+    Ok(ViscousProblem {
         viscous,
         drive: forcing.to_drive(),
         bias: forcing.bias(),

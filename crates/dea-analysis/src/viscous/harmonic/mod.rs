@@ -36,8 +36,10 @@ use serde::{Deserialize, Serialize};
 use super::monodromy_moduli;
 use crate::AnalysisError;
 use crate::forcing::SineForcing;
-use crate::harmonic::{Converged, HarmonicWorkspace, Harmonics, check_workspace, problem};
-use crate::statics::{EquilibriumOptions, equilibrium};
+use crate::harmonic::{
+    Converged, HarmonicWorkspace, Harmonics, check_workspace, converge_model, finish,
+};
+pub use balance::ViscousProblem;
 use balance::balance_of;
 
 /// Options of viscous harmonic balance.
@@ -175,23 +177,13 @@ pub(super) fn converge(
 ) -> Result<(Vec<f64>, usize, u64), AnalysisError> {
     options.validate()?;
     check_workspace(ws, options.harmonics)?;
-    let p = balance_of(viscous, forcing)?;
-    let guess = match guess {
-        Some(g) => g.to_vec(),
-        None => {
-            let dim = 2 * options.harmonics.get() + 1;
-            let a = viscous.model().actuator();
-            let rms = forcing.drive().rms_voltage();
-            let d = equilibrium(a, rms, &EquilibriumOptions::default())?.position;
-            let mut c = vec![0.0; (1 + viscous.internal_states()) * dim];
-            c[0] = d;
-            for (i, zi) in viscous.relaxed_at(d)?.into_iter().enumerate() {
-                c[(1 + i) * dim] = zi;
-            }
-            c
-        }
-    };
-    let c = problem::converge(ws, &p, guess, options.tolerance, options.max_iterations)?;
+    let c = converge_model(
+        ws,
+        viscous,
+        forcing,
+        guess,
+        (options.tolerance, options.max_iterations),
+    )?;
     Ok((c.coefficients, c.iterations, c.force_evaluations))
 }
 
@@ -207,7 +199,7 @@ pub(super) fn orbit_of(
 ) -> Result<ViscousHarmonicOrbit, AnalysisError> {
     let p = balance_of(viscous, forcing)?;
     let (frequency, period) = (forcing.frequency(), forcing.period());
-    let s = problem::finish(
+    let s = finish(
         ws,
         &p,
         Converged {
