@@ -9,8 +9,6 @@
 //! branch (τ ≫ T) contributes multipliers near e^(−T/τ) ≈ 1, which Newton's (J − I) still
 //! inverts (its smallest singular value is about T/τ).
 
-use std::f64::consts::TAU;
-
 use dea_dynamics::{
     Drive, Events, RunStats, Sampling, SimulationOptions, SolverOptions, ViscousModel,
     simulate_viscous, viscous_flow_map,
@@ -170,17 +168,17 @@ impl PeriodicModel for ViscousModel {
         2 + self.internal_states()
     }
 
+    /// The block's states as the elastic film scales them.
     fn scale(&self, i: usize, period: f64) -> f64 {
-        let l0 = self.model().actuator().geometry().support_length();
-        match i {
-            0 => l0,
-            1 => l0 * TAU / period,
-            _ => 1.0,
+        if i < 2 {
+            self.model().scale(i, period)
+        } else {
+            1.0
         }
     }
 
     fn travel(&self) -> (f64, f64) {
-        self.model().actuator().evaluable_travel()
+        self.model().travel()
     }
 
     fn period_map(
@@ -225,9 +223,16 @@ impl PeriodicModel for ViscousModel {
         Ok((end, run.trajectory.stats))
     }
 
+    /// The block's (the branches' own relaxation is slower or faster, but the block's
+    /// ring-down sets how long a settling run must be).
     fn decay_time(&self, frequency: f64) -> f64 {
-        let model = self.model();
-        2.0 * model.mass() / model.damping().at_frequency(frequency).max(1e-12)
+        self.model().decay_time(frequency)
+    }
+
+    /// The relaxed film's static failure above the drive's peak voltage, as harmonic balance
+    /// checks it.
+    fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
+        self.model().check_forcing(forcing)
     }
 }
 

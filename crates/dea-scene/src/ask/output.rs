@@ -41,6 +41,16 @@ pub(crate) fn to_json(v: &impl Serialize) -> Result<serde_json::Value, AskError>
     Ok(serde_json::to_value(v)?)
 }
 
+impl Output {
+    /// An answer of one record: its JSON and a CSV table of one row under `header`.
+    pub(crate) fn row(json: serde_json::Value, header: &str, row: Vec<String>) -> Self {
+        Self {
+            json,
+            csv: Some(csv_table(header, std::iter::once(row)).into()),
+        }
+    }
+}
+
 /// A CSV table: the header, then one line a row.
 pub(crate) fn csv_table(header: &str, rows: impl Iterator<Item = Vec<String>>) -> String {
     let mut s = String::from(header);

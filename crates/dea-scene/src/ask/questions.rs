@@ -26,11 +26,11 @@ use crate::Scene;
 pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, AskError> {
     let a = scene.actuator()?;
     let e: EquilibriumOut = equilibrium_of(&a, voltage, &EquilibriumOptions::default())?.into();
-    let csv = csv_table(EQUILIBRIUM_HEADER, std::iter::once(equilibrium_row(&e)));
-    Ok(Output {
-        json: to_json(&e)?,
-        csv: Some(csv.into()),
-    })
+    Ok(Output::row(
+        to_json(&e)?,
+        EQUILIBRIUM_HEADER,
+        equilibrium_row(&e),
+    ))
 }
 
 /// `dea static`: the static curve at `voltages` (V).
@@ -73,37 +73,31 @@ pub fn failure(scene: &Scene) -> Result<Output, AskError> {
             "position": i.position,
         });
     }
-    let csv = csv_table(
+    Ok(Output::row(
+        json,
         "mode,voltage,displacement,position",
-        std::iter::once(vec![
+        vec![
             f.mode.name().into(),
             f.voltage.to_string(),
             f.displacement.to_string(),
             f.position.to_string(),
-        ]),
-    );
-    Ok(Output {
-        json,
-        csv: Some(csv.into()),
-    })
+        ],
+    ))
 }
 
 /// `dea natural-frequency`: the small-signal natural frequency at a DC bias (V).
 pub fn natural_frequency(scene: &Scene, bias: f64) -> Result<Output, AskError> {
     let oscillator = scene.oscillator("the natural frequency needs the block mass")?;
     let n = natural_frequency_of(&oscillator, bias)?;
-    let csv = csv_table(
+    Ok(Output::row(
+        to_json(&n)?,
         "frequency,position,bias",
-        std::iter::once(vec![
+        vec![
             n.frequency.to_string(),
             n.position.to_string(),
             n.bias.to_string(),
-        ]),
-    );
-    Ok(Output {
-        json: to_json(&n)?,
-        csv: Some(csv.into()),
-    })
+        ],
+    ))
 }
 
 /// `dea response`: the steady amplitude at each of `frequencies` (Hz) under Φdc + Φac sin(2πft)

@@ -52,9 +52,10 @@ pub fn creep(
 /// frequency and damping ratio (empty CSV cells) and `overdamped` true.
 pub fn modes(scene: &Scene, bias: f64) -> Result<Output, AskError> {
     let m = viscous_modes(&scene.viscous_model()?, bias)?;
-    let csv = csv_table(
+    Ok(Output::row(
+        to_json(&m)?,
         "bias,position,frequency,damped_frequency,damping_ratio,overdamped",
-        std::iter::once(vec![
+        vec![
             m.bias.to_string(),
             m.position.to_string(),
             m.frequency.to_string(),
@@ -63,12 +64,8 @@ pub fn modes(scene: &Scene, bias: f64) -> Result<Output, AskError> {
                 .unwrap_or_default(),
             m.damping_ratio.map(|z| z.to_string()).unwrap_or_default(),
             m.overdamped.to_string(),
-        ]),
-    );
-    Ok(Output {
-        json: to_json(&m)?,
-        csv: Some(csv.into()),
-    })
+        ],
+    ))
 }
 
 /// `dea response` on a viscoelastic scene: each frequency's periodic orbit with the internal
