@@ -177,18 +177,13 @@ impl ToleranceSolver {
         let base = self.shooting;
         let mut stats = dea_dynamics::RunStats::default();
         let (mut orbit, accuracy) = shoot_to_tolerance(
-            self.tolerance,
-            forcing.frequency(),
-            l0,
-            hint,
-            |rtol, atol, newton| {
+            (self.tolerance, forcing.frequency()),
+            (l0, hint),
+            base.solver,
+            |solver, tolerance| {
                 let s = ShootingOptions {
-                    solver: SolverOptions {
-                        rtol,
-                        atol,
-                        ..base.solver
-                    },
-                    tolerance: newton,
+                    solver,
+                    tolerance,
                     ..base
                 };
                 let o = periodic_orbit(model, forcing, start, &s)?;
@@ -203,16 +198,16 @@ impl ToleranceSolver {
 }
 
 /// Shooting to a relative `tolerance` on an orbit's amplitude and mean, for elastic and
-/// viscous films alike: pairs of runs, `shoot(rtol, atol, newton)` each (Newton's tolerance a
-/// fraction of L0), tightened until they agree (`measure` gives an orbit's amplitude and
-/// mean, in m). The settings are scaled from the amplitude `hint` (1e-3 L0 without one).
-/// Returns the orbit with the settings chosen and its error estimate.
+/// viscous films alike: pairs of runs, `shoot(solver, newton)` each (`base`'s solver with its
+/// rtol and atol set, Newton's tolerance a fraction of L0), tightened until they agree
+/// (`measure` gives an orbit's amplitude and mean, in m). The settings are scaled from the
+/// amplitude `hint` (1e-3 L0 without one). Returns the orbit with the settings chosen and its
+/// error estimate.
 pub(crate) fn shoot_to_tolerance<O>(
-    tolerance: f64,
-    frequency: f64,
-    l0: f64,
-    hint: Option<f64>,
-    mut shoot: impl FnMut(f64, f64, f64) -> Result<O, AnalysisError>,
+    (tolerance, frequency): (f64, f64),
+    (l0, hint): (f64, Option<f64>),
+    base: SolverOptions,
+    mut shoot: impl FnMut(SolverOptions, f64) -> Result<O, AnalysisError>,
     measure: impl Fn(&O) -> (f64, f64),
 ) -> Result<(O, SteadyAccuracy), AnalysisError> {
     let amplitude = hint.unwrap_or(1e-3 * l0);
@@ -235,7 +230,7 @@ pub(crate) fn shoot_to_tolerance<O>(
                     ),
                 });
             }
-            shoot(rtol, atol, newton)
+            shoot(SolverOptions { rtol, atol, ..base }, newton)
         },
         |a, b| {
             let ((a_amp, a_mean), (b_amp, b_mean)) = (measure(a), measure(b));

@@ -12,7 +12,7 @@
 //!   [`crate::response::tolerance`]), shooting by a pair of runs where it cannot. Each point
 //!   carries the method chosen and its estimate.
 
-use dea_dynamics::{SolverOptions, ViscousModel};
+use dea_dynamics::ViscousModel;
 use serde::{Deserialize, Serialize};
 
 use super::harmonic::{ViscousHarmonicOptions, converge, orbit_of};
@@ -253,18 +253,13 @@ impl<'v> Solver<'v> {
         let l0 = self.viscous.model().actuator().geometry().support_length();
         let base = self.options.shooting;
         let (mut orbit, accuracy) = shoot_to_tolerance(
-            tolerance,
-            forcing.frequency(),
-            l0,
-            hint,
-            |rtol, atol, newton| {
+            (tolerance, forcing.frequency()),
+            (l0, hint),
+            base.solver,
+            |solver, tolerance| {
                 let s = ViscousShootingOptions {
-                    solver: SolverOptions {
-                        rtol,
-                        atol,
-                        ..base.solver
-                    },
-                    tolerance: newton,
+                    solver,
+                    tolerance,
                     ..base
                 };
                 self.shoot(forcing, &s)
