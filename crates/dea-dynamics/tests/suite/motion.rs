@@ -321,7 +321,8 @@ fn stiff_damping_at_low_frequency() {
     }
 }
 
-/// The paper's sweep (50 s at 1 kHz, 0.1 → 50.1 Hz, ζ of Eq. 12) runs to the end.
+/// The paper's sweep (50 s at 1 kHz, 0.1 → 50.1 Hz, ζ of Eq. 12) runs to the end, and its
+/// response peaks where the sweep crosses the 2f resonance.
 #[test]
 fn fifty_second_sweep_completes() {
     let model = Model::paper().with_damping(Damping::paper_eq12()).unwrap();
@@ -342,6 +343,32 @@ fn fifty_second_sweep_completes() {
     assert!(run.event.is_none());
     assert!((run.time[50_000] - 50.0).abs() < 1e-12);
     assert!(run.position.iter().all(|d| d.is_finite()));
+    // The response peaks as the sweep passes the 2f resonance: the drive's frequency
+    // f(t) = 0.1 + t Hz (1 Hz/s) reaches half the small-signal natural frequency at t*, and
+    // the swing's largest excursion follows it, late by at most the few periods the envelope
+    // takes to build at this rate; well past it the swing is a small fraction of the peak.
+    let a = model.actuator();
+    let d0 = a.reference_position();
+    let k = a.stiffness(d0, 0.0).unwrap();
+    let natural = (k / model.mass()).sqrt() / std::f64::consts::TAU;
+    let crossing = 0.5 * natural - 0.1;
+    let (peak, excursion) = run
+        .position
+        .iter()
+        .enumerate()
+        .map(|(i, d)| (run.time[i], (d - d0).abs()))
+        .fold((0.0, 0.0), |m, x| if x.1 > m.1 { x } else { m });
+    assert!(
+        peak > crossing - 0.5 && peak < crossing + 3.0,
+        "peak at {peak} s, the 2f resonance crossed at {crossing} s"
+    );
+    let late = run.position[45_000..]
+        .iter()
+        .fold(0.0_f64, |m, d| m.max((d - d0).abs()));
+    assert!(
+        late < 0.2 * excursion,
+        "{late} late against {excursion} at the peak"
+    );
 }
 
 /// A block thrown at a frame stops there, with the event, its time and the state.

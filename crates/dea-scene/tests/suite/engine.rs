@@ -261,6 +261,7 @@ fn responses_are_the_library_frequency_response() {
             .collect();
         let c = c.as_ref().unwrap();
         let got: Vec<f64> = c.points.iter().map(|p| p.0).collect();
+        assert_eq!(got.len(), f.len());
         for (a, b) in got.iter().zip(&f) {
             assert!((a / b - 1.0).abs() < 1e-15);
         }
