@@ -1,6 +1,7 @@
-//! The actuator's periodic orbits as a harmonic-balance problem for continuation: u is the
+//! A film model's periodic orbits as a harmonic-balance problem for continuation: u is the
 //! Fourier coefficients [a0, a1, b1, …] over L0, G(u, p) the residual's coefficients over
-//! k0 L0 ([`crate::harmonic`]), and the multipliers come from Hill's method ([`crate::hill`]).
+//! k0 L0 ([`crate::harmonic::problem`]), and the multipliers come from Hill's method
+//! ([`crate::hill`]).
 
 use dea_dynamics::Model;
 use faer::Mat;
@@ -12,44 +13,67 @@ use crate::floquet::Multiplier;
 use crate::forcing::SineForcing;
 use crate::harmonic::problem::residual_and_jacobian;
 use crate::harmonic::{
-    ElasticProblem, HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, Harmonics,
-    harmonic_balance_in,
+    Block, HarmonicModel, HarmonicOptions, HarmonicOrbit, HarmonicProblem, HarmonicWorkspace,
+    Harmonics, harmonic_balance_in,
 };
 use crate::hill::hill_multipliers;
 
-/// The harmonic-balance residual of the actuator as a [`BranchProblem`].
-#[derive(Debug)]
-pub struct HarmonicBranch<'m> {
-    model: &'m Model,
+/// The harmonic-balance residual of a film model without internal states as a
+/// [`BranchProblem`]: the actuator's by default, any [`HarmonicModel`] alike (the tests'
+/// Duffing oscillator). Hill's multipliers are those of one degree of freedom.
+pub struct HarmonicBranch<'m, M: HarmonicModel = Model> {
+    model: &'m M,
     family: DriveFamily,
     ws: HarmonicWorkspace,
     l0: f64,
     k0: f64,
-    /// The physical Jacobian, mass, damping and period of the last evaluation, and where.
-    last: Option<(Vec<f64>, f64, Mat<f64>, f64)>,
+    /// The physical Jacobian and the block's terms of the last evaluation, and where.
+    last: Option<(Vec<f64>, f64, Mat<f64>, Block)>,
     /// Evaluations of the force balance so far.
     pub force_evaluations: u64,
 }
 
-impl<'m> HarmonicBranch<'m> {
-    /// The balance of `model` under the drive `family` with `harmonics` harmonics.
+impl<M: HarmonicModel> std::fmt::Debug for HarmonicBranch<'_, M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("HarmonicBranch")
+            .field("family", &self.family)
+            .field("harmonics", &self.ws.harmonics())
+            .field("force_evaluations", &self.force_evaluations)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<'m, M: HarmonicModel> HarmonicBranch<'m, M> {
+    /// The balance of `model` under the drive `family` with `harmonics` harmonics, scaled by
+    /// the model's length and stiffness scales at the family's own drive.
     pub fn new(
-        model: &'m Model,
+        model: &'m M,
         family: DriveFamily,
         harmonics: Harmonics,
     ) -> Result<Self, AnalysisError> {
         dea_numerics::check::positive("scale", family.scale)?;
-        let a = model.actuator();
-        let k0 = a
-            .stiffness(a.reference_position(), 0.0)?
-            .abs()
-            .max(f64::MIN_POSITIVE);
+        let value = match family.parameter {
+            DriveParameter::Frequency => family.frequency,
+            DriveParameter::Amplitude => family.drive.amplitude(),
+            DriveParameter::Bias => family.drive.bias(),
+        };
+        let p = family.scaled(value);
+        let problem = model.problem(&family.forcing(p)?, family.period(p)?)?;
+        if !problem.flow_scales().is_empty() {
+            return Err(dea_numerics::ParameterError::count(
+                "internal states",
+                problem.flow_scales().len(),
+                "none: the continuation's Hill multipliers are those of one degree of freedom",
+            )
+            .into());
+        }
+        let block = problem.block();
         Ok(Self {
             model,
             family,
             ws: HarmonicWorkspace::new(harmonics)?,
-            l0: a.geometry().support_length(),
-            k0,
+            l0: block.length_scale,
+            k0: block.stiffness,
             last: None,
             force_evaluations: 0,
         })
@@ -79,6 +103,37 @@ impl<'m> HarmonicBranch<'m> {
         c.iter().map(|x| x / self.l0).collect()
     }
 
+    /// G and the physical Jacobian at (u, p), with the block's terms there.
+    fn residual(
+        &mut self,
+        u: &[f64],
+        p: f64,
+    ) -> Result<(Vec<f64>, Mat<f64>, Block), AnalysisError> {
+        let forcing = self.family.forcing(p)?;
+        if self.family.parameter != DriveParameter::Frequency {
+            self.model.check_forcing(&forcing)?;
+        }
+        let period = self.family.period(p)?;
+        let problem = self.model.problem(&forcing, period)?;
+        let c = self.coefficients(u);
+        let (res, jac, evaluations) =
+            residual_and_jacobian(&mut self.ws, &problem, &c).map_err(|e| {
+                AnalysisError::OrbitLeavesTravel {
+                    frequency: forcing.frequency(),
+                    cause: Box::new(e.into()),
+                }
+            })?;
+        self.force_evaluations += evaluations;
+        let scale = 1.0 / (self.k0 * self.l0);
+        Ok((
+            res.iter().map(|r| r * scale).collect(),
+            jac,
+            problem.block(),
+        ))
+    }
+}
+
+impl HarmonicBranch<'_, Model> {
     /// The harmonic-balance orbit under `forcing` from the coefficients `guess` (m; by default
     /// the equilibrium at the drive's root-mean-square voltage), solved in this branch's
     /// workspace, with its extremes and error estimate.
@@ -90,53 +145,30 @@ impl<'m> HarmonicBranch<'m> {
     ) -> Result<HarmonicOrbit, AnalysisError> {
         harmonic_balance_in(&mut self.ws, self.model, forcing, guess, options)
     }
-
-    /// G and the physical Jacobian at (u, p), with the damping and period there.
-    fn residual(&mut self, u: &[f64], p: f64) -> Result<(Vec<f64>, Mat<f64>, f64), AnalysisError> {
-        let forcing = self.family.forcing(p)?;
-        if self.family.parameter != DriveParameter::Frequency {
-            forcing.check_below_failure(self.model)?;
-        }
-        let period = self.family.period(p)?;
-        let problem = ElasticProblem::new(self.model, &forcing, period)?;
-        let c = self.coefficients(u);
-        let (res, jac, evaluations) =
-            residual_and_jacobian(&mut self.ws, &problem, &c).map_err(|e| {
-                AnalysisError::OrbitLeavesTravel {
-                    frequency: forcing.frequency(),
-                    cause: Box::new(e.into()),
-                }
-            })?;
-        self.force_evaluations += evaluations;
-        let damping = self.model.damping().at_frequency(forcing.frequency());
-        let scale = 1.0 / (self.k0 * self.l0);
-        Ok((res.iter().map(|r| r * scale).collect(), jac, damping))
-    }
 }
 
-impl BranchProblem for HarmonicBranch<'_> {
+impl<M: HarmonicModel> BranchProblem for HarmonicBranch<'_, M> {
     fn dimension(&self) -> usize {
         2 * self.ws.harmonics() + 1
     }
 
     fn evaluate(&mut self, u: &[f64], p: f64) -> Result<Evaluation, AnalysisError> {
-        let (residual, jac, zeta) = self.residual(u, p)?;
+        let (residual, jac, block) = self.residual(u, p)?;
         // ∂G/∂u = (1/(k0 L0)) J L0.
         let jacobian = Mat::<f64>::from_fn(jac.nrows(), jac.ncols(), |r, c| jac[(r, c)] / self.k0);
-        self.last = Some((u.to_vec(), p, jac, zeta));
+        self.last = Some((u.to_vec(), p, jac, block));
         Ok(Evaluation { residual, jacobian })
     }
 
     fn multipliers(&mut self, u: &[f64], p: f64) -> Result<Vec<Multiplier>, AnalysisError> {
-        let period = self.family.period(p)?;
         #[allow(clippy::float_cmp)] // the same point, bit for bit, as the last evaluation
-        if let Some((lu, lp, jac, zeta)) = &self.last
+        if let Some((lu, lp, jac, b)) = &self.last
             && lu.as_slice() == u
             && *lp == p
         {
-            return hill_multipliers(jac, self.model.mass(), *zeta, period);
+            return hill_multipliers(jac, b.mass, b.damping, b.period);
         }
-        let (_, jac, zeta) = self.residual(u, p)?;
-        hill_multipliers(&jac, self.model.mass(), zeta, period)
+        let (_, jac, b) = self.residual(u, p)?;
+        hill_multipliers(&jac, b.mass, b.damping, b.period)
     }
 }

@@ -44,7 +44,7 @@ impl<'a> ElasticProblem<'a> {
                 period,
                 mass: model.mass(),
                 damping: model.damping().at_frequency(forcing.frequency()),
-                force_scale: k0 * l0,
+                stiffness: k0,
                 length_scale: l0,
             },
             k0,
@@ -86,9 +86,16 @@ impl HarmonicProblem for ElasticProblem<'_> {
 impl HarmonicModel for Model {
     type Problem<'a> = ElasticProblem<'a>;
 
-    fn problem(&self, forcing: &SineForcing) -> Result<ElasticProblem<'_>, AnalysisError> {
-        forcing.check_below_failure(self)?;
-        ElasticProblem::new(self, forcing, forcing.period())
+    fn problem(
+        &self,
+        forcing: &SineForcing,
+        period: f64,
+    ) -> Result<ElasticProblem<'_>, AnalysisError> {
+        ElasticProblem::new(self, forcing, period)
+    }
+
+    fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
+        forcing.check_below_failure(self)
     }
 
     fn first_guess(

@@ -67,8 +67,9 @@ pub struct Block {
     pub mass: f64,
     /// ζ, the viscous damping of the block at this forcing.
     pub damping: f64,
-    /// The force's scale, in N (k0 L0 for a film): Newton's tolerance is a fraction of it.
-    pub force_scale: f64,
+    /// The stiffness scale, in N/m (k0, the film's at D0 without voltage): Newton's tolerance
+    /// is a fraction of the force scale, this times the length scale.
+    pub stiffness: f64,
     /// The length scale, in m (L0 for a film): a Newton step that moves D's coefficients by
     /// more than a tenth of it is shortened to that.
     pub length_scale: f64,
@@ -414,7 +415,7 @@ pub(crate) fn converge(
         support_length: block.length_scale,
         position: dim,
     };
-    let scale = block.force_scale;
+    let scale = block.stiffness * block.length_scale;
     let (coefficients, iterations, force_evaluations) = damped_newton(
         &mut Residual {
             problem,

@@ -19,9 +19,16 @@ pub trait HarmonicModel {
     type Problem<'a>: HarmonicProblem
     where
         Self: 'a;
-    /// The problem under `forcing`, checked (the film's static failure above the drive's
-    /// peak voltage).
-    fn problem(&self, forcing: &SineForcing) -> Result<Self::Problem<'_>, AnalysisError>;
+    /// The problem under `forcing` over orbits of `period` (the forcing's own, or 1/f along a
+    /// branch in the bias), unchecked.
+    fn problem(
+        &self,
+        forcing: &SineForcing,
+        period: f64,
+    ) -> Result<Self::Problem<'_>, AnalysisError>;
+    /// Checks `forcing` before its orbits are sought: the film's static failure above the
+    /// drive's peak voltage.
+    fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError>;
     /// Every state's coefficients with `harmonics` harmonics where no guess is given: the
     /// equilibrium at the drive's root-mean-square voltage (the branches relaxed there).
     fn first_guess(
@@ -40,7 +47,8 @@ pub(crate) fn converge_model<M: HarmonicModel>(
     guess: Option<&[f64]>,
     (tolerance, max_iterations): (f64, usize),
 ) -> Result<Converged, AnalysisError> {
-    let problem = model.problem(forcing)?;
+    model.check_forcing(forcing)?;
+    let problem = model.problem(forcing, forcing.period())?;
     let guess = match guess {
         Some(g) => g.to_vec(),
         None => model.first_guess(forcing, ws.harmonics())?,

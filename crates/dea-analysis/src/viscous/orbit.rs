@@ -232,7 +232,7 @@ impl PeriodicModel for ViscousModel {
     /// The relaxed film's static failure above the drive's peak voltage, as harmonic balance
     /// checks it.
     fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
-        self.model().check_forcing(forcing)
+        PeriodicModel::check_forcing(self.model(), forcing)
     }
 }
 

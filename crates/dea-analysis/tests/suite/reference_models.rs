@@ -16,6 +16,7 @@ use std::f64::consts::TAU;
 use std::ops::Range;
 
 use dea_analysis::AnalysisError;
+use dea_analysis::continuation::harmonic::HarmonicBranch;
 use dea_analysis::continuation::shooting::{DriveFamily, DriveParameter, ShootingBranch};
 use dea_analysis::continuation::{
     BranchEnd, ContinuationOptions, SpecialKind, Start, continue_branch,
@@ -23,7 +24,7 @@ use dea_analysis::continuation::{
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::forcing::{SineDrive, SineVoltages};
 use dea_analysis::harmonic::{
-    Block, HarmonicOptions, HarmonicProblem, HarmonicWorkspace, Harmonics, Rates,
+    Block, HarmonicModel, HarmonicOptions, HarmonicProblem, HarmonicWorkspace, Harmonics, Rates,
     harmonic_balance_of,
 };
 use dea_analysis::periodic::{NewtonOptions, PeriodMap, PeriodicModel, fixed_point};
@@ -210,7 +211,7 @@ impl<O: Oscillator> HarmonicProblem for Balanced<'_, O> {
             period: self.period,
             mass: 1.0,
             damping: self.model.damping(),
-            force_scale: self.model.spring(1.0)[1] * self.model.size(),
+            stiffness: self.model.spring(1.0)[1],
             length_scale: 100.0 * self.model.size(),
         }
     }
@@ -232,6 +233,29 @@ impl<O: Oscillator> HarmonicProblem for Balanced<'_, O> {
     }
     fn stiffness_near(&self, mean: f64) -> f64 {
         self.model.spring(mean)[1].abs().max(f64::MIN_POSITIVE)
+    }
+}
+
+/// The Duffing oscillator as a film model that poses a problem at each forcing.
+impl HarmonicModel for Duffing {
+    type Problem<'a> = Balanced<'a, Duffing>;
+    fn problem(
+        &self,
+        forcing: &SineForcing,
+        period: f64,
+    ) -> Result<Balanced<'_, Duffing>, AnalysisError> {
+        Ok(Balanced {
+            model: self,
+            drive: forcing.to_drive(),
+            frequency: forcing.frequency(),
+            period,
+        })
+    }
+    fn check_forcing(&self, _: &SineForcing) -> Result<(), AnalysisError> {
+        Ok(())
+    }
+    fn first_guess(&self, _: &SineForcing, harmonics: usize) -> Result<Vec<f64>, AnalysisError> {
+        Ok(vec![0.0; 2 * harmonics + 1])
     }
 }
 
@@ -638,10 +662,11 @@ fn many_harmonics_of_duffing_meet_shooting() {
 /// on y₊, the right root of y² − (2(1 + κ) − c²) y + (1 + κ)² − P²/a² = 0 (κ = ¾ k3 a², y =
 /// Ω²), the extremes of Ω(a). Weakly nonlinear (ζ = 0.02, k3 = 0.1, P = 0.05), the third
 /// harmonic moves them by well under 2e-3.
-#[test]
-fn the_shooting_branch_finds_the_duffing_folds() {
+/// The Duffing oscillator of the fold tests: weakly nonlinear (c = 0.04, k3 = 0.1, P = 0.05),
+/// its drive family in Ω (rad/s) from 0.8, and the first-harmonic closed form's folds in the
+/// order a branch from Ω = 0.8 upwards meets them (the upper one, the jump down, first).
+fn weak_duffing() -> (Duffing, DriveFamily, Vec<f64>) {
     let (c, k3, p) = (0.04, 0.1, 0.05);
-    let shot = Shot(Duffing { c, k: 1.0, k3 });
     let family = DriveFamily {
         drive: SineDrive::new(SineVoltages {
             bias: 1.0,
@@ -653,9 +678,73 @@ fn the_shooting_branch_finds_the_duffing_folds() {
         // p is Ω, in rad/s.
         scale: 1.0 / TAU,
     };
-    let solver = options().solver;
-    let mut problem = ShootingBranch::new(&shot, family, solver).unwrap();
-    let (drive, frequency) = sine(p, 0.8);
+    let omega = |a: f64| {
+        let kappa = 0.75 * k3 * a * a;
+        let b = 2.0 * (1.0 + kappa) - c * c;
+        let disc = b * b - 4.0 * ((1.0 + kappa).powi(2) - (p / a).powi(2));
+        (disc >= 0.0).then(|| (0.5 * (b + disc.sqrt())).sqrt())
+    };
+    let scan: Vec<f64> = (1..200_000)
+        .filter_map(|i| omega(1e-5 * f64::from(i)))
+        .collect();
+    let mut extremes: Vec<f64> = scan
+        .windows(3)
+        .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0)
+        .map(|w| w[1])
+        .collect();
+    extremes.reverse();
+    (Duffing { c, k: 1.0, k3 }, family, extremes)
+}
+
+/// The folds of a branch from Ω = 0.8 to 1.3 against the closed form's, to 2e-3 (the third
+/// harmonic moves them by well under that), with a multiplier at +1 at each.
+fn check_folds(b: &dea_analysis::continuation::Branch, exact: &[f64]) {
+    assert_eq!(b.end, BranchEnd::Bound { parameter: 1.3 });
+    let folds: Vec<_> = b
+        .special
+        .iter()
+        .filter(|s| s.kind == SpecialKind::Fold)
+        .collect();
+    assert_eq!(
+        (folds.len(), exact.len()),
+        (2, 2),
+        "{:?} {exact:?}",
+        b.special
+    );
+    for (fold, exact) in folds.iter().zip(exact) {
+        let found = fold.point.parameter;
+        assert!(
+            (found / exact - 1.0).abs() < 2e-3,
+            "fold at Ω = {found}, closed form {exact}"
+        );
+        assert!(
+            (fold.point.multipliers[0].re - 1.0).abs() < 1e-4,
+            "{:?}",
+            fold.point.multipliers
+        );
+    }
+}
+
+/// Short steps, so that the folds are bracketed closely.
+fn short_steps() -> ContinuationOptions {
+    ContinuationOptions {
+        initial_step: 0.005,
+        max_step: 0.005,
+        ..ContinuationOptions::default()
+    }
+}
+
+/// The folds of the Duffing oscillator x″ + c x′ + x + k3 x³ = P sin Ωt (k = 1) by the
+/// actuator's shooting problem and the continuation, against the first-harmonic closed form:
+/// on y₊, the right root of y² − (2(1 + κ) − c²) y + (1 + κ)² − P²/a² = 0 (κ = ¾ k3 a², y =
+/// Ω²), the extremes of Ω(a). Liouville's product exp(−c T) holds at every point.
+#[test]
+fn the_shooting_branch_finds_the_duffing_folds() {
+    let (duffing, family, exact) = weak_duffing();
+    let c = duffing.c;
+    let shot = Shot(duffing);
+    let mut problem = ShootingBranch::new(&shot, family, options().solver).unwrap();
+    let (drive, frequency) = sine(family.drive.amplitude(), 0.8);
     let first = fixed_point(
         &shot,
         &drive,
@@ -671,55 +760,8 @@ fn the_shooting_branch_finds_the_duffing_folds() {
         parameter: 0.8,
         increasing: true,
     };
-    let continuation = ContinuationOptions {
-        initial_step: 0.005,
-        max_step: 0.005,
-        ..ContinuationOptions::default()
-    };
-    let b = continue_branch(&mut problem, &start, (0.8, 1.3), &continuation).unwrap();
-    assert_eq!(b.end, BranchEnd::Bound { parameter: 1.3 });
-    let folds: Vec<f64> = b
-        .special
-        .iter()
-        .filter(|s| s.kind == SpecialKind::Fold)
-        .map(|s| s.point.parameter)
-        .collect();
-    let omega = |a: f64| {
-        let kappa = 0.75 * k3 * a * a;
-        let b = 2.0 * (1.0 + kappa) - c * c;
-        let disc = b * b - 4.0 * ((1.0 + kappa).powi(2) - (p / a).powi(2));
-        (disc >= 0.0).then(|| (0.5 * (b + disc.sqrt())).sqrt())
-    };
-    let scan: Vec<f64> = (1..200_000)
-        .filter_map(|i| omega(1e-5 * f64::from(i)))
-        .collect();
-    let mut extremes: Vec<f64> = scan
-        .windows(3)
-        .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0)
-        .map(|w| w[1])
-        .collect();
-    // The branch meets the upper fold (the jump down) first.
-    extremes.reverse();
-    assert_eq!(
-        (folds.len(), extremes.len()),
-        (2, 2),
-        "{folds:?} {extremes:?}"
-    );
-    for (found, exact) in folds.iter().zip(&extremes) {
-        assert!(
-            (found / exact - 1.0).abs() < 2e-3,
-            "fold at Ω = {found}, closed form {exact}"
-        );
-    }
-    // A multiplier through +1 at each fold, and the product of the two is Liouville's
-    // exp(−c T) everywhere.
-    for s in b.special.iter().filter(|s| s.kind == SpecialKind::Fold) {
-        assert!(
-            (s.point.multipliers[0].re - 1.0).abs() < 1e-4,
-            "{:?}",
-            s.point.multipliers
-        );
-    }
+    let b = continue_branch(&mut problem, &start, (0.8, 1.3), &short_steps()).unwrap();
+    check_folds(&b, &exact);
     for q in &b.points {
         let det = q.multipliers[0].modulus() * q.multipliers[1].modulus();
         let liouville = (-c * TAU / q.parameter).exp();
@@ -728,4 +770,29 @@ fn the_shooting_branch_finds_the_duffing_folds() {
             "{det} against {liouville}"
         );
     }
+}
+
+/// The same folds by the actuator's harmonic-balance problem (8 harmonics, Hill's
+/// multipliers) and the same continuation.
+#[test]
+fn the_harmonic_branch_finds_the_duffing_folds() {
+    let (duffing, family, exact) = weak_duffing();
+    let mut problem = HarmonicBranch::new(&duffing, family, Harmonics::new(8).unwrap()).unwrap();
+    let (drive, frequency) = sine(family.drive.amplitude(), 0.8);
+    let first = balance(
+        &duffing,
+        &drive,
+        frequency,
+        1.0 / frequency,
+        8,
+        vec![0.0; 17],
+    )
+    .unwrap();
+    let start = Start {
+        state: problem.unknowns(&first.coefficients),
+        parameter: 0.8,
+        increasing: true,
+    };
+    let b = continue_branch(&mut problem, &start, (0.8, 1.3), &short_steps()).unwrap();
+    check_folds(&b, &exact);
 }

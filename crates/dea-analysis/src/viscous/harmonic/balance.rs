@@ -72,8 +72,21 @@ impl HarmonicProblem for ViscousProblem<'_> {
 impl HarmonicModel for ViscousModel {
     type Problem<'a> = ViscousProblem<'a>;
 
-    fn problem(&self, forcing: &SineForcing) -> Result<ViscousProblem<'_>, AnalysisError> {
-        balance_of(self, forcing)
+    fn problem(
+        &self,
+        forcing: &SineForcing,
+        period: f64,
+    ) -> Result<ViscousProblem<'_>, AnalysisError> {
+        problem_of(self, forcing, period)
+    }
+
+    fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
+        check_below_failure(
+            self.model().actuator(),
+            forcing.drive().peak_voltage(),
+            &FailureOptions::default(),
+        )?;
+        Ok(())
     }
 
     /// The relaxed equilibrium under the root-mean-square voltage with the branches relaxed
@@ -101,13 +114,18 @@ pub(super) fn balance_of<'v>(
     viscous: &'v ViscousModel,
     forcing: &SineForcing,
 ) -> Result<ViscousProblem<'v>, AnalysisError> {
+    HarmonicModel::check_forcing(viscous, forcing)?;
+    problem_of(viscous, forcing, forcing.period())
+}
+
+/// The problem of `viscous` under `forcing` over orbits of `period`.
+fn problem_of<'v>(
+    viscous: &'v ViscousModel,
+    forcing: &SineForcing,
+    period: f64,
+) -> Result<ViscousProblem<'v>, AnalysisError> {
     let model = viscous.model();
     let a = model.actuator();
-    check_below_failure(
-        a,
-        forcing.drive().peak_voltage(),
-        &FailureOptions::default(),
-    )?;
     let nz = viscous.internal_states();
     let k0 = a
         .stiffness(a.reference_position(), 0.0)?
@@ -120,10 +138,10 @@ pub(super) fn balance_of<'v>(
         bias: forcing.bias(),
         block: Block {
             frequency: forcing.frequency(),
-            period: forcing.period(),
+            period,
             mass: model.mass(),
             damping: model.damping().at_frequency(forcing.frequency()),
-            force_scale: k0 * l0,
+            stiffness: k0,
             length_scale: l0,
         },
         times: viscous
