@@ -29,27 +29,36 @@ impl<'a> ElasticProblem<'a> {
         forcing: &SineForcing,
         period: f64,
     ) -> Result<Self, AnalysisError> {
-        let a = model.actuator();
-        let k0 = a
-            .stiffness(a.reference_position(), 0.0)?
-            .abs()
-            .max(f64::MIN_POSITIVE);
-        let l0 = a.geometry().support_length();
+        let block = film_block(model, forcing, period)?;
         Ok(Self {
-            actuator: a,
+            actuator: model.actuator(),
             drive: forcing.to_drive(),
             bias: forcing.bias(),
-            block: Block {
-                frequency: forcing.frequency(),
-                period,
-                mass: model.mass(),
-                damping: model.damping().at_frequency(forcing.frequency()),
-                stiffness: k0,
-                length_scale: l0,
-            },
-            k0,
+            k0: block.stiffness,
+            block,
         })
     }
+}
+
+/// The block's terms of `model` under `forcing` over orbits of `period`, with the film's
+/// scales (k0 at D0 without voltage, L0): every film's problem has them.
+pub(crate) fn film_block(
+    model: &Model,
+    forcing: &SineForcing,
+    period: f64,
+) -> Result<Block, AnalysisError> {
+    let a = model.actuator();
+    Ok(Block {
+        frequency: forcing.frequency(),
+        period,
+        mass: model.mass(),
+        damping: model.damping().at_frequency(forcing.frequency()),
+        stiffness: a
+            .stiffness(a.reference_position(), 0.0)?
+            .abs()
+            .max(f64::MIN_POSITIVE),
+        length_scale: a.geometry().support_length(),
+    })
 }
 
 impl HarmonicProblem for ElasticProblem<'_> {

@@ -41,7 +41,7 @@ mod workspace;
 
 pub(crate) use balance::project;
 pub use elastic::ElasticProblem;
-pub(crate) use elastic::{converge_in, orbit_of};
+pub(crate) use elastic::{converge_in, film_block, orbit_of};
 pub(crate) use problem::Converged;
 pub use problem::{Block, HarmonicProblem, Rates};
 pub use solution::{HarmonicModel, HarmonicSolution, harmonic_balance_of};

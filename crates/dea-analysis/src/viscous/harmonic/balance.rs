@@ -9,7 +9,7 @@ use dea_dynamics::{DynamicsError, ViscousModel};
 use crate::AnalysisError;
 use crate::failure::{FailureOptions, check_below_failure};
 use crate::forcing::SineForcing;
-use crate::harmonic::{Block, HarmonicModel, HarmonicProblem, Rates};
+use crate::harmonic::{Block, HarmonicModel, HarmonicProblem, Rates, film_block};
 use crate::statics::{EquilibriumOptions, equilibrium};
 
 /// A viscous actuator under one sine forcing: its [`HarmonicProblem`].
@@ -124,26 +124,12 @@ fn problem_of<'v>(
     forcing: &SineForcing,
     period: f64,
 ) -> Result<ViscousProblem<'v>, AnalysisError> {
-    let model = viscous.model();
-    let a = model.actuator();
     let nz = viscous.internal_states();
-    let k0 = a
-        .stiffness(a.reference_position(), 0.0)?
-        .abs()
-        .max(f64::MIN_POSITIVE);
-    let l0 = a.geometry().support_length();
     Ok(ViscousProblem {
         viscous,
         drive: forcing.to_drive(),
         bias: forcing.bias(),
-        block: Block {
-            frequency: forcing.frequency(),
-            period,
-            mass: model.mass(),
-            damping: model.damping().at_frequency(forcing.frequency()),
-            stiffness: k0,
-            length_scale: l0,
-        },
+        block: film_block(viscous.model(), forcing, period)?,
         times: viscous
             .branches()
             .iter()
