@@ -25,7 +25,7 @@
 //! y = { key = "actuator.support_length", values = [0.02, 0.028] }
 //! "#)?;
 //! let results = engine::run_scene(&scene, None)?;
-//! let table = &dea_scene::tables::tables(&results[0])[0];
+//! let table = &results[0].tables()[0];
 //! assert_eq!(table.header.join(","), "actuator.frame_radius,actuator.support_length,mode,voltage,displacement");
 //! assert_eq!(table.rows.len(), 6);
 //! # Ok::<(), Box<dyn std::error::Error>>(())
@@ -34,6 +34,7 @@
 //! ## Features
 //! None.
 
+mod answer;
 pub mod ask;
 pub mod charts;
 pub mod data;

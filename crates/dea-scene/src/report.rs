@@ -3,10 +3,8 @@
 
 use serde_json::{Value, json};
 
-use crate::charts::{ChartError, charts};
+use crate::charts::ChartError;
 use crate::engine::StudyResult;
-use crate::summary::summary;
-use crate::tables::tables;
 
 /// One output file: its name inside the run directory and its bytes.
 #[derive(Debug, Clone, PartialEq)]
@@ -55,21 +53,22 @@ pub fn run_files(
     );
     let mut summaries = serde_json::Map::new();
     for r in results {
-        let s = summary(r);
+        let s = r.summary();
         report.push_str(&format!(
             "\n## {} ({})\n\n",
             r.name,
             s["kind"].as_str().unwrap_or("")
         ));
         report.push_str(&key_numbers(&s));
-        for c in charts(r)? {
+        for c in r.charts()? {
             report.push_str(&format!("\n![{}]({}.svg)\n", c.title, c.name));
             files.push(OutputFile {
                 name: format!("{}.svg", c.name),
                 bytes: c.svg.into_bytes(),
             });
         }
-        let names: Vec<String> = tables(r)
+        let names: Vec<String> = r
+            .tables()
             .into_iter()
             .map(|t| {
                 let link = format!("[{0}.csv]({0}.csv)", t.name);

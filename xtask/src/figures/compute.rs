@@ -14,6 +14,11 @@ use dea_analysis::spectrum::SweptResponse;
 use dea_dynamics::{Damping, PolynomialFit, Trajectory};
 use dea_scene::engine::{self, Answer, Outcome, ResponseCurve, TransientRun};
 use dea_scene::study::{Data, StudyKind};
+use dea_scene::study::{
+    DesignMapOutcome, EnvelopeOutcome, FrequencyResponseOutcome, IdentifyDampingOutcome,
+    NaturalFrequencyOutcome, ResonanceStudyOutcome, StaticCurveOutcome, SweptSineOutcome,
+    TransientOutcome,
+};
 use dea_scene::{Scene, Study};
 
 use super::FigureError;
@@ -61,9 +66,9 @@ pub struct StaticCurve {
 }
 
 pub fn fig3b(scene: &Scene) -> R<StaticCurve> {
-    let Outcome::StaticCurve {
+    let Outcome::StaticCurve(StaticCurveOutcome {
         points, failure, ..
-    } = run(scene, "fig3b")?
+    }) = run(scene, "fig3b")?
     else {
         return Err(wrong("the static curve of study fig3b"));
     };
@@ -108,7 +113,7 @@ pub struct DisplacementMaps {
 }
 
 fn displacement_map(scene: &Scene, name: &'static str) -> R<(f64, Grid<Answer<f64>>)> {
-    let Outcome::DesignMap { voltage, map } = run(scene, name)? else {
+    let Outcome::DesignMap(DesignMapOutcome { voltage, map }) = run(scene, name)? else {
         return Err(wrong("a design map of Fig. 4"));
     };
     Ok((
@@ -158,13 +163,13 @@ pub struct Transient {
 }
 
 pub fn fig6(scene: &Scene) -> R<Transient> {
-    let Outcome::Transient {
+    let Outcome::Transient(TransientOutcome {
         reference_position,
         bias,
         amplitude,
         frequency: Some(frequency),
         run: TransientRun::Periodic { section, cycle },
-    } = run(scene, "fig6")?
+    }) = run(scene, "fig6")?
     else {
         return Err(wrong("the sine transient of study fig6"));
     };
@@ -234,7 +239,7 @@ fn whole(c: ResponseCurve) -> R<FrequencyResponse> {
 }
 
 fn response(scene: &Scene, name: &str) -> R<FrequencyResponse> {
-    let Outcome::FrequencyResponse(c) = run(scene, name)? else {
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) = run(scene, name)? else {
         return Err(wrong("a frequency response of Fig. 7b"));
     };
     whole(c)
@@ -245,21 +250,29 @@ pub fn fig7(scene: &Scene) -> R<Resonance> {
     // figure never depends on a file this command writes.
     let mut study = scene.study("fig7a").map_err(scene_error)?.clone();
     let data = synthetic_amplitudes(scene)?;
-    if let StudyKind::IdentifyDamping { data: d, .. } = &mut study.kind {
+    if let StudyKind::IdentifyDamping(dea_scene::study::identify_damping::IdentifyDamping {
+        data: d,
+        ..
+    }) = &mut study.kind
+    {
         *d = Data::Points(data.clone());
     }
-    let Outcome::IdentifyDamping { damping, fit, .. } = run_study(scene, &study)? else {
+    let Outcome::IdentifyDamping(IdentifyDampingOutcome { damping, fit, .. }) =
+        run_study(scene, &study)?
+    else {
         return Err(wrong("the identification of study fig7a"));
     };
-    let Outcome::SweptSine {
+    let Outcome::SweptSine(SweptSineOutcome {
         result,
         reference_position,
         ..
-    } = run(scene, "fig7cd")?
+    }) = run(scene, "fig7cd")?
     else {
         return Err(wrong("the swept sine of study fig7cd"));
     };
-    let Outcome::NaturalFrequency { points } = run(scene, "natural-frequency")? else {
+    let Outcome::NaturalFrequency(NaturalFrequencyOutcome { points }) =
+        run(scene, "natural-frequency")?
+    else {
         return Err(wrong("the natural frequency"));
     };
     let natural = points
@@ -297,7 +310,9 @@ pub struct Study8 {
 
 pub fn fig8(scene: &Scene) -> R<Vec<Study8>> {
     let one = |id: &'static str, name, unit, factor: f64| -> R<Study8> {
-        let Outcome::ResonanceStudy { curves, .. } = run(scene, &format!("fig{id}"))? else {
+        let Outcome::ResonanceStudy(ResonanceStudyOutcome { curves, .. }) =
+            run(scene, &format!("fig{id}"))?
+        else {
             return Err(wrong("a resonance study of Fig. 8"));
         };
         let mut values = Vec::new();
@@ -332,11 +347,11 @@ pub struct Envelopes {
 }
 
 fn envelope_of(scene: &Scene, name: &str) -> R<(f64, Vec<EnvelopePoint>)> {
-    let Outcome::Envelope {
+    let Outcome::Envelope(EnvelopeOutcome {
         static_failure,
         points,
         ..
-    } = run(scene, name)?
+    }) = run(scene, name)?
     else {
         return Err(wrong("an envelope study"));
     };

@@ -1,7 +1,7 @@
 //! `dea branch`: a branch of periodic orbits traced by continuation, as JSON or CSV (the
-//! `branch` study's table, [`crate::tables::branch_table`]).
+//! `branch` study's table, [`crate::study::branch::branch_table`]).
 
-use crate::tables::branch_table;
+use crate::study::branch::branch_table;
 use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::shooting::ShootingOptions;

@@ -1,11 +1,11 @@
 //! The series a chart is drawn from: axes of key paths in display units, lines over a map,
-//! failure-mode marks, a response's stable and unstable points.
+//! failure-mode marks, the answered points of a list.
 
 use dea_analysis::failure::{Failure, FailureMode};
 use dea_analysis::maps::Grid;
 
 use super::{KV, MM};
-use crate::engine::{Answer, Map, ResponseCurve};
+use crate::answer::{Answer, Map};
 use crate::plot::{Mark, Series};
 
 /// How a key path is shown on an axis: its label and the factor from SI.
@@ -120,94 +120,4 @@ pub(crate) fn lines<T>(map: &Map<T>, value: impl Fn(&T) -> Option<f64>) -> Vec<S
             )
         })
         .collect()
-}
-
-/// A chart line's points.
-type Line = Vec<(f64, f64)>;
-
-/// The stable orbits of a response as lines, split where a frequency carries two of them
-/// (a folded curve). Each frequency's stable orbits continue the lines that the frequency
-/// before it extended, each the line whose last amplitude is nearest; an orbit left over
-/// starts a line, and a line that a frequency does not extend ends (so the lower branch ends
-/// at its fold instead of reaching across to where the upper one comes down).
-// The orbits of one grid frequency carry it exactly.
-#[allow(clippy::float_cmp)]
-fn stable_lines(c: &ResponseCurve) -> Vec<Line> {
-    let stable: Vec<(f64, f64)> = c
-        .points
-        .iter()
-        .filter_map(|(f, p)| {
-            let p = p.as_ref().ok().filter(|p| p.stable)?;
-            Some((*f, p.amplitude * MM))
-        })
-        .collect();
-    let mut lines: Vec<Line> = Vec::new();
-    let mut alive: Vec<usize> = Vec::new();
-    let mut i = 0;
-    while i < stable.len() {
-        let f = stable[i].0;
-        let n = stable[i..].iter().take_while(|p| p.0 == f).count();
-        let mut extended = Vec::with_capacity(n);
-        for &point in &stable[i..i + n] {
-            let nearest = alive
-                .iter()
-                .copied()
-                .filter(|l| !extended.contains(l))
-                .min_by(|&a, &b| {
-                    let gap = |l: usize| (lines[l][lines[l].len() - 1].1 - point.1).abs();
-                    gap(a).total_cmp(&gap(b))
-                });
-            let line = nearest.unwrap_or_else(|| {
-                lines.push(Vec::new());
-                lines.len() - 1
-            });
-            lines[line].push(point);
-            extended.push(line);
-        }
-        alive = extended;
-        i += n;
-    }
-    lines
-}
-
-pub(crate) fn response_series(c: &ResponseCurve, label: &str) -> Vec<Series> {
-    let unstable: Vec<(f64, f64)> = c
-        .points
-        .iter()
-        .filter_map(|(f, p)| {
-            p.as_ref()
-                .ok()
-                .filter(|p| !p.stable)
-                .map(|p| (*f, p.amplitude * MM))
-        })
-        .collect();
-    let mut lines = stable_lines(c).into_iter();
-    let mut s = vec![Series::line(
-        format!("{label}steady amplitude"),
-        lines.next().unwrap_or_default(),
-    )];
-    for (k, line) in lines.enumerate() {
-        s.push(Series::line(
-            format!("{label}stable branch {}", k + 2),
-            line,
-        ));
-    }
-    if !unstable.is_empty() {
-        // Solid where stable, dashed where not (the middle of a fold); a lone unstable orbit
-        // as a dot.
-        let mark = if unstable.len() > 1 {
-            Mark::Dashed
-        } else {
-            Mark::Dot
-        };
-        s.push(Series::marks("unstable", unstable, mark));
-    }
-    if let Some(r) = c.resonance {
-        s.push(Series::marks(
-            "resonance",
-            vec![(r.frequency, r.amplitude * MM)],
-            Mark::Triangle,
-        ));
-    }
-    s
 }

@@ -16,6 +16,7 @@ use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
 use dea_dynamics::Model;
 use dea_dynamics::SineVoltages;
 use dea_scene::engine::{Outcome, prepare};
+use dea_scene::study::BranchOutcome;
 use dea_scene::{Scene, SceneError};
 
 const DESIGN: &str = r#"
@@ -54,9 +55,9 @@ fn outcome(study: &str) -> Outcome {
 
 #[test]
 fn a_branch_study_is_the_library_traced_branch() {
-    let Outcome::Branch {
+    let Outcome::Branch(BranchOutcome {
         branch, resonance, ..
-    } = outcome("kind = \"branch\"\nfrom = 22.0\nto = 26.0")
+    }) = outcome("kind = \"branch\"\nfrom = 22.0\nto = 26.0")
     else {
         panic!("kind")
     };
@@ -73,9 +74,9 @@ fn a_branch_study_is_the_library_traced_branch() {
     .unwrap();
     assert_eq!(branch, direct.branch);
     assert_eq!(resonance, direct.resonance);
-    let Outcome::Branch {
+    let Outcome::Branch(BranchOutcome {
         branch, resonance, ..
-    } = outcome(
+    }) = outcome(
         "kind = \"branch\"\nparameter = \"amplitude\"\nfrom = 0.0\nto = 2500.0\nmethod = \"shooting\"",
     )
     else {

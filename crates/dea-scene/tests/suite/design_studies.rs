@@ -15,7 +15,8 @@ use dea_scene::engine::{Outcome, StudyResult, prepare};
 use dea_scene::fit::{Measured, fit};
 use dea_scene::optimise::{Objective, Vary, optimise};
 use dea_scene::pareto::{Floors, pareto_front};
-use dea_scene::{Scene, SceneError, tables::tables};
+use dea_scene::study::{FitOutcome, OptimiseOutcome, ParetoFrontOutcome};
+use dea_scene::{Scene, SceneError};
 
 const PAPER: &str = include_str!("../../../../scenes/paper.toml");
 
@@ -80,21 +81,21 @@ fn a_fit_study_is_the_fit_of_its_data() {
         },
     )
     .unwrap();
-    let Outcome::Fit { fit: f, .. } = &r.outcome else {
+    let Outcome::Fit(FitOutcome { fit: f, .. }) = &r.outcome else {
         panic!()
     };
     assert_eq!(**f, direct);
-    let t = tables(&r);
+    let t = r.tables();
     assert_eq!(t[0].header, ["frequency", "amplitude", "fitted_amplitude"]);
     assert_eq!(t[0].rows.len(), 10);
     assert_eq!(t[1].name, "s_parameters");
     assert_eq!(t[1].rows[0][0], "damping.coefficient");
-    let summary = dea_scene::summary::summary(&r);
+    let summary = r.summary();
     assert_eq!(
         summary["parameters"]["material.shear_modulus"]["value"],
         serde_json::json!(direct.parameters[1].1.value)
     );
-    assert!(!dea_scene::charts::charts(&r).unwrap().is_empty());
+    assert!(!r.charts().unwrap().is_empty());
 }
 
 #[test]
@@ -111,12 +112,12 @@ fn an_optimise_study_is_the_optimum_of_its_box() {
         8,
     )
     .unwrap();
-    let Outcome::Optimise { optimum, .. } = &r.outcome else {
+    let Outcome::Optimise(OptimiseOutcome { optimum, .. }) = &r.outcome else {
         panic!()
     };
     assert_eq!(*optimum, direct);
     assert!(direct.margin_active);
-    let t = tables(&r);
+    let t = r.tables();
     assert_eq!(
         t[0].header,
         [
@@ -144,7 +145,7 @@ fn a_pareto_study_is_the_front_of_its_box() {
         4,
     )
     .unwrap();
-    let Outcome::ParetoFront { points, .. } = &r.outcome else {
+    let Outcome::ParetoFront(ParetoFrontOutcome { points, .. }) = &r.outcome else {
         panic!()
     };
     assert_eq!(*points, direct);
@@ -153,11 +154,11 @@ fn a_pareto_study_is_the_front_of_its_box() {
     for w in ok.windows(2) {
         assert!(w[1].critical_voltage > w[0].critical_voltage && w[1].objective < w[0].objective);
     }
-    let t = tables(&r);
+    let t = r.tables();
     assert_eq!(t[0].rows.len(), 5);
     assert_eq!(t[0].header[0], "floor");
     assert_eq!(t[0].header.last().unwrap(), "status");
-    assert_eq!(dea_scene::charts::charts(&r).unwrap().len(), 1);
+    assert_eq!(r.charts().unwrap().len(), 1);
 }
 
 fn refused(study: &str) -> String {

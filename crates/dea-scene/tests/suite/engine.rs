@@ -25,6 +25,11 @@ use dea_dynamics::{Actuator, Damping, Model, SimulationOptions, fit_polynomial};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::Material;
 use dea_scene::engine::{Outcome, TransientRun, prepare};
+use dea_scene::study::{
+    BifurcationOutcome, DesignMapOutcome, EnvelopeOutcome, FrequencyResponseOutcome,
+    IdentifyDampingOutcome, NaturalFrequencyOutcome, ParameterStudyOutcome, ResonanceStudyOutcome,
+    StaticCurveOutcome, SweptSineOutcome, TransientOutcome,
+};
 use dea_scene::{Scene, SceneError};
 
 const DESIGN: &str = r#"
@@ -70,9 +75,9 @@ fn design(edit: impl Fn(&mut GeometryParameters)) -> Actuator {
 
 #[test]
 fn static_curve_is_the_library_equilibrium_and_failure() {
-    let Outcome::StaticCurve {
+    let Outcome::StaticCurve(StaticCurveOutcome {
         points, failure: f, ..
-    } = outcome("kind = \"static-curve\"\nvoltages = [0.0, 2500.0, 7000.0, 20000.0]")
+    }) = outcome("kind = \"static-curve\"\nvoltages = [0.0, 2500.0, 7000.0, 20000.0]")
     else {
         panic!("kind")
     };
@@ -95,7 +100,7 @@ fn static_curve_is_the_library_equilibrium_and_failure() {
 
 #[test]
 fn maps_are_the_library_calls_cell_by_cell() {
-    let Outcome::DesignMap { map, .. } = outcome(
+    let Outcome::DesignMap(DesignMapOutcome { map, .. }) = outcome(
         "kind = \"design-map\"\nvoltage = 3000.0\n\
          x = { key = \"actuator.frame_radius\", values = [0.01, 0.03, 0.045] }\n\
          y = { key = \"actuator.support_length\", values = \"0.02:0.03:2\" }",
@@ -147,7 +152,7 @@ fn maps_are_the_library_calls_cell_by_cell() {
 
 #[test]
 fn parameter_study_and_natural_frequency_are_the_library_calls() {
-    let Outcome::ParameterStudy { points, .. } = outcome(
+    let Outcome::ParameterStudy(ParameterStudyOutcome { points, .. }) = outcome(
         "kind = \"parameter-study\"\nparameter = \"actuator.thickness\"\nvalues = [1e-4, 3e-4]\n\
          voltage = 2000.0\nreport = [\"displacement\", \"failure\", \"natural-frequency\"]",
     ) else {
@@ -169,7 +174,7 @@ fn parameter_study_and_natural_frequency_are_the_library_calls() {
             Some(natural_frequency(&o, 0.0).unwrap().frequency)
         );
     }
-    let Outcome::NaturalFrequency { points } =
+    let Outcome::NaturalFrequency(NaturalFrequencyOutcome { points }) =
         outcome("kind = \"natural-frequency\"\nbiases = \"0:3000:3\"")
     else {
         panic!("kind")
@@ -184,7 +189,7 @@ fn parameter_study_and_natural_frequency_are_the_library_calls() {
 
 #[test]
 fn transient_is_the_library_poincare_section() {
-    let Outcome::Transient { run, .. } =
+    let Outcome::Transient(TransientOutcome { run, .. }) =
         outcome("kind = \"transient\"\nfrequency = 24.1\nperiods = 6\nsamples_per_period = 10")
     else {
         panic!("kind")
@@ -215,7 +220,7 @@ fn transient_is_the_library_poincare_section() {
     let n = cycle.position.len() - 1;
     assert!((cycle.position[n] - cycle.position[0]).abs() < 1e-9);
     // A duration and a sample rate round to the same whole periods.
-    let Outcome::Transient { run, .. } =
+    let Outcome::Transient(TransientOutcome { run, .. }) =
         outcome("kind = \"transient\"\nfrequency = 24.1\nduration = 0.125\nsample_rate = 482.0")
     else {
         panic!("kind")
@@ -228,7 +233,7 @@ fn transient_is_the_library_poincare_section() {
 
 #[test]
 fn responses_are_the_library_frequency_response() {
-    let Outcome::FrequencyResponse(c) =
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) =
         outcome("kind = \"frequency-response\"\nfrequencies = \"22:26:9\"")
     else {
         panic!("kind")
@@ -244,7 +249,7 @@ fn responses_are_the_library_frequency_response() {
     assert_eq!(points, direct.points);
     assert_eq!(c.resonance, Some(direct.resonance));
 
-    let Outcome::ResonanceStudy { curves, .. } = outcome(
+    let Outcome::ResonanceStudy(ResonanceStudyOutcome { curves, .. }) = outcome(
         "kind = \"resonance-study\"\nparameter = \"drive.bias\"\nvalues = [0.0, 1000.0]\n\
          frequencies = { natural = 0.5, factors = \"0.9:1.1:5\" }",
     ) else {
@@ -282,7 +287,7 @@ fn responses_are_the_library_frequency_response() {
 
 #[test]
 fn swept_sine_and_identification_are_the_library_calls() {
-    let Outcome::SweptSine { result, .. } = outcome(
+    let Outcome::SweptSine(SweptSineOutcome { result, .. }) = outcome(
         "kind = \"swept-sine\"\nstart = 20.0\nrate = 2.0\nduration = 3.0\nsample_rate = 500.0",
     ) else {
         panic!("kind")
@@ -313,7 +318,7 @@ fn swept_sine_and_identification_are_the_library_calls() {
         [23.5, 8.0e-4],
         [24.5, 2.5e-4],
     ];
-    let Outcome::IdentifyDamping { damping, fit, .. } = outcome(&format!(
+    let Outcome::IdentifyDamping(IdentifyDampingOutcome { damping, fit, .. }) = outcome(&format!(
         "kind = \"identify-damping\"\ndegree = 1\ndata = {data:?}"
     )) else {
         panic!("kind")
@@ -484,7 +489,7 @@ fn a_study_that_needs_a_table_the_scene_lacks_names_it() {
 fn a_response_with_frequencies_without_an_orbit_keeps_the_others() {
     // At 6 kV with little damping the block reaches the frame near 23.4 Hz (issue 12's case):
     // that point says so and the curve completes.
-    let Outcome::FrequencyResponse(c) = outcome(
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) = outcome(
         "kind = \"frequency-response\"\namplitude = 6000.0\nfrequencies = [15.0, 23.38, 40.0]\n\
          set = { \"damping.coefficient\" = 0.05 }",
     ) else {
@@ -516,11 +521,11 @@ fn a_response_with_frequencies_without_an_orbit_keeps_the_others() {
 #[test]
 fn envelope_study_is_the_library_envelope() {
     use dea_analysis::envelope::{EnvelopeOptions, envelope};
-    let Outcome::Envelope {
+    let Outcome::Envelope(EnvelopeOutcome {
         points,
         static_failure,
         ..
-    } = outcome("kind = \"envelope\"\nfrequencies = [15.0, 23.0]")
+    }) = outcome("kind = \"envelope\"\nfrequencies = [15.0, 23.0]")
     else {
         panic!("kind")
     };
@@ -540,7 +545,7 @@ fn envelope_study_is_the_library_envelope() {
 #[test]
 fn bifurcation_study_is_the_library_diagram() {
     use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
-    let Outcome::Bifurcation { slices, .. } = outcome(
+    let Outcome::Bifurcation(BifurcationOutcome { slices, .. }) = outcome(
         "kind = \"bifurcation\"\nfrequency = 24.1\namplitudes = [1000.0, 3000.0]\npoints = 8",
     ) else {
         panic!("kind")
@@ -571,7 +576,7 @@ fn the_solver_tolerance_reaches_the_studies() {
     };
     let response = "kind = \"frequency-response\"\nfrequencies = \"22:26:5\"";
     let result = run("tolerance = 1e-7", response);
-    let Outcome::FrequencyResponse(c) = &result.outcome else {
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) = &result.outcome else {
         panic!("kind")
     };
     let f: Vec<f64> = (0..5).map(|i| 22.0 + f64::from(i)).collect();
@@ -597,14 +602,14 @@ fn the_solver_tolerance_reaches_the_studies() {
             .iter()
             .all(|p| p.accuracy.is_some_and(|a| a.error_estimate <= 1e-7))
     );
-    let table = &dea_scene::tables::tables(&result)[0];
+    let table = &result.tables()[0];
     assert!(
         table.header.contains(&"error_estimate".to_string()),
         "{:?}",
         table.header
     );
     // A study that names its method keeps it.
-    let Outcome::FrequencyResponse(c) =
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) =
         run("tolerance = 1e-7", &format!("{response}\nharmonics = 8")).outcome
     else {
         panic!("kind")
@@ -616,14 +621,18 @@ fn the_solver_tolerance_reaches_the_studies() {
     );
     // A transient study: the tolerance's rtol and atol, the same run as those set by hand.
     let transient = "kind = \"transient\"\nfrequency = 24.1\nduration = 0.125\nsample_rate = 482.0";
-    let (Outcome::Transient { run: a, .. }, Outcome::Transient { run: b, .. }) = (
+    let (
+        Outcome::Transient(TransientOutcome { run: a, .. }),
+        Outcome::Transient(TransientOutcome { run: b, .. }),
+    ) = (
         run("tolerance = 1e-7", transient).outcome,
         run(
             &format!("rtol = 5e-8\natol = {}", 0.5 * 1e-7 * 0.028),
             transient,
         )
         .outcome,
-    ) else {
+    )
+    else {
         panic!("kind")
     };
     let (TransientRun::Periodic { section: a, .. }, TransientRun::Periodic { section: b, .. }) =

@@ -10,7 +10,10 @@ use dea_analysis::viscous::{
     viscous_response,
 };
 use dea_dynamics::SineVoltages;
-use dea_scene::engine::{Outcome, ViscousOutcome, prepare};
+use dea_scene::engine::{Outcome, prepare};
+use dea_scene::study::{
+    CreepOutcome, DynamicStiffnessOutcome, FrequencyResponseOutcome, ModesOutcome,
+};
 use dea_scene::{Scene, SceneError};
 
 const PAPER: &str = include_str!("../../../../scenes/paper.toml");
@@ -23,13 +26,10 @@ fn text(branches: &str, study: &str) -> String {
 
 const BRANCH: &str = "[[material.branch]]\nshear_modulus = 300e3\nrelaxation_time = 0.05\n";
 
-fn run(study: &str) -> (Scene, ViscousOutcome) {
+fn run(study: &str) -> (Scene, Outcome) {
     let s = Scene::from_toml(&text(BRANCH, study)).unwrap();
     let r = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
-    let Outcome::Viscous(v) = r.outcome else {
-        panic!()
-    };
-    (s, v)
+    (s, r.outcome)
 }
 
 #[test]
@@ -37,13 +37,13 @@ fn each_viscous_kind_is_its_library_call() {
     let (s, v) = run("kind = \"creep\"\nvoltage = 3000.0\nduration = 1.0\nsample_rate = 50.0");
     let vm = s.viscous_model().unwrap();
     let direct = creep(&vm, 3000.0, 1.0, 50.0, &s.viscous_solver().unwrap()).unwrap();
-    let ViscousOutcome::Creep { creep: c, .. } = v else {
+    let Outcome::Creep(CreepOutcome { creep: c, .. }) = v else {
         panic!()
     };
     assert_eq!(*c, direct);
 
     let (_, v) = run("kind = \"modes\"\nbiases = [0.0, 2000.0]");
-    let ViscousOutcome::Modes(points) = v else {
+    let Outcome::Modes(ModesOutcome { points }) = v else {
         panic!()
     };
     assert_eq!(
@@ -52,7 +52,7 @@ fn each_viscous_kind_is_its_library_call() {
     );
 
     let (_, v) = run("kind = \"dynamic-stiffness\"\nfrequencies = [1.0, 10.0, 100.0]");
-    let ViscousOutcome::Stiffness { points, .. } = v else {
+    let Outcome::DynamicStiffness(DynamicStiffnessOutcome { points, .. }) = v else {
         panic!()
     };
     assert_eq!(
@@ -61,9 +61,10 @@ fn each_viscous_kind_is_its_library_call() {
     );
 
     let (_, v) = run("kind = \"frequency-response\"\nfrequencies = [23.0, 24.0]");
-    let ViscousOutcome::Response { points, .. } = v else {
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Viscous(r)) = v else {
         panic!()
     };
+    let points = r.points;
     // The expectation from the library's documented defaults, not from the engine's own
     // options: the paper's scene sets no solver, and one branch of 50 ms is far slower than
     // the period, so the scene's viscous solver is the default one.
@@ -96,9 +97,10 @@ fn each_viscous_kind_is_its_library_call() {
     let (_, v) = run(
         "kind = \"frequency-response\"\nmethod = \"shooting\"\nfrequencies = { natural = 0.5, factors = [0.9, 1.1] }",
     );
-    let ViscousOutcome::Response { points, .. } = v else {
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Viscous(r)) = v else {
         panic!()
     };
+    let points = r.points;
     let fn_ = viscous_modes(&vm, 0.0).unwrap().frequency;
     // Shooting integrates with the scene's solver (`Scene::viscous_solver`: the paper's scene
     // sets none, so the default one), not with the shooting options' own tighter default as
@@ -214,10 +216,11 @@ fn six_branches_run_every_viscous_kind_on_a_parallel_studys_stack() {
             .spawn(move || {
                 let r = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
                 match r.outcome {
-                    Outcome::Viscous(ViscousOutcome::Response { points, .. }) => points
+                    Outcome::FrequencyResponse(FrequencyResponseOutcome::Viscous(r)) => r
+                        .points
                         .iter()
                         .all(|(_, o)| o.as_ref().is_ok_and(|o| o.multipliers.len() == 26)),
-                    Outcome::Viscous(ViscousOutcome::Modes(points)) => points
+                    Outcome::Modes(ModesOutcome { points }) => points
                         .iter()
                         .all(|(_, m)| m.as_ref().is_ok_and(|m| m.real_modes.len() == 24)),
                     _ => true,

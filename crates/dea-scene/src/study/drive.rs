@@ -1,13 +1,14 @@
 //! What the studies of a drive share: the study's drive fields written into the scene, the
-//! bias and Φac it then has, the steady-state method a study names, and an analysis error as
-//! the scene's. The dynamic, branch and viscous plans all use them.
+//! bias and Φac it then has, the steady-state method a study names, the transient solver, and
+//! an analysis error as the scene's. Every kind with a drive uses them.
 
 use dea_analysis::harmonic::Harmonics;
 use dea_analysis::response::SteadyMethod;
+use dea_dynamics::SimulationOptions;
 
+use super::SteadyChoice;
 use crate::SceneError;
 use crate::scene::Scene;
-use crate::study::SteadyChoice;
 
 /// The scene with the study's own drive fields written into `[drive]`, so that a sweep of
 /// `drive.bias` starts from them.
@@ -72,5 +73,41 @@ pub(crate) fn steady_method(
     Ok(match method.unwrap_or(SteadyChoice::HarmonicBalance) {
         SteadyChoice::HarmonicBalance => SteadyMethod::HarmonicBalance(harmonics),
         SteadyChoice::Shooting => SteadyMethod::Shooting,
+    })
+}
+
+/// The scene of a steady-state study: its drive fields written in, a model that builds, and
+/// Φac given (`why` says what needs it).
+pub(crate) fn steady_scene(
+    scene: &Scene,
+    bias: Option<f64>,
+    amplitude_: Option<f64>,
+    why: &str,
+) -> Result<Scene, SceneError> {
+    let s = with_drive(
+        scene,
+        [
+            ("bias", bias),
+            ("amplitude", amplitude_),
+            ("frequency", None),
+        ],
+    )?;
+    s.model()?;
+    amplitude(&s, why)?;
+    Ok(s)
+}
+
+/// The transient studies' solver: the scene's, or from `solver.tolerance` t the first run of
+/// `simulate_to_tolerance` (rtol t/2, atol t L0/2; a study makes no check run).
+pub(crate) fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
+    let mut solver = scene.solver()?;
+    if let Some(t) = scene.tolerance()? {
+        let l0 = scene.actuator()?.geometry().support_length();
+        solver.rtol = 0.5 * t;
+        solver.atol = 0.5 * t * l0;
+    }
+    Ok(SimulationOptions {
+        solver,
+        ..SimulationOptions::default()
     })
 }

@@ -2,10 +2,11 @@
 //! the study's bias (of the vibration mode for a viscoelastic film); checked (finite,
 //! positive, increasing, at most `MAX_CELLS`).
 
-use super::MAX_CELLS;
+use super::Frequencies;
+use super::limits::values;
 use crate::SceneError;
+use crate::answer::Answer;
 use crate::scene::Scene;
-use crate::study::Frequencies;
 use crate::values::Values;
 
 #[derive(Debug, Clone)]
@@ -17,14 +18,7 @@ pub(crate) enum FrequencyPlan {
 /// The plan of a study's frequencies.
 pub(crate) fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPlan, SceneError> {
     let checked = |v: &Values, key: &'static str| -> Result<Vec<f64>, SceneError> {
-        let v = v.resolve(key)?;
-        if v.len() > MAX_CELLS {
-            return Err(SceneError::invalid(
-                key,
-                format!("({} values)", v.len()),
-                format!("at most {MAX_CELLS} values"),
-            ));
-        }
+        let v = values(v, key)?;
         dea_numerics::check::increasing_positive(key, &v)
             .map_err(|e| SceneError::invalid(key, e.value, e.requirement))?;
         Ok(v)
@@ -41,4 +35,26 @@ pub(crate) fn frequencies(scene: &Scene, f: &Frequencies) -> Result<FrequencyPla
             }
         }
     })
+}
+
+impl FrequencyPlan {
+    /// How many frequencies the grid has.
+    pub(crate) fn len(&self) -> usize {
+        match self {
+            Self::Hz(v) => v.len(),
+            Self::Relative { factors, .. } => factors.len(),
+        }
+    }
+
+    /// The grid in Hz: relative frequencies are multiples of the natural frequency that
+    /// `natural_frequency` gives (the model's, at the study's bias); it is asked only for them.
+    pub(crate) fn grid(&self, natural_frequency: impl FnOnce() -> Answer<f64>) -> Answer<Vec<f64>> {
+        Ok(match self {
+            Self::Hz(f) => f.clone(),
+            Self::Relative { natural, factors } => {
+                let centre = natural * natural_frequency()?;
+                factors.iter().map(|k| centre * k).collect()
+            }
+        })
+    }
 }

@@ -1,0 +1,111 @@
+//! `natural-frequency`: the small-signal natural frequency against the bias (needs the block
+//! mass, no damping or ODE solver).
+
+use dea_analysis::linear::{self, natural_frequency};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+
+use super::limits::values;
+use super::{Kind, Tick};
+use crate::SceneError;
+use crate::answer::{Answer, PointError};
+use crate::charts::{ChartError, Charts, KV, ok_points};
+use crate::plot::Series;
+use crate::scene::Scene;
+use crate::summary::{count_err, failed};
+use crate::tables::{Table, cells, number, status};
+use crate::values::Values;
+
+/// The keys of a `natural-frequency` study.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct NaturalFrequency {
+    /// The biases Φdc, in V.
+    pub biases: Values,
+}
+
+/// The natural frequency at each bias (V).
+#[derive(Debug, Clone)]
+pub struct NaturalFrequencyOutcome {
+    /// Each bias with its natural frequency.
+    pub points: Vec<(f64, Answer<linear::NaturalFrequency>)>,
+}
+
+/// A natural-frequency study, checked.
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    scene: Box<Scene>,
+    biases: Vec<f64>,
+}
+
+impl Kind for NaturalFrequency {
+    type Plan = Plan;
+    type Outcome = NaturalFrequencyOutcome;
+
+    fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
+        let biases = values(&self.biases, "biases")?;
+        scene.oscillator("the natural frequency needs the block mass")?;
+        Ok(Plan {
+            scene: Box::new(scene.clone()),
+            biases,
+        })
+    }
+
+    fn size(plan: &Plan) -> usize {
+        plan.biases.len()
+    }
+
+    fn run(plan: &Plan, tick: Tick<'_>) -> Answer<NaturalFrequencyOutcome> {
+        let oscillator = plan.scene.oscillator("")?;
+        let points = plan
+            .biases
+            .par_iter()
+            .map(|&b| {
+                let p = natural_frequency(&oscillator, b).map_err(PointError::from);
+                tick(1);
+                (b, p)
+            })
+            .collect();
+        Ok(NaturalFrequencyOutcome { points })
+    }
+
+    fn tables(outcome: &NaturalFrequencyOutcome, name: &str) -> Vec<Table> {
+        let mut t = Table::new(name, &["bias", "frequency", "position", "status"]);
+        for (b, n) in &outcome.points {
+            let mut row = vec![number(*b)];
+            row.extend(cells(n, 2, |n| {
+                vec![number(n.frequency), number(n.position)]
+            }));
+            row.push(status(n));
+            t.rows.push(row);
+        }
+        vec![t]
+    }
+
+    fn charts(
+        outcome: &NaturalFrequencyOutcome,
+        charts: &mut Charts<'_>,
+    ) -> Result<(), ChartError> {
+        let title = format!("{}: natural frequency", charts.name());
+        charts.add(
+            "",
+            title,
+            "bias (kV)",
+            "natural frequency (Hz)",
+            vec![Series::line(
+                "small signal",
+                ok_points(&outcome.points, |b, n| (b * KV, n.frequency)),
+            )],
+        )
+    }
+
+    fn summary(outcome: &NaturalFrequencyOutcome) -> Value {
+        let points = &outcome.points;
+        let (bad, n) = count_err(points.iter().map(|p| &p.1));
+        json!({
+            "at": points.iter().filter_map(|(b, p)| p.as_ref().ok().map(|p| json!({"bias": b, "frequency": p.frequency}))).collect::<Vec<_>>(),
+            "points": failed(bad, n),
+        })
+    }
+}

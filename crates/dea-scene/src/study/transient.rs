@@ -1,0 +1,412 @@
+//! `transient`: a run from rest at D0 (Fig. 6). Under a sine, also its Poincaré section, the
+//! periodic orbit found by shooting and one sampled cycle of it; under a constant voltage,
+//! the run alone.
+
+use dea_analysis::forcing::{Sine, SineForcing};
+use dea_analysis::poincare::{PoincareOptions, PoincareSection, poincare_section};
+use dea_analysis::shooting::ShootingOptions;
+use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use serde::{Deserialize, Serialize};
+use serde_json::{Value, json};
+
+use super::drive::{bias, invalid, simulation, with_drive};
+use super::limits::{MAX_SAMPLES, samples};
+use super::{Kind, Tick};
+use crate::SceneError;
+use crate::answer::Answer;
+use crate::charts::{ChartError, Charts, MM};
+use crate::plot::{Mark, Series};
+use crate::scene::Scene;
+use crate::tables::{Table, number};
+
+/// Samples of the periodic orbit's one drawn cycle.
+const CYCLE_SAMPLES: u32 = 200;
+
+/// The keys of a `transient` study: the drive (the scene's where not given), and how long and
+/// how finely to record it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+#[allow(missing_docs)]
+pub struct Transient {
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bias: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub amplitude: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frequency: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub duration: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub periods: Option<usize>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sample_rate: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub samples_per_period: Option<usize>,
+}
+
+/// A transient: with a sine drive, the Poincaré section, the orbit and one sampled cycle.
+#[derive(Debug, Clone)]
+pub enum TransientRun {
+    /// A sine drive: the section (its transient included) and one period of the orbit.
+    Periodic {
+        /// The transient, its section and the fixed point.
+        section: Box<PoincareSection>,
+        /// One period of the orbit, 200 intervals.
+        cycle: Trajectory,
+    },
+    /// A constant drive: the transient.
+    Plain(Trajectory),
+}
+
+/// A transient from rest at D0.
+#[derive(Debug, Clone)]
+pub struct TransientOutcome {
+    /// D0, in m.
+    pub reference_position: f64,
+    /// Φdc, in V.
+    pub bias: f64,
+    /// Φac, in V.
+    pub amplitude: f64,
+    /// f, in Hz, of a sine drive.
+    pub frequency: Option<f64>,
+    /// The run.
+    pub run: TransientRun,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Timing {
+    Periodic {
+        frequency: f64,
+        periods: usize,
+        samples_per_period: usize,
+    },
+    Plain {
+        duration: f64,
+        sample_rate: f64,
+    },
+}
+
+/// A transient, checked.
+#[derive(Debug, Clone)]
+pub(crate) struct Plan {
+    model: Box<Model>,
+    bias: f64,
+    amplitude: f64,
+    timing: Timing,
+    simulation: SimulationOptions,
+}
+
+impl Transient {
+    /// Under a constant voltage: `duration` and `sample_rate`.
+    fn plain(&self) -> Result<Timing, SceneError> {
+        let (Some(duration), Some(rate)) = (self.duration, self.sample_rate) else {
+            return Err(SceneError::missing(
+                "duration",
+                "a transient under a constant voltage needs duration and sample_rate",
+            ));
+        };
+        let duration = dea_numerics::check::positive("duration", duration).map_err(invalid)?;
+        let rate = dea_numerics::check::positive("sample_rate", rate).map_err(invalid)?;
+        samples(duration * rate, "sample_rate")?;
+        Ok(Timing::Plain {
+            duration,
+            sample_rate: rate,
+        })
+    }
+
+    /// Under a sine of `s`'s drive: `duration` or `periods`, and `sample_rate` or
+    /// `samples_per_period`, in whole forcing periods.
+    fn periodic(&self, s: &Scene, amplitude: f64) -> Result<Timing, SceneError> {
+        let frequency = s.drive.and_then(|d| d.frequency).ok_or_else(|| {
+            SceneError::missing(
+                "frequency",
+                "a sine transient needs its frequency (or [drive] frequency)",
+            )
+        })?;
+        let period = SineForcing::new(Sine {
+            bias: bias(s),
+            amplitude,
+            frequency,
+        })
+        .map_err(invalid)?
+        .period();
+        one_of(self.duration.is_some(), self.periods.is_some(), "duration periods")?;
+        one_of(
+            self.sample_rate.is_some(),
+            self.samples_per_period.is_some(),
+            "sample_rate samples_per_period",
+        )?;
+        let periods = match (self.periods, self.duration) {
+            (Some(n), _) => dea_numerics::check::at_least_one("periods", n).map_err(invalid)?,
+            (None, Some(d)) => whole(d / period, "duration")?,
+            (None, None) => 0,
+        };
+        let spp = match (self.samples_per_period, self.sample_rate) {
+            (Some(n), _) => {
+                dea_numerics::check::at_least_one("samples_per_period", n).map_err(invalid)?
+            }
+            (None, Some(r)) => whole(r * period, "sample_rate")?,
+            (None, None) => 0,
+        };
+        #[allow(clippy::cast_precision_loss)]
+        samples((periods * spp) as f64, "samples_per_period")?;
+        Ok(Timing::Periodic {
+            frequency,
+            periods,
+            samples_per_period: spp,
+        })
+    }
+}
+
+/// Exactly one of two keys (`keys`, the first named in the error) is given.
+fn one_of(a: bool, b: bool, keys: &str) -> Result<(), SceneError> {
+    if a == b {
+        Err(SceneError::invalid(
+            keys.split(' ').next().unwrap_or(keys),
+            if a { "both given" } else { "neither given" },
+            format!("exactly one of {keys}"),
+        ))
+    } else {
+        Ok(())
+    }
+}
+
+/// `x` rounded to a whole count of at least one, named `key`.
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn whole(x: f64, key: &'static str) -> Result<usize, SceneError> {
+    let n = dea_numerics::check::positive(key, x)
+        .map_err(invalid)?
+        .round();
+    #[allow(clippy::cast_precision_loss)]
+    if n < 1.0 || n > MAX_SAMPLES as f64 {
+        return Err(SceneError::invalid(
+            key,
+            x,
+            "enough for at least one whole forcing period (or sample a period)",
+        ));
+    }
+    Ok(n as usize)
+}
+
+/// The section, the orbit by shooting and one sampled cycle of it, under a sine.
+fn periodic_run(plan: &Plan, frequency: f64, periods: usize, spp: usize) -> Answer<TransientRun> {
+    let forcing = SineForcing::new(Sine {
+        bias: plan.bias,
+        amplitude: plan.amplitude,
+        frequency,
+    })?;
+    let section = poincare_section(
+        &plan.model,
+        &forcing,
+        &PoincareOptions {
+            periods,
+            samples_per_period: spp,
+            simulation: plan.simulation,
+            shooting: ShootingOptions::default(),
+        },
+    )?;
+    let o = &section.orbit;
+    let cycle = simulate(
+        &plan.model,
+        &forcing.to_drive(),
+        &Sampling::Times(
+            (0..=CYCLE_SAMPLES)
+                .map(|i| o.period * f64::from(i) / f64::from(CYCLE_SAMPLES))
+                .collect(),
+        ),
+        &SimulationOptions {
+            initial: Some(o.start),
+            solver: ShootingOptions::default().solver,
+            ..SimulationOptions::default()
+        },
+    )?;
+    Ok(TransientRun::Periodic {
+        section: Box::new(section),
+        cycle,
+    })
+}
+
+impl Kind for Transient {
+    type Plan = Plan;
+    type Outcome = TransientOutcome;
+
+    fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
+        let s = with_drive(
+            scene,
+            [
+                ("bias", self.bias),
+                ("amplitude", self.amplitude),
+                ("frequency", self.frequency),
+            ],
+        )?;
+        let model = s.model()?;
+        let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
+        let timing = if amplitude == 0.0 {
+            self.plain()?
+        } else {
+            self.periodic(&s, amplitude)?
+        };
+        Ok(Plan {
+            bias: bias(&s),
+            amplitude,
+            model: Box::new(model),
+            timing,
+            simulation: simulation(&s)?,
+        })
+    }
+
+    fn size(_: &Plan) -> usize {
+        1
+    }
+
+    fn run(plan: &Plan, tick: Tick<'_>) -> Answer<TransientOutcome> {
+        let run = match plan.timing {
+            Timing::Periodic {
+                frequency,
+                periods,
+                samples_per_period,
+            } => periodic_run(plan, frequency, periods, samples_per_period)?,
+            Timing::Plain {
+                duration,
+                sample_rate,
+            } => {
+                let t = simulate(
+                    &plan.model,
+                    &Drive::Constant { voltage: plan.bias },
+                    &Sampling::Rate {
+                        rate: sample_rate,
+                        duration,
+                    },
+                    &plan.simulation,
+                )?;
+                if let Some(ev) = t.event {
+                    return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
+                }
+                TransientRun::Plain(t)
+            }
+        };
+        tick(1);
+        Ok(TransientOutcome {
+            reference_position: plan.model.actuator().reference_position(),
+            bias: plan.bias,
+            amplitude: plan.amplitude,
+            frequency: match plan.timing {
+                Timing::Periodic { frequency, .. } => Some(frequency),
+                Timing::Plain { .. } => None,
+            },
+            run,
+        })
+    }
+
+    fn tables(outcome: &TransientOutcome, name: &str) -> Vec<Table> {
+        let d0 = outcome.reference_position;
+        let header = ["time", "displacement", "velocity"];
+        let trajectory = |n: String, t: &Trajectory| {
+            let mut table = Table::new(n, &header);
+            for ((t, d), v) in t.time.iter().zip(&t.position).zip(&t.velocity) {
+                table
+                    .rows
+                    .push(vec![number(*t), number(d - d0), number(*v)]);
+            }
+            table
+        };
+        match &outcome.run {
+            TransientRun::Plain(t) => vec![trajectory(name.to_string(), t)],
+            TransientRun::Periodic { section, cycle } => {
+                let mut s = Table::new(
+                    format!("{name}_section"),
+                    &["period", "displacement", "velocity"],
+                );
+                for (k, [d, v]) in section.section.iter().enumerate() {
+                    s.rows.push(vec![k.to_string(), number(d - d0), number(*v)]);
+                }
+                vec![
+                    trajectory(name.to_string(), &section.transient),
+                    s,
+                    trajectory(format!("{name}_cycle"), cycle),
+                ]
+            }
+        }
+    }
+
+    fn charts(outcome: &TransientOutcome, charts: &mut Charts<'_>) -> Result<(), ChartError> {
+        let name = charts.name().to_string();
+        let d0 = outcome.reference_position;
+        let (transient, cycle, section) = match &outcome.run {
+            TransientRun::Plain(t) => (t, None, None),
+            TransientRun::Periodic { section, cycle } => {
+                (&section.transient, Some(cycle), Some(section))
+            }
+        };
+        let time: Vec<(f64, f64)> = transient
+            .time
+            .iter()
+            .zip(&transient.position)
+            .map(|(t, d)| (*t, (d - d0) * MM))
+            .collect();
+        charts.add(
+            "",
+            format!("{name}: displacement"),
+            "time (s)",
+            "displacement D - D0 (mm)",
+            vec![Series::line("transient from rest", time)],
+        )?;
+        let phase = |t: &Trajectory| -> Vec<(f64, f64)> {
+            t.position
+                .iter()
+                .zip(&t.velocity)
+                .map(|(d, v)| ((d - d0) * MM, v * MM))
+                .collect()
+        };
+        let mut s = vec![Series::line("transient", phase(transient))];
+        if let Some(c) = cycle {
+            s.push(Series::line("periodic orbit", phase(c)));
+        }
+        charts.add(
+            "_phase",
+            format!("{name}: phase portrait"),
+            "displacement (mm)",
+            "velocity (mm/s)",
+            s,
+        )?;
+        if let Some(p) = section {
+            let pts = p
+                .section
+                .iter()
+                .map(|[d, v]| ((d - d0) * MM, v * MM))
+                .collect();
+            let fixed = vec![((p.orbit.start[0] - d0) * MM, p.orbit.start[1] * MM)];
+            charts.add(
+                "_section",
+                format!("{name}: Poincaré section"),
+                "displacement (mm)",
+                "velocity (mm/s)",
+                vec![
+                    Series::marks("section, once a period", pts, Mark::Dot),
+                    Series::marks("fixed point (shooting)", fixed, Mark::Triangle),
+                ],
+            )?;
+        }
+        Ok(())
+    }
+
+    fn summary(outcome: &TransientOutcome) -> Value {
+        let d0 = outcome.reference_position;
+        let orbit = match &outcome.run {
+            TransientRun::Periodic { section, .. } => {
+                let o = &section.orbit;
+                json!({
+                    "period": o.period, "amplitude": o.amplitude,
+                    "mean": o.mean - d0,
+                    "multipliers": o.multipliers.iter().map(|m| json!({"re": m.re, "im": m.im})).collect::<Vec<_>>(),
+                    "stable": o.stable, "crosses_failure": o.crosses_failure,
+                })
+            }
+            TransientRun::Plain(t) => json!({
+                "final_displacement": t.position.last().map(|d| d - d0),
+            }),
+        };
+        json!({ "bias": outcome.bias, "amplitude": outcome.amplitude,
+                "frequency": outcome.frequency, "orbit": orbit })
+    }
+}
