@@ -130,6 +130,36 @@ fn task_t1() -> R<(Vec<Row>, String)> {
     Ok((rows, note))
 }
 
+/// T2's reference amplitude (shooting with rtol 1e-13, Newton to 1e-14 L0, 8192 samples) and
+/// harmonic balance's with 16 harmonics, which checks it.
+fn t2_reference(model: &Model, drive: &SineForcing) -> R<(f64, f64)> {
+    let tight = ShootingOptions {
+        solver: SolverOptions {
+            rtol: 1e-13,
+            atol: 1e-19,
+            ..SolverOptions::default()
+        },
+        tolerance: 1e-14,
+        samples: 8192,
+        ..ShootingOptions::default()
+    };
+    let reference = periodic_orbit(model, drive, None, &tight)
+        .map_err(err)?
+        .amplitude;
+    let hb16 = harmonic_balance(
+        model,
+        drive,
+        None,
+        &HarmonicOptions {
+            harmonics: Harmonics::new(16).map_err(err)?,
+            ..HarmonicOptions::default()
+        },
+    )
+    .map_err(err)?
+    .amplitude;
+    Ok((reference, hb16))
+}
+
 /// T2: one steady-state amplitude at resonance (23.59 Hz, ζ of Eq. 12).
 fn task_t2() -> R<(Vec<Row>, String)> {
     let model = Model::paper()
@@ -142,30 +172,7 @@ fn task_t2() -> R<(Vec<Row>, String)> {
         frequency: f,
     })
     .map_err(err)?;
-    let tight = ShootingOptions {
-        solver: SolverOptions {
-            rtol: 1e-13,
-            atol: 1e-19,
-            ..SolverOptions::default()
-        },
-        tolerance: 1e-14,
-        samples: 8192,
-        ..ShootingOptions::default()
-    };
-    let reference = periodic_orbit(&model, &drive, None, &tight)
-        .map_err(err)?
-        .amplitude;
-    let hb16 = harmonic_balance(
-        &model,
-        &drive,
-        None,
-        &HarmonicOptions {
-            harmonics: Harmonics::new(16).map_err(err)?,
-            ..HarmonicOptions::default()
-        },
-    )
-    .map_err(err)?
-    .amplitude;
+    let (reference, hb16) = t2_reference(&model, &drive)?;
     let rel = |a: f64| (a / reference - 1.0).abs();
     let mut rows = Vec::new();
     // Settled transient: integrate period by period from rest until the amplitude changes by

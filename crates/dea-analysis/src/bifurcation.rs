@@ -17,12 +17,12 @@
 //! and a positive exponent.
 
 use dea_dynamics::SineVoltages;
-use dea_dynamics::{Model, Sampling, SimulationOptions, SolverOptions, flow_map, simulate};
+use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, SolverOptions, flow_map, simulate};
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::forcing::SineDrive;
+use crate::forcing::{SineDrive, SineForcing};
 use crate::shooting::{ShootingOptions, nearby_stable_orbit};
 
 /// Periods integrated at a time while settling: a multiple of the short periods (1, 2, 4, 5,
@@ -148,8 +148,38 @@ fn slice_at(
 ) -> Result<(BifurcationSlice, [f64; 2]), AnalysisError> {
     let forcing = SineDrive::new(SineVoltages { bias, amplitude })?.at(frequency)?;
     forcing.check_below_failure(model)?;
+    let settled = settle(model, &forcing, start, options)?;
+    let period = forcing.period();
+    let (section, lyapunov, end) = record(model, &forcing.to_drive(), period, settled, options)?;
+    let l0 = model.actuator().geometry().support_length();
+    let same = |a: &[f64; 2], b: &[f64; 2]| {
+        (a[0] - b[0]).abs() <= options.period_tolerance * l0
+            && (a[1] - b[1]).abs() * period <= options.period_tolerance * l0
+    };
+    let period_of = (1..=16.min(section.len().saturating_sub(1)).max(1)).find(|&p| {
+        section.len() > p && (0..section.len() - p).all(|k| same(&section[k], &section[k + p]))
+    });
+    Ok((
+        BifurcationSlice {
+            amplitude,
+            section,
+            lyapunov,
+            period: period_of,
+        },
+        end,
+    ))
+}
+
+/// The stroboscopic point after the transient from `start` has settled under `forcing`.
+fn settle(
+    model: &Model,
+    forcing: &SineForcing,
+    start: [f64; 2],
+    options: &BifurcationOptions,
+) -> Result<[f64; 2], AnalysisError> {
     let drive = forcing.to_drive();
     let period = forcing.period();
+    let frequency = forcing.frequency();
     let zeta = model.damping().at_frequency(frequency);
     let damping_time = if zeta > 0.0 {
         2.0 * model.mass() / zeta
@@ -196,7 +226,7 @@ fn slice_at(
     while done < cap {
         if !jumped && done >= jump_at {
             jumped = true;
-            if let Some(orbit) = nearby_stable_orbit(model, &forcing, x, &shooting) {
+            if let Some(orbit) = nearby_stable_orbit(model, forcing, x, &shooting) {
                 x = orbit;
             }
         }
@@ -223,6 +253,22 @@ fn slice_at(
             break;
         }
     }
+    Ok(x)
+}
+
+/// What [`record`] gives: the stroboscopic points, the largest Lyapunov exponent (1/s), and
+/// the state after the last period.
+type Record = (Vec<[f64; 2]>, f64, [f64; 2]);
+
+/// `options.points` stroboscopic points from `x` under `drive` of `period`, the largest
+/// Lyapunov exponent along them, and the state after the last period.
+fn record(
+    model: &Model,
+    drive: &Drive,
+    period: f64,
+    mut x: [f64; 2],
+    options: &BifurcationOptions,
+) -> Result<Record, AnalysisError> {
     let mut section = Vec::with_capacity(options.points);
     // A tangent vector of unit length in scaled units (m, and m/s over the angular frequency
     // of the period), in which a near-harmonic rotation is nearly circular, so that the
@@ -234,7 +280,7 @@ fn slice_at(
     for _ in 0..options.points {
         section.push(x);
         // The drive is periodic with the period, so every period starts at phase 0.
-        let map = flow_map(model, &drive, 0.0, x, period, &options.solver)?;
+        let map = flow_map(model, drive, 0.0, x, period, &options.solver)?;
         let j = map.jacobian;
         let w = [
             j[0][0] * v[0] + j[0][1] * v[1],
@@ -247,20 +293,5 @@ fn slice_at(
     }
     #[allow(clippy::cast_precision_loss)]
     let lyapunov = log_growth / (period * options.points as f64);
-    let same = |a: &[f64; 2], b: &[f64; 2]| {
-        (a[0] - b[0]).abs() <= options.period_tolerance * l0
-            && (a[1] - b[1]).abs() * period <= options.period_tolerance * l0
-    };
-    let period_of = (1..=16.min(section.len().saturating_sub(1)).max(1)).find(|&p| {
-        section.len() > p && (0..section.len() - p).all(|k| same(&section[k], &section[k + p]))
-    });
-    Ok((
-        BifurcationSlice {
-            amplitude,
-            section,
-            lyapunov,
-            period: period_of,
-        },
-        x,
-    ))
+    Ok((section, lyapunov, x))
 }

@@ -41,6 +41,9 @@ pub fn read_scene(path: &Path) -> Result<Scene, CliError> {
 
 /// Runs a subcommand and returns its output: the arguments parsed and checked (an error names
 /// the flag), then the question asked of the scene ([`dea_scene::ask`]).
+// Longer than 100 lines because it is the dispatch of every subcommand, one short arm each
+// (flags read into typed arguments, then one question of `dea_scene::ask`); an arm moved into
+// a function of its own would only add a name between the flag and its question.
 pub fn run(command: &Command) -> Result<Output, CliError> {
     match command {
         Command::Run {

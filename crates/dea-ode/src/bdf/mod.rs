@@ -259,6 +259,10 @@ pub fn integrate<const N: usize>(
 ///
 /// # Errors
 /// As [`integrate`]; [`StepError::Invalid`] names `max_order` outside 1 to 6.
+// Longer than 100 lines because it is one step loop: the step size, the order, the history
+// of differences, the error norms of the orders beside it and the Jacobian's age are locals
+// that each phase (predict, Newton, error test, order choice, sampling) reads and updates;
+// split into functions, each would take most of that state by reference.
 pub fn integrate_up_to<const N: usize>(
     ode: &impl Ode<N>,
     settings: &Settings,

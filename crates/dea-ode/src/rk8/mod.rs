@@ -140,6 +140,8 @@ fn blended_error<const N: usize>(err5: &[f64; N], err3: &[f64; N], sk: &[f64; N]
 ///
 /// # Errors
 /// As [`StepError`] says: settings out of range, the step budget spent, or a step too small.
+// Longer than 100 lines because it is one step loop (stages, error estimate, step control,
+// dense output, roots) over locals that every phase reads and updates.
 pub fn integrate<const N: usize>(
     ode: &impl Ode<N>,
     settings: &Settings,
