@@ -206,10 +206,29 @@ fn large_drives(c: &mut Criterion) {
     );
 }
 
+/// One film as a membrane (issue 33): a direct solve at the paper's rest position under 3 kV,
+/// cold (from the small-deflection profile) and warm (from the solution 10 µm away, as a
+/// static curve or a map steps). Target (issue 33): ≤ 50 µs warm to 1e-10 in F.
+fn membrane(c: &mut Criterion) {
+    use dea_dynamics::membrane::{MembraneFilm, MembraneOptions};
+    let film = MembraneFilm::new(&Material::oppo_band_8003(), 0.224e-3, 1.5, 0.015, 0.035).unwrap();
+    let options = MembraneOptions::default();
+    let near = film.solve(0.01401, 3e3, &options, None).unwrap().start;
+    c.bench_function("membrane solve, cold", |b| {
+        b.iter(|| film.solve(black_box(0.014), 3e3, &options, None).unwrap())
+    });
+    c.bench_function("membrane solve, warm (10 µm away)", |b| {
+        b.iter(|| {
+            film.solve(black_box(0.014), 3e3, &options, Some(near))
+                .unwrap()
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
-    targets = statics, dynamics
+    targets = statics, dynamics, membrane
 }
 criterion_group! {
     name = slow;

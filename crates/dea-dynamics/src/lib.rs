@@ -17,6 +17,9 @@
 //! - [`trajectory`]: sample times, the sampled trajectory and the run's cost.
 //! - [`events`]: failure of the film or a block that reaches a frame, as root functions.
 //! - [`fit`]: the least-squares polynomial fit of ζ against f behind Eq. 12.
+//! - [`membrane`]: one film as an axisymmetric membrane, the shape the paper's cone
+//!   approximates: its equilibrium at a deflection and voltage by shooting with dea-ode's
+//!   DOP853, its force, stiffness, energy and meridian.
 //! - [`viscous`]: viscoelastic films, the [`ViscousModel`] with Maxwell branches and its ODE
 //!   with the branches' internal stretches ([`simulate_viscous`]); elastic models never meet it.
 //!
@@ -49,6 +52,7 @@ pub mod drive;
 mod error;
 pub mod events;
 pub mod fit;
+pub mod membrane;
 pub mod model;
 pub mod ode;
 pub mod options;

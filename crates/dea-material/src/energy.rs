@@ -75,6 +75,10 @@ pub trait StrainEnergy {
     /// The second derivative ∂²W/∂λ1², in Pa, used for the stiffness of the force balance.
     fn second_derivative_11(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError>;
 
+    /// The mixed second derivative ∂²W/∂λ1∂λ2, in Pa: with [`StrainEnergy::second_derivative_11`]
+    /// what a film whose two stretches both vary along it (an axisymmetric membrane) needs.
+    fn second_derivative_12(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError>;
+
     /// The largest λ1 at which the energy is still defined for the given λ2, or `None` where the
     /// law has no limit. The energy is defined for λ1 strictly below this value.
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64>;
@@ -240,6 +244,16 @@ impl StrainEnergy for Gent {
         Ok(self.shear_modulus * (dg / q + 2.0 * g * g / (self.limiting_stretch * q * q)))
     }
 
+    fn second_derivative_12(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        // ∂W/∂λ1 = μ g1 / q with g1 = ∂I/∂λ1 / 2 and q = 1 − I/J_lim, so
+        // ∂²W/∂λ1∂λ2 = μ (∂g1/∂λ2 / q + 2 g1 g2 / (J_lim q²)), ∂g1/∂λ2 = 2 λ1⁻³ λ2⁻³.
+        let q = self.margin(stretch_1, stretch_2)?;
+        let g1 = half_di_d1(stretch_1, stretch_2);
+        let g2 = half_di_d1(stretch_2, stretch_1);
+        let dg = 2.0 / (stretch_1 * stretch_2).powi(3);
+        Ok(self.shear_modulus * (dg / q + 2.0 * g1 * g2 / (self.limiting_stretch * q * q)))
+    }
+
     fn radial_derivatives(
         &self,
         stretch_1: f64,
@@ -343,6 +357,12 @@ impl StrainEnergy for NeoHookean {
         )
     }
 
+    fn second_derivative_12(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        check_stretch("stretch_1", stretch_1)?;
+        check_stretch("stretch_2", stretch_2)?;
+        finite_or_lockup(self.shear_modulus * 2.0 / (stretch_1 * stretch_2).powi(3))
+    }
+
     fn limit_stretch_1(&self, _stretch_2: f64) -> Option<f64> {
         None
     }
@@ -392,6 +412,9 @@ impl StrainEnergy for ElasticModel {
     }
     fn second_derivative_11(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
         dispatch!(self, m => m.second_derivative_11(stretch_1, stretch_2))
+    }
+    fn second_derivative_12(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
+        dispatch!(self, m => m.second_derivative_12(stretch_1, stretch_2))
     }
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64> {
         dispatch!(self, m => m.limit_stretch_1(stretch_2))

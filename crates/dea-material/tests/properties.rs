@@ -55,6 +55,12 @@ proptest! {
         let w11 = model.second_derivative_11(l1, l2).unwrap();
         let fd11 = central(|x| model.gradient(x, l2).unwrap()[0], l1);
         prop_assert!((w11 - fd11).abs() <= 1e-5 * scale / q, "d2W/dl1^2 {w11} vs {fd11}");
+        // The mixed derivative both ways: ∂/∂λ2 of ∂W/∂λ1 and ∂/∂λ1 of ∂W/∂λ2.
+        let w12 = model.second_derivative_12(l1, l2).unwrap();
+        let fd12 = central(|x| model.gradient(l1, x).unwrap()[0], l2);
+        let fd21 = central(|x| model.gradient(x, l2).unwrap()[1], l1);
+        prop_assert!((w12 - fd12).abs() <= 1e-5 * scale / q, "d2W/dl1dl2 {w12} vs {fd12}");
+        prop_assert!((w12 - fd21).abs() <= 1e-5 * scale / q, "d2W/dl2dl1 {w12} vs {fd21}");
     }
 
     /// The stresses are λ ∂W/∂λ minus the Maxwell stress, with ∂W/∂λ taken by a finite

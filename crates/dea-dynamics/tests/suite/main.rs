@@ -5,6 +5,7 @@
 mod common;
 mod fit;
 mod force_balance;
+mod membrane;
 mod motion;
 mod switch;
 mod viscous;

@@ -1,0 +1,244 @@
+//! The membrane film against answers known without it: the flat film, the small-deflection
+//! (logarithmic) profile, the narrow annulus that is the paper's cone, the energy whose
+//! derivative the force is, and the solution at two tolerances.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic, missing_docs)]
+
+use std::f64::consts::TAU;
+
+use dea_dynamics::membrane::{MembraneError, MembraneFilm, MembraneOptions, Slack};
+use dea_material::Material;
+use proptest::prelude::*;
+
+const H0: f64 = 0.224e-3;
+
+fn material() -> Material {
+    Material::oppo_band_8003()
+}
+
+/// The paper's film: A = 15 mm, B = 35 mm, λ = 1.5.
+fn paper() -> MembraneFilm {
+    MembraneFilm::new(&material(), H0, 1.5, 0.015, 0.035).unwrap()
+}
+
+/// T = σ1 h of the flat film at Φ, from the material's own Cauchy stress (not the membrane
+/// code): h = H0/λ², E = Φ λ²/H0.
+fn tension(m: &Material, thickness: f64, prestretch: f64, voltage: f64) -> f64 {
+    let l = prestretch;
+    let field = voltage * l * l / thickness;
+    m.cauchy_stresses(l, l, field).unwrap()[0] * thickness / (l * l)
+}
+
+/// The cone's pull (Eq. 2's axial part) on the block at D: λ1 = λ √(1 + D²/w²), the hoop
+/// stretch at λ, F = 2π A h σ1 sin θ with h = H0/(λ1 λ), from the material's Cauchy stress.
+fn cone_force(m: &Material, a: f64, b: f64, prestretch: f64, d: f64, voltage: f64) -> f64 {
+    let w = b - a;
+    let l1 = prestretch * (1.0 + (d / w).powi(2)).sqrt();
+    let field = voltage * l1 * prestretch / H0;
+    let sigma = m.cauchy_stresses(l1, prestretch, field).unwrap()[0];
+    TAU * a * H0 / (l1 * prestretch) * sigma * d / (d * d + w * w).sqrt()
+}
+
+#[test]
+fn the_flat_film_is_uniform_and_pulls_nothing() {
+    let film = paper();
+    let options = MembraneOptions::default();
+    for voltage in [0.0, 3000.0] {
+        let e = film.solve(0.0, voltage, &options, None).unwrap();
+        assert!(e.force.abs() < 1e-14, "F = {}", e.force);
+        for p in film.profile(&e, 9, options.tolerance).unwrap() {
+            assert!((p.stretch_1 - 1.5).abs() < 1e-12, "{p:?}");
+            assert!((p.stretch_2 - 1.5).abs() < 1e-12, "{p:?}");
+            assert!(p.height.abs() < 1e-15, "{p:?}");
+            assert!((p.radius - 1.5 * p.reference_radius).abs() < 1e-15, "{p:?}");
+        }
+    }
+}
+
+#[test]
+fn small_deflections_follow_the_logarithmic_profile() {
+    // F/D → 2π T / ln(B/A), with an error that shrinks like D².
+    let m = material();
+    let options = MembraneOptions::default();
+    for (a, b, voltage) in [
+        (0.015, 0.035, 0.0),
+        (0.015, 0.035, 3000.0),
+        (0.01, 0.04, 1000.0),
+    ] {
+        let film = MembraneFilm::new(&m, H0, 1.5, a, b).unwrap();
+        let expected = TAU * tension(&m, H0, 1.5, voltage) / (b / a).ln();
+        let error = |d: f64| {
+            let e = film.solve(d, voltage, &options, None).unwrap();
+            (e.force / d / expected - 1.0).abs()
+        };
+        let (coarse, fine) = (error(4e-4), error(2e-4));
+        assert!(fine < 2e-3, "A {a}, B {b}, Φ {voltage}: error {fine}");
+        let ratio = coarse / fine;
+        assert!(
+            (3.6..4.4).contains(&ratio),
+            "error ratio {ratio}, not 4 (D²)"
+        );
+    }
+}
+
+#[test]
+fn a_narrow_annulus_is_the_cone() {
+    // At one slope D/(B − A) = 0.6, the membrane's pull tends to the cone's as (B − A)/A → 0,
+    // the difference shrinking in proportion.
+    let m = material();
+    let options = MembraneOptions::default();
+    let a = 0.02;
+    let difference = |width: f64, voltage: f64| {
+        let b = a + width;
+        let d = 0.6 * width;
+        let film = MembraneFilm::new(&m, H0, 1.5, a, b).unwrap();
+        let f = film.solve(d, voltage, &options, None).unwrap().force;
+        (f / cone_force(&m, a, b, 1.5, d, voltage) - 1.0).abs()
+    };
+    for voltage in [0.0, 2000.0] {
+        // (B − A)/A = 0.2, 0.05, 0.0125: the difference falls fourfold each time (it is about
+        // (B − A)/(2A), as the small-deflection factor (B − A)/(A ln(B/A)) − 1 is).
+        let d = [0.004, 0.001, 0.00025].map(|w| difference(w, voltage));
+        for k in 0..2 {
+            let ratio = d[k] / d[k + 1];
+            assert!((3.5..4.5).contains(&ratio), "Φ {voltage}: {d:?}");
+        }
+        assert!(d[2] < 8e-3, "Φ {voltage}: {d:?}");
+    }
+}
+
+#[test]
+fn two_tolerances_agree_to_the_looser() {
+    let film = paper();
+    let tight = film
+        .solve(0.01, 3000.0, &MembraneOptions::default(), None)
+        .unwrap();
+    let loose = film
+        .solve(
+            0.01,
+            3000.0,
+            &MembraneOptions {
+                tolerance: 1e-7,
+                ..MembraneOptions::default()
+            },
+            None,
+        )
+        .unwrap();
+    let rel = (loose.force / tight.force - 1.0).abs();
+    assert!(rel < 1e-6, "{rel}");
+    assert!(rel > 0.0, "the two tolerances gave the same bits");
+    // A warm start lands on the same equilibrium in fewer iterations.
+    let warm = film
+        .solve(0.01, 3000.0, &MembraneOptions::default(), Some(loose.start))
+        .unwrap();
+    assert!((warm.force / tight.force - 1.0).abs() < 1e-9);
+    assert!(warm.iterations <= tight.iterations);
+}
+
+#[test]
+fn bad_films_and_slack_films_are_refused_by_name() {
+    let m = material();
+    assert!(matches!(
+        MembraneFilm::new(&m, H0, 1.5, 0.03, 0.02),
+        Err(MembraneError::Annulus { .. })
+    ));
+    let Err(MembraneError::Invalid(p)) = MembraneFilm::new(&m, -1.0, 1.5, 0.01, 0.02) else {
+        panic!("a negative thickness")
+    };
+    assert_eq!(p.name, "thickness");
+    // Twice the voltage whose Maxwell stress cancels the flat film's tension: no taut film.
+    let film = paper();
+    let t0 = tension(&m, H0, 1.5, 0.0);
+    let slack = (t0 * H0 / (m.permittivity() * 1.5 * 1.5)).sqrt();
+    let e = film.solve(0.005, 2.0 * slack, &MembraneOptions::default(), None);
+    assert!(
+        matches!(
+            e,
+            Err(MembraneError::NoTautMembrane {
+                reason: Slack::MeridionalStress | Slack::MeridionalStiffness,
+                ..
+            })
+        ),
+        "{e:?}"
+    );
+    let Err(MembraneError::Invalid(p)) =
+        film.solve(f64::NAN, 0.0, &MembraneOptions::default(), None)
+    else {
+        panic!("a NaN deflection")
+    };
+    assert_eq!(p.name, "deflection");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// F = ∂Π/∂D, by a central difference of the equilibrium energy over random films and
+    /// voltages (up to half the voltage that would make the flat film slack), and the hoop
+    /// stretch is the pre-stretch at both rims.
+    #[test]
+    fn the_force_is_the_derivative_of_the_energy(
+        a in 0.005..0.03_f64,
+        ratio in 1.2..4.0_f64,
+        thickness in 0.05e-3..1e-3_f64,
+        prestretch in 1.1..3.0_f64,
+        slope in 0.05..1.0_f64,
+        voltage_fraction in 0.0..0.5_f64,
+    ) {
+        let m = material();
+        let b = a * ratio;
+        let film = MembraneFilm::new(&m, thickness, prestretch, a, b).unwrap();
+        // The flat film's tension at Φ: T(0) − ε Φ² λ² / H0 (Maxwell stress times h); half of
+        // the voltage that cancels it.
+        let t0 = tension(&m, thickness, prestretch, 0.0);
+        let slack = (t0 * thickness / (m.permittivity() * prestretch * prestretch)).sqrt();
+        let voltage = voltage_fraction * slack;
+        let d = slope * (b - a);
+        let options = MembraneOptions::default();
+        let e = film.solve(d, voltage, &options, None).unwrap();
+        let h = 1e-4 * (b - a);
+        let energy = |x: f64| film.solve(x, voltage, &options, Some(e.start)).unwrap().energy;
+        let derivative = (energy(d + h) - energy(d - h)) / (2.0 * h);
+        prop_assert!((derivative / e.force - 1.0).abs() < 1e-5, "dΠ/dD {derivative} vs F {}", e.force);
+        let p = film.profile(&e, 3, options.tolerance).unwrap();
+        prop_assert!((p[0].stretch_2 - prestretch).abs() < 1e-12);
+        prop_assert!((p[2].stretch_2 - prestretch).abs() < 1e-8, "{}", p[2].stretch_2);
+        prop_assert!((p[2].radius - b).abs() < 1e-8 * b);
+        prop_assert!(p[2].height.abs() < 1e-8 * b, "{}", p[2].height);
+    }
+}
+
+/// At the rest position of symmetric designs (both films alike, D0 = L0/2 = 14 mm, no
+/// voltage) the membrane's stiffness over the cone's (the crate's `Actuator`, Eq. 8) is within
+/// 1 % of the small-deflection factor (B − A)/(A ln(B/A)), though D0 is far from small: the
+/// cone is too soft by about that factor, and its natural frequency by its square root
+/// (docs/errata.md).
+#[test]
+fn at_rest_the_membrane_is_stiffer_than_the_cone_by_the_logarithmic_factor() {
+    use dea_dynamics::Actuator;
+    use dea_geometry::{Geometry, GeometryParameters};
+    let m = material();
+    let options = MembraneOptions::default();
+    for (a, b) in [(0.015, 0.035), (0.010, 0.040), (0.020, 0.030)] {
+        let film = MembraneFilm::new(&m, H0, 1.5, a, b).unwrap();
+        let rest = film.solve(0.014, 0.0, &options, None).unwrap();
+        // Both films pull alike at D0: the actuator's stiffness is twice one film's.
+        let membrane = 2.0 * film.stiffness(&rest, &options).unwrap();
+        let cone = Actuator::new(
+            Geometry::new(GeometryParameters {
+                block_radius: a,
+                frame_radius: b,
+                ..Geometry::paper().into()
+            })
+            .unwrap(),
+            m,
+        )
+        .unwrap();
+        assert!((cone.reference_position() - 0.014).abs() < 1e-12);
+        let ratio = membrane / cone.stiffness(0.014, 0.0).unwrap();
+        let factor = (b - a) / (a * (b / a).ln());
+        assert!(
+            (ratio / factor - 1.0).abs() < 0.01,
+            "A {a}, B {b}: ratio {ratio}, factor {factor}"
+        );
+    }
+}
