@@ -57,6 +57,20 @@ pub(crate) fn check_stretch(name: &'static str, value: f64) -> Result<f64, Mater
     }
 }
 
+/// W with its first and the second derivatives a membrane's meridian needs, at one pair of
+/// stretches ([`StrainEnergy::energy_and_derivatives`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct EnergyDerivatives {
+    /// W, in J/m³ of reference volume.
+    pub energy: f64,
+    /// (∂W/∂λ1, ∂W/∂λ2), in Pa.
+    pub gradient: [f64; 2],
+    /// ∂²W/∂λ1², in Pa.
+    pub second_11: f64,
+    /// ∂²W/∂λ1∂λ2, in Pa.
+    pub second_12: f64,
+}
+
 /// A hyperelastic law for an incompressible film in plane stress, in terms of its two in-plane
 /// principal stretches.
 ///
@@ -82,6 +96,22 @@ pub trait StrainEnergy {
     /// The largest λ1 at which the energy is still defined for the given λ2, or `None` where the
     /// law has no limit. The energy is defined for λ1 strictly below this value.
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64>;
+
+    /// W, its gradient and ∂²W/∂λ1², ∂²W/∂λ1∂λ2 together: what an axisymmetric membrane needs
+    /// at every step along its meridian. Laws override it to share the work; each value is
+    /// that of its own method.
+    fn energy_and_derivatives(
+        &self,
+        stretch_1: f64,
+        stretch_2: f64,
+    ) -> Result<EnergyDerivatives, MaterialError> {
+        Ok(EnergyDerivatives {
+            energy: self.energy(stretch_1, stretch_2)?,
+            gradient: self.gradient(stretch_1, stretch_2)?,
+            second_11: self.second_derivative_11(stretch_1, stretch_2)?,
+            second_12: self.second_derivative_12(stretch_1, stretch_2)?,
+        })
+    }
 
     /// ∂W/∂λ1 alone, in Pa, bit for bit the first of [`StrainEnergy::radial_derivatives`]:
     /// what a right-hand side needs of each film when it needs no stiffness.
@@ -254,6 +284,31 @@ impl StrainEnergy for Gent {
         Ok(self.shear_modulus * (dg / q + 2.0 * g1 * g2 / (self.limiting_stretch * q * q)))
     }
 
+    fn energy_and_derivatives(
+        &self,
+        stretch_1: f64,
+        stretch_2: f64,
+    ) -> Result<EnergyDerivatives, MaterialError> {
+        // One invariant and one margin for all four (the gradient's own form, which checks
+        // the stretches and the lock-up, keeps its precision at small strains).
+        let gradient = gent_gradient(self, stretch_1, stretch_2)?;
+        let j = self.limiting_stretch;
+        let i = invariant(stretch_1, stretch_2);
+        let q = 1.0 - i / j;
+        let log = if q > 0.5 { (-i / j).ln_1p() } else { q.ln() };
+        let g1 = half_di_d1(stretch_1, stretch_2);
+        let g2 = half_di_d1(stretch_2, stretch_1);
+        let dg11 = 1.0 + 3.0 / (stretch_1.powi(4) * stretch_2 * stretch_2);
+        let dg12 = 2.0 / (stretch_1 * stretch_2).powi(3);
+        let mu = self.shear_modulus;
+        Ok(EnergyDerivatives {
+            energy: -0.5 * mu * j * log,
+            gradient,
+            second_11: mu * (dg11 / q + 2.0 * g1 * g1 / (j * q * q)),
+            second_12: mu * (dg12 / q + 2.0 * g1 * g2 / (j * q * q)),
+        })
+    }
+
     fn radial_derivatives(
         &self,
         stretch_1: f64,
@@ -415,6 +470,13 @@ impl StrainEnergy for ElasticModel {
     }
     fn second_derivative_12(&self, stretch_1: f64, stretch_2: f64) -> Result<f64, MaterialError> {
         dispatch!(self, m => m.second_derivative_12(stretch_1, stretch_2))
+    }
+    fn energy_and_derivatives(
+        &self,
+        stretch_1: f64,
+        stretch_2: f64,
+    ) -> Result<EnergyDerivatives, MaterialError> {
+        dispatch!(self, m => m.energy_and_derivatives(stretch_1, stretch_2))
     }
     fn limit_stretch_1(&self, stretch_2: f64) -> Option<f64> {
         dispatch!(self, m => m.limit_stretch_1(stretch_2))

@@ -42,7 +42,7 @@ pub mod material;
 pub mod strategies;
 pub mod viscous;
 
-pub use energy::{ElasticModel, Gent, NeoHookean, StrainEnergy, invariant};
+pub use energy::{ElasticModel, EnergyDerivatives, Gent, NeoHookean, StrainEnergy, invariant};
 pub use error::MaterialError;
 pub use material::{BreakdownLaw, Material, VACUUM_PERMITTIVITY};
 pub use viscous::{BranchState, MaxwellBranch};

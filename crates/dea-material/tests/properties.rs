@@ -338,4 +338,20 @@ proptest! {
             other => prop_assert!(false, "{other:?}"),
         }
     }
+
+    /// The four together equal each alone (the Gent law shares one invariant among them).
+    #[test]
+    fn energy_and_derivatives_are_each_alone(m in elastic_model(), l1 in 1.0..6.0_f64, l2 in 1.0..6.0_f64) {
+        match m.energy_and_derivatives(l1, l2) {
+            Ok(d) => {
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-13 * b.abs().max(1e-300);
+                prop_assert!(close(d.energy, m.energy(l1, l2).unwrap()));
+                let g = m.gradient(l1, l2).unwrap();
+                prop_assert!(close(d.gradient[0], g[0]) && close(d.gradient[1], g[1]));
+                prop_assert!(close(d.second_11, m.second_derivative_11(l1, l2).unwrap()));
+                prop_assert!(close(d.second_12, m.second_derivative_12(l1, l2).unwrap()));
+            }
+            Err(e) => prop_assert_eq!(Err(e), m.gradient(l1, l2)),
+        }
+    }
 }

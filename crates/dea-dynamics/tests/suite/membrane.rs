@@ -242,3 +242,76 @@ fn at_rest_the_membrane_is_stiffer_than_the_cone_by_the_logarithmic_factor() {
         );
     }
 }
+
+/// The local margins (least stress, largest breakdown ratio, each with its place) are the
+/// extremes of a fine scan of the meridian, found from a coarse one.
+#[test]
+fn local_margins_are_the_extremes_of_the_meridian() {
+    let m = material();
+    let film = paper();
+    let options = MembraneOptions::default();
+    for (d, voltage) in [(0.014, 3000.0), (0.005, 1000.0), (0.02, 4000.0)] {
+        let e = film.solve(d, voltage, &options, None).unwrap();
+        let margins = film.local_margins(&e, 65, options.tolerance).unwrap();
+        let fine = film.profile(&e, 4001, options.tolerance).unwrap();
+        let (mut least, mut least_at) = (f64::INFINITY, 0.0);
+        let (mut ratio, mut ratio_at) = (0.0_f64, 0.0);
+        for p in &fine {
+            let s = p.stress_1.min(p.stress_2);
+            if s < least {
+                (least, least_at) = (s, p.reference_radius);
+            }
+            let critical = m
+                .breakdown()
+                .critical_field(p.stretch_1, p.stretch_2)
+                .unwrap();
+            let r = p.field / critical;
+            if r > ratio {
+                (ratio, ratio_at) = (r, p.reference_radius);
+            }
+        }
+        let spacing = (fine[fine.len() - 1].reference_radius - fine[0].reference_radius) / 64.0;
+        assert!(
+            (margins.least_stress / least - 1.0).abs() < 1e-6,
+            "{margins:?} vs {least}"
+        );
+        assert!((margins.least_stress_at.reference_radius - least_at).abs() <= spacing);
+        assert!(
+            (margins.breakdown_ratio / ratio - 1.0).abs() < 1e-6,
+            "{margins:?} vs {ratio}"
+        );
+        assert!((margins.breakdown_at.reference_radius - ratio_at).abs() <= spacing);
+    }
+}
+
+/// Both films alike: the block rests at mid-travel, by symmetry; the voltage softens the
+/// active film, so the passive one pulls the block further (D grows with Φ), and the
+/// actuator's stiffness at rest is twice one film's.
+#[test]
+fn the_membrane_actuator_rests_at_mid_travel_and_the_voltage_moves_it() {
+    use dea_dynamics::membrane::MembraneActuator;
+    use dea_geometry::Geometry;
+    let actuator = MembraneActuator::new(&Geometry::paper(), &material()).unwrap();
+    let options = MembraneOptions::default();
+    let rest = actuator.equilibrium(0.0, &options).unwrap();
+    assert!((rest.position - 0.014).abs() < 1e-9, "{}", rest.position);
+    assert!(
+        rest.restoring_force.abs() < 1e-8 * rest.active.force,
+        "{}",
+        rest.restoring_force
+    );
+    let film = actuator.active().stiffness(&rest.active, &options).unwrap();
+    assert!((rest.stiffness / (2.0 * film) - 1.0).abs() < 1e-6);
+    let mut last = rest.position;
+    for voltage in [2000.0, 4000.0, 6000.0] {
+        let e = actuator.equilibrium(voltage, &options).unwrap();
+        assert!(e.restoring_force.abs() < 1e-8 * e.active.force, "{e:?}");
+        assert!(
+            e.position > last,
+            "Φ {voltage}: D {} after {last}",
+            e.position
+        );
+        assert!(e.stiffness > 0.0);
+        last = e.position;
+    }
+}

@@ -31,12 +31,18 @@
 //! axial pull of the film on the block towards the frame's plane, positive for D > 0; it is
 //! the derivative of the equilibrium energy Π in D.
 
-use std::cell::RefCell;
-
-use dea_material::{ElasticModel, Material, MaterialError, StrainEnergy};
+use dea_material::{BreakdownLaw, ElasticModel, Material, MaterialError};
 use dea_numerics::{ParameterError, check};
-use dea_ode::{End, Ode, Settings, StepError, rk8};
+use dea_ode::StepError;
 use thiserror::Error;
+
+pub mod actuator;
+mod meridian;
+mod newton;
+mod scan;
+
+pub use actuator::{MembraneActuator, MembraneBalance};
+use meridian::nominal;
 
 /// Why a membrane has no equilibrium here.
 #[derive(Debug, Clone, PartialEq, Error)]
@@ -77,6 +83,13 @@ pub enum MembraneError {
         iterations: usize,
         /// The last residual, scaled.
         residual: f64,
+    },
+    /// The actuator's restoring force does not change sign inside the travel: no position of
+    /// the block is in equilibrium under this voltage.
+    #[error("no equilibrium of the membrane actuator inside the travel under Φ = {voltage} V")]
+    NoEquilibrium {
+        /// Φ, in V.
+        voltage: f64,
     },
     /// The integrator could not go on.
     #[error(transparent)]
@@ -187,100 +200,41 @@ pub struct MeridianPoint {
     pub field: f64,
 }
 
+/// A place on the film: its radius in the unstretched film and now, in m.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Place {
+    /// R.
+    pub reference_radius: f64,
+    /// r.
+    pub radius: f64,
+}
+
+/// How near one equilibrium is to failing anywhere along the meridian: the least true stress
+/// (loss of tension where it reaches zero, in either direction) and the largest ratio of the
+/// true field to the breakdown field E_B (λ1 λ2)^(1−n) of Eq. 10 applied pointwise
+/// (breakdown where it reaches one), each with its place.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalMargins {
+    /// The least of σ1 and σ2 over the meridian, in Pa.
+    pub least_stress: f64,
+    /// Where it is.
+    pub least_stress_at: Place,
+    /// The largest E / (E_B (λ1 λ2)^(1−n)) over the meridian.
+    pub breakdown_ratio: f64,
+    /// Where it is.
+    pub breakdown_at: Place,
+}
+
 /// One film between the block's rim (radius A) and the frame (radius B).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct MembraneFilm {
     elastic: ElasticModel,
     permittivity: f64,
+    breakdown: BreakdownLaw,
     thickness: f64,
     prestretch: f64,
     inner: f64,
     outer: f64,
-}
-
-/// The state along the meridian, in ρ = R/R_b (R_b = B/λ, the frame's reference radius):
-/// λ1, λ2, φ, the drop ∫ λ1 sin φ dρ (in units of R_b) and the energy ∫ ρ W̃/μ dρ.
-const STATES: usize = 5;
-
-/// The membrane equations of a film at one voltage, in ρ.
-struct Meridian<'f> {
-    film: &'f MembraneFilm,
-    /// ε Φ² / H0², in Pa.
-    maxwell: f64,
-    failed: RefCell<Option<Slack>>,
-}
-
-/// The nominal stresses (s1, s2) and ∂s1/∂λ1, ∂s1/∂λ2 of W̃ at (λ1, λ2).
-fn stresses(
-    elastic: &ElasticModel,
-    maxwell: f64,
-    l1: f64,
-    l2: f64,
-) -> Result<[f64; 4], MaterialError> {
-    let [w1, w2] = elastic.gradient(l1, l2)?;
-    let w11 = elastic.second_derivative_11(l1, l2)?;
-    let w12 = elastic.second_derivative_12(l1, l2)?;
-    Ok([
-        w1 - maxwell * l1 * l2 * l2,
-        w2 - maxwell * l1 * l1 * l2,
-        w11 - maxwell * l2 * l2,
-        w12 - 2.0 * maxwell * l1 * l2,
-    ])
-}
-
-impl Meridian<'_> {
-    fn fail(&self, why: Slack) {
-        let mut failed = self.failed.borrow_mut();
-        if failed.is_none() {
-            *failed = Some(why);
-        }
-    }
-}
-
-impl Ode<STATES> for Meridian<'_> {
-    fn derivative(&self, rho: f64, y: &[f64; STATES], dy: &mut [f64; STATES]) {
-        let [l1, l2, phi, _, _] = *y;
-        let film = self.film;
-        let [s1, s2, s11, s12] = match stresses(&film.elastic, self.maxwell, l1, l2) {
-            Ok(s) => s,
-            Err(e) => {
-                self.fail(Slack::Material(e));
-                *dy = [0.0; STATES];
-                return;
-            }
-        };
-        if s1 <= 0.0 {
-            self.fail(Slack::MeridionalStress);
-        } else if s11 <= 0.0 {
-            self.fail(Slack::MeridionalStiffness);
-        }
-        let w = film.elastic.energy(l1, l2).unwrap_or(0.0);
-        let (sin, cos) = phi.sin_cos();
-        let dl2 = (l1 * cos - l2) / rho;
-        let dl1 = (s2 * cos - s1 - rho * s12 * dl2) / (rho * s11);
-        let mu = film.elastic.shear_modulus();
-        *dy = [
-            dl1,
-            dl2,
-            -s2 * sin / (rho * s1),
-            l1 * sin,
-            rho * (w - 0.5 * self.maxwell * (l1 * l2).powi(2)) / mu,
-        ];
-    }
-
-    fn roots(&self, _: f64, _: &[f64; STATES], _: &mut [f64]) {}
-
-    fn failed(&self) -> bool {
-        self.failed.borrow().is_some()
-    }
-}
-
-/// What one shot from the block's rim gives at the frame.
-struct Shot {
-    /// λ2 at the frame less λ, and D/R_b less the drop.
-    residual: [f64; 2],
-    /// The energy integral ∫ ρ W̃/μ dρ.
-    energy: f64,
 }
 
 impl MembraneFilm {
@@ -311,6 +265,7 @@ impl MembraneFilm {
         Ok(Self {
             elastic: *material.elastic(),
             permittivity: material.permittivity(),
+            breakdown: *material.breakdown(),
             thickness,
             prestretch,
             inner: inner_radius,
@@ -340,103 +295,14 @@ impl MembraneFilm {
     /// The elastic law's, at a locked pre-stretch.
     pub fn flat_tension(&self, voltage: f64) -> Result<f64, MembraneError> {
         let l = self.prestretch;
-        let [s1, ..] = stresses(&self.elastic, self.maxwell(voltage), l, l).map_err(|e| {
+        let n = nominal(&self.elastic, self.maxwell(voltage), l, l).map_err(|e| {
             MembraneError::NoTautMembrane {
                 deflection: 0.0,
                 voltage,
                 reason: Slack::Material(e),
             }
         })?;
-        Ok(s1 * self.thickness / l)
-    }
-
-    fn settings(tolerance: f64) -> Settings {
-        Settings {
-            rtol: tolerance,
-            atol: tolerance,
-            max_steps: 100_000,
-            ..Settings::default()
-        }
-    }
-
-    /// The state at the block's rim for the unknowns `start`.
-    fn initial(&self, start: Start) -> [f64; STATES] {
-        [
-            start.meridional_stretch,
-            self.prestretch,
-            start.slope,
-            0.0,
-            0.0,
-        ]
-    }
-
-    /// Integrates from the block's rim to the frame, handing the state at each ρ of
-    /// `samples` (increasing, inside the span) to `sample`.
-    fn integrate(
-        &self,
-        deflection: f64,
-        voltage: f64,
-        start: Start,
-        tolerance: f64,
-        samples: &[f64],
-        sample: &mut dyn FnMut(f64, [f64; STATES]),
-    ) -> Result<[f64; STATES], MembraneError> {
-        let ode = Meridian {
-            film: self,
-            maxwell: self.maxwell(voltage),
-            failed: RefCell::new(None),
-        };
-        let y0 = self.initial(start);
-        let mut last = y0;
-        let mut next = 0;
-        let (end, _) = rk8::integrate(
-            &ode,
-            &Self::settings(tolerance),
-            y0,
-            self.rho_inner(),
-            1.0,
-            &mut |rho, at| {
-                while next < samples.len() && samples[next] <= rho {
-                    sample(samples[next], at(samples[next]));
-                    next += 1;
-                }
-                last = at(rho);
-            },
-        )?;
-        if let Some(reason) = ode.failed.into_inner() {
-            return Err(MembraneError::NoTautMembrane {
-                deflection,
-                voltage,
-                reason,
-            });
-        }
-        match end {
-            End::Reached => Ok(last),
-            End::Failed { .. } | End::Root { .. } | End::Paused { .. } => {
-                Err(MembraneError::NoTautMembrane {
-                    deflection,
-                    voltage,
-                    reason: Slack::MeridionalStress,
-                })
-            }
-        }
-    }
-
-    fn shoot(
-        &self,
-        deflection: f64,
-        voltage: f64,
-        start: Start,
-        tolerance: f64,
-    ) -> Result<Shot, MembraneError> {
-        let y = self.integrate(deflection, voltage, start, tolerance, &[], &mut |_, _| {})?;
-        Ok(Shot {
-            residual: [
-                y[1] - self.prestretch,
-                deflection / self.reference_outer() - y[3],
-            ],
-            energy: y[4],
-        })
+        Ok(n.s1 * self.thickness / l)
     }
 
     /// The small-deflection profile's unknowns at D: the meridian of z = D ln(B/r)/ln(B/A) at
@@ -505,119 +371,6 @@ impl MembraneFilm {
         Ok(last)
     }
 
-    /// Newton's method on the two shooting unknowns from `start`: with its Jacobian where it
-    /// carries one (a neighbour's), else with one by forward differences, renewed where a
-    /// step does not reduce the residual.
-    fn newton(
-        &self,
-        deflection: f64,
-        voltage: f64,
-        options: &MembraneOptions,
-        start: Start,
-    ) -> Result<MembraneEquilibrium, MembraneError> {
-        let tol = options.tolerance;
-        let norm = |r: [f64; 2]| r[0].abs().max(r[1].abs());
-        let shoot = |u: Start| self.shoot(deflection, voltage, u, tol);
-        let mut u = start;
-        let mut shot = shoot(u)?;
-        if norm(shot.residual) <= tol {
-            return Ok(self.equilibrium(deflection, voltage, u, &shot, 0));
-        }
-        // Differences well above the integrator's own noise (its tolerance), well below the
-        // unknowns' scale.
-        let h = tol.sqrt().max(1e-7);
-        let mut jacobian = u.jacobian;
-        for iteration in 1..=options.max_iterations {
-            let j = match jacobian {
-                Some(j) => j,
-                None => {
-                    let d1 = h * u.meridional_stretch;
-                    let a = shoot(u.moved(d1, 0.0))?.residual;
-                    let b = shoot(u.moved(0.0, h))?.residual;
-                    let r = shot.residual;
-                    [
-                        [(a[0] - r[0]) / d1, (b[0] - r[0]) / h],
-                        [(a[1] - r[1]) / d1, (b[1] - r[1]) / h],
-                    ]
-                }
-            };
-            let fresh = jacobian.is_none();
-            let det = j[0][0] * j[1][1] - j[0][1] * j[1][0];
-            if !(det.is_finite() && det != 0.0) {
-                break;
-            }
-            let r = shot.residual;
-            let du = [
-                (j[1][1] * r[0] - j[0][1] * r[1]) / det,
-                (j[0][0] * r[1] - j[1][0] * r[0]) / det,
-            ];
-            // Damped: halve the step until the residual falls (at most 8 times); a carried
-            // Jacobian that does not reduce it at the full step is renewed instead.
-            let mut step = 1.0;
-            let mut accepted = None;
-            for _ in 0..if fresh { 8 } else { 1 } {
-                let mut trial = u.moved(-step * du[0], -step * du[1]);
-                trial.jacobian = Some(j);
-                if let Ok(s) = shoot(trial)
-                    && norm(s.residual) < norm(r)
-                {
-                    accepted = Some((trial, s));
-                    break;
-                }
-                step *= 0.5;
-            }
-            let Some((next, s)) = accepted else {
-                if fresh {
-                    break;
-                }
-                jacobian = None;
-                continue;
-            };
-            let moved = (du[0].abs() / u.meridional_stretch).max(du[1].abs()) * step;
-            u = next;
-            shot = s;
-            jacobian = Some(j);
-            if norm(shot.residual) <= tol || moved <= tol {
-                return Ok(self.equilibrium(deflection, voltage, u, &shot, iteration));
-            }
-        }
-        Err(MembraneError::NotConverged {
-            deflection,
-            voltage,
-            iterations: options.max_iterations,
-            residual: norm(shot.residual),
-        })
-    }
-
-    fn equilibrium(
-        &self,
-        deflection: f64,
-        voltage: f64,
-        u: Start,
-        shot: &Shot,
-        iterations: usize,
-    ) -> MembraneEquilibrium {
-        let maxwell = self.maxwell(voltage);
-        let s1 = stresses(
-            &self.elastic,
-            maxwell,
-            u.meridional_stretch,
-            self.prestretch,
-        )
-        .map_or(f64::NAN, |s| s[0]);
-        let rb = self.reference_outer();
-        let tau = std::f64::consts::TAU;
-        MembraneEquilibrium {
-            deflection,
-            voltage,
-            // F = 2π H0 R s1 sin φ at R = A/λ, any R giving the same.
-            force: tau * self.thickness * (self.inner / self.prestretch) * s1 * u.slope.sin(),
-            energy: tau * self.thickness * self.elastic.shear_modulus() * rb * rb * shot.energy,
-            start: u,
-            iterations,
-        }
-    }
-
     /// ∂F/∂D at `equilibrium`, in N/m, by the central difference of two solves started from
     /// it, D ± 10⁻⁴ (B − A): with the force to about 10⁻¹⁰, to about 10⁻⁶ relative.
     ///
@@ -634,45 +387,5 @@ impl MembraneFilm {
             Ok(self.solve(x, v, options, Some(equilibrium.start))?.force)
         };
         Ok((at(d + step)? - at(d - step)?) / (2.0 * step))
-    }
-
-    /// The meridian of `equilibrium` at `points` (at least 2) reference radii evenly spaced
-    /// from the block's rim to the frame.
-    ///
-    /// # Errors
-    /// As [`MembraneFilm::solve`]'s integration.
-    pub fn profile(
-        &self,
-        equilibrium: &MembraneEquilibrium,
-        points: usize,
-        tolerance: f64,
-    ) -> Result<Vec<MeridianPoint>, MembraneError> {
-        let n = points.max(2);
-        let a = self.rho_inner();
-        #[allow(clippy::cast_precision_loss)]
-        let rhos: Vec<f64> = (0..n)
-            .map(|k| a + (1.0 - a) * k as f64 / (n - 1) as f64)
-            .collect();
-        let (d, v) = (equilibrium.deflection, equilibrium.voltage);
-        let rb = self.reference_outer();
-        let maxwell = self.maxwell(v);
-        let mut out = Vec::with_capacity(n);
-        let mut push = |rho: f64, y: [f64; STATES]| {
-            let [l1, l2, ..] = y;
-            let [s1, s2, ..] = stresses(&self.elastic, maxwell, l1, l2).unwrap_or([f64::NAN; 4]);
-            out.push(MeridianPoint {
-                reference_radius: rho * rb,
-                radius: rho * rb * l2,
-                height: d - rb * y[3],
-                stretch_1: l1,
-                stretch_2: l2,
-                stress_1: l1 * s1,
-                stress_2: l2 * s2,
-                field: v * l1 * l2 / self.thickness,
-            });
-        };
-        push(a, self.initial(equilibrium.start));
-        self.integrate(d, v, equilibrium.start, tolerance, &rhos[1..], &mut push)?;
-        Ok(out)
     }
 }

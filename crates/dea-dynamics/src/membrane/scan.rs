@@ -1,0 +1,132 @@
+//! The meridian of an equilibrium sampled, and its local margins to failure.
+
+use super::meridian::{STATES, nominal};
+use super::{
+    LocalMargins, MembraneEquilibrium, MembraneError, MembraneFilm, MeridianPoint, Place, Slack,
+};
+
+impl MembraneFilm {
+    /// The meridian of `equilibrium` at `points` (at least 2) reference radii evenly spaced
+    /// from the block's rim to the frame.
+    ///
+    /// # Errors
+    /// As [`MembraneFilm::solve`]'s integration.
+    pub fn profile(
+        &self,
+        equilibrium: &MembraneEquilibrium,
+        points: usize,
+        tolerance: f64,
+    ) -> Result<Vec<MeridianPoint>, MembraneError> {
+        let n = points.max(2);
+        let a = self.rho_inner();
+        #[allow(clippy::cast_precision_loss)]
+        let rhos: Vec<f64> = (0..n)
+            .map(|k| a + (1.0 - a) * k as f64 / (n - 1) as f64)
+            .collect();
+        let (d, v) = (equilibrium.deflection, equilibrium.voltage);
+        let rb = self.reference_outer();
+        let maxwell = self.maxwell(v);
+        let mut out = Vec::with_capacity(n);
+        let mut push = |rho: f64, y: [f64; STATES]| {
+            let [l1, l2, ..] = y;
+            out.push(
+                nominal(&self.elastic, maxwell, l1, l2).map(|w| MeridianPoint {
+                    reference_radius: rho * rb,
+                    radius: rho * rb * l2,
+                    height: d - rb * y[3],
+                    stretch_1: l1,
+                    stretch_2: l2,
+                    stress_1: l1 * w.s1,
+                    stress_2: l2 * w.s2,
+                    field: v * l1 * l2 / self.thickness,
+                }),
+            );
+        };
+        push(a, self.initial(equilibrium.start));
+        self.integrate(d, v, equilibrium.start, tolerance, &rhos[1..], &mut push)?;
+        out.into_iter()
+            .collect::<Result<_, _>>()
+            .map_err(|e| MembraneError::NoTautMembrane {
+                deflection: d,
+                voltage: v,
+                reason: Slack::Material(e),
+            })
+    }
+
+    /// The least stress and the largest breakdown ratio along the meridian of `equilibrium`:
+    /// a scan of `points` (at least 3) evenly spaced reference radii, each interior extremum
+    /// refined by the parabola through its neighbours.
+    ///
+    /// # Errors
+    /// As [`MembraneFilm::profile`].
+    pub fn local_margins(
+        &self,
+        equilibrium: &MembraneEquilibrium,
+        points: usize,
+        tolerance: f64,
+    ) -> Result<LocalMargins, MembraneError> {
+        let p = self.profile(equilibrium, points.max(3), tolerance)?;
+        let stress = |q: &MeridianPoint| q.stress_1.min(q.stress_2);
+        let ratio = |q: &MeridianPoint| -> Result<f64, MembraneError> {
+            let critical = self
+                .breakdown
+                .critical_field(q.stretch_1, q.stretch_2)
+                .map_err(|e| MembraneError::NoTautMembrane {
+                    deflection: equilibrium.deflection,
+                    voltage: equilibrium.voltage,
+                    reason: Slack::Material(e),
+                })?;
+            Ok(q.field.abs() / critical)
+        };
+        let stresses: Vec<f64> = p.iter().map(stress).collect();
+        let ratios: Vec<f64> = p.iter().map(ratio).collect::<Result<_, _>>()?;
+        let (least_stress, least_stress_at) = extremum(&p, &stresses, |a, b| a < b);
+        let (breakdown_ratio, breakdown_at) = extremum(&p, &ratios, |a, b| a > b);
+        Ok(LocalMargins {
+            least_stress,
+            least_stress_at,
+            breakdown_ratio,
+            breakdown_at,
+        })
+    }
+}
+
+/// The extremum of `values` over the sampled meridian `p` (`better(a, b)`: a is more
+/// extreme), refined by the parabola through the neighbours of an interior sample.
+fn extremum(
+    p: &[MeridianPoint],
+    values: &[f64],
+    better: impl Fn(f64, f64) -> bool,
+) -> (f64, Place) {
+    let mut k = 0;
+    for (i, &v) in values.iter().enumerate() {
+        if better(v, values[k]) {
+            k = i;
+        }
+    }
+    let at = |i: usize| Place {
+        reference_radius: p[i].reference_radius,
+        radius: p[i].radius,
+    };
+    if k == 0 || k + 1 == values.len() {
+        return (values[k], at(k));
+    }
+    // Evenly spaced samples: the vertex of the parabola through (−1, y0), (0, y1), (1, y2).
+    let (y0, y1, y2) = (values[k - 1], values[k], values[k + 1]);
+    let curvature = y0 - 2.0 * y1 + y2;
+    if curvature == 0.0 {
+        return (y1, at(k));
+    }
+    let t = (0.5 * (y0 - y2) / curvature).clamp(-1.0, 1.0);
+    let value = y1 - 0.25 * (y0 - y2) * t;
+    let (here, towards) = (at(k), if t < 0.0 { at(k - 1) } else { at(k + 1) });
+    let f = t.abs();
+    (
+        value,
+        Place {
+            reference_radius: here.reference_radius
+                + (towards.reference_radius - here.reference_radius) * f,
+            radius: here.radius + (towards.radius - here.radius) * f,
+        },
+    )
+}
