@@ -338,11 +338,11 @@ impl MembraneFilm {
             );
         }
         let first = start.unwrap_or_else(|| self.small_deflection_start(deflection));
-        match self.newton(deflection, voltage, options, first) {
-            Ok(e) => Ok(e),
-            Err(e) if start.is_some() => Err(e),
-            Err(_) => self.continued(deflection, voltage, options),
-        }
+        // A start that Newton's method cannot follow (a neighbour too far, a guess that
+        // crosses a slack film) leaves the continuation from the flat film, which answers
+        // for itself.
+        self.newton(deflection, voltage, options, first)
+            .or_else(|_| self.continued(deflection, voltage, options))
     }
 
     /// Continuation in D from the flat film, in 16 steps, each started from the last two.
