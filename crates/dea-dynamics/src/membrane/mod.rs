@@ -41,7 +41,7 @@ mod meridian;
 mod newton;
 mod scan;
 
-pub use actuator::{MembraneActuator, MembraneBalance};
+pub use actuator::{MembraneActuator, MembraneBalance, MembraneFailure, MembraneFailureMode};
 use meridian::nominal;
 
 /// Why a membrane has no equilibrium here.
@@ -303,6 +303,21 @@ impl MembraneFilm {
             }
         })?;
         Ok(n.s1 * self.thickness / l)
+    }
+
+    /// Eq. 10's breakdown voltage of the flat, pre-stretched film, E_B H0 λ^(−2n), in V.
+    ///
+    /// # Errors
+    /// The breakdown law's, for a stretch it cannot take.
+    pub fn flat_breakdown_voltage(&self) -> Result<f64, MembraneError> {
+        let l = self.prestretch;
+        self.breakdown
+            .voltage(self.thickness, l, l)
+            .map_err(|e| MembraneError::NoTautMembrane {
+                deflection: 0.0,
+                voltage: 0.0,
+                reason: Slack::Material(e),
+            })
     }
 
     /// The small-deflection profile's unknowns at D: the meridian of z = D ln(B/r)/ln(B/A) at

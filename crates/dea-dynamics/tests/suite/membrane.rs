@@ -315,3 +315,36 @@ fn the_membrane_actuator_rests_at_mid_travel_and_the_voltage_moves_it() {
         last = e.position;
     }
 }
+
+/// The first failure of the membrane actuator's static path lies where the active film's
+/// local margins cross: just below its voltage the film holds everywhere, just above it does
+/// not (in the mode and near the place reported).
+#[test]
+fn the_first_failure_is_where_the_local_margins_cross() {
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFailureMode};
+    use dea_geometry::Geometry;
+    let actuator = MembraneActuator::new(&Geometry::paper(), &material()).unwrap();
+    let options = MembraneOptions::default();
+    let f = actuator.first_failure(&options).unwrap();
+    let margins = |v: f64| {
+        let e = actuator.equilibrium(v, &options).unwrap();
+        actuator
+            .active()
+            .local_margins(&e.active, 65, options.tolerance)
+            .unwrap()
+    };
+    let below = margins(f.voltage * (1.0 - 1e-5));
+    assert!(
+        below.least_stress > 0.0 && below.breakdown_ratio < 1.0,
+        "{below:?}"
+    );
+    let above = margins(f.voltage * (1.0 + 1e-5));
+    match f.mode {
+        MembraneFailureMode::ElectricalBreakdown => {
+            assert!(above.breakdown_ratio >= 1.0, "{above:?}");
+            assert!((above.breakdown_at.reference_radius - f.place.reference_radius).abs() < 1e-4);
+        }
+        MembraneFailureMode::LossOfTension => assert!(above.least_stress <= 0.0, "{above:?}"),
+    }
+    assert!((f.balance.voltage / f.voltage - 1.0).abs() < 1e-6);
+}
