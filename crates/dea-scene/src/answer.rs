@@ -20,6 +20,10 @@ pub enum PointError {
     /// The analysis has no answer there.
     #[error(transparent)]
     Analysis(#[from] AnalysisError),
+    /// The membrane films have no answer there (a slack film, no equilibrium in the travel,
+    /// Newton's method did not converge).
+    #[error(transparent)]
+    Membrane(#[from] dea_dynamics::membrane::MembraneError),
     /// A drive frequency has no steady state inside the limits (the cycle crosses the film's
     /// failure, the block reaches a frame, no orbit).
     #[error("{}", .0.reason)]
@@ -50,6 +54,13 @@ impl PointError {
             Self::Analysis(AnalysisError::OrbitLeavesTravel { .. }) => "orbit-leaves-travel",
             Self::Analysis(AnalysisError::TransientStopped(_)) => "transient-stopped",
             Self::Analysis(_) => "no-answer",
+            Self::Membrane(dea_dynamics::membrane::MembraneError::NoTautMembrane { .. }) => {
+                "no-taut-membrane"
+            }
+            Self::Membrane(dea_dynamics::membrane::MembraneError::NoEquilibrium { .. }) => {
+                "no-equilibrium"
+            }
+            Self::Membrane(_) => "no-answer",
         }
     }
 }

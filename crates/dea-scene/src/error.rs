@@ -182,6 +182,25 @@ pub(crate) fn material_error(e: MaterialError) -> SceneError {
     }
 }
 
+/// A membrane actuator that cannot be built from a valid design: its films' parameters, named
+/// under `actuator`.
+pub(crate) fn membrane_error(e: dea_dynamics::membrane::MembraneError) -> SceneError {
+    use dea_dynamics::membrane::MembraneError;
+    match e {
+        MembraneError::Invalid(p) => parameter("actuator", p),
+        MembraneError::Annulus { outer, .. } => SceneError::invalid(
+            "actuator.frame_radius",
+            outer,
+            "larger than actuator.block_radius",
+        ),
+        other => SceneError::invalid(
+            "actuator.shape",
+            "\"membrane\"",
+            format!("a design whose membranes can be built ({other})"),
+        ),
+    }
+}
+
 pub(crate) fn dynamics_error(e: DynamicsError) -> SceneError {
     match e {
         DynamicsError::Material(m) => material_error(m),

@@ -13,6 +13,7 @@ use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
 use dea_analysis::spectrum::SweptResponse;
 use dea_dynamics::{Damping, PolynomialFit, Trajectory};
 use dea_scene::engine::{self, Answer, Outcome, ResponseCurve, TransientRun};
+use dea_scene::study::static_curve::ConeCurve;
 use dea_scene::study::{Data, StudyKind};
 use dea_scene::study::{
     DesignMapOutcome, EnvelopeOutcome, FrequencyResponseOutcome, IdentifyDampingOutcome,
@@ -66,9 +67,9 @@ pub struct StaticCurve {
 }
 
 pub fn fig3b(scene: &Scene) -> R<StaticCurve> {
-    let Outcome::StaticCurve(StaticCurveOutcome {
+    let Outcome::StaticCurve(StaticCurveOutcome::Cone(ConeCurve {
         points, failure, ..
-    }) = run(scene, "fig3b")?
+    })) = run(scene, "fig3b")?
     else {
         return Err(wrong("the static curve of study fig3b"));
     };

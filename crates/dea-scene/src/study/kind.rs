@@ -7,7 +7,7 @@ use serde_json::Value;
 use crate::SceneError;
 use crate::answer::Answer;
 use crate::charts::{ChartError, Charts};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::tables::Table;
 
 /// Called with n as n more units of work are done (from any thread), for progress.
@@ -20,6 +20,11 @@ pub(crate) trait Kind {
     type Plan: std::fmt::Debug + Clone + Send + Sync;
     /// What the study finds.
     type Outcome;
+
+    /// The film shapes (`actuator.shape`) the kind answers for: the paper's cone unless it
+    /// says more. A scene of another shape is refused where the study is planned, naming
+    /// `actuator.shape`.
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone];
 
     /// Checks the keys against `scene` (the study's `set` applied) and resolves them. Every
     /// check that needs no computing is made here, so that a scene that is refused is refused

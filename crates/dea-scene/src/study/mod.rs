@@ -4,7 +4,7 @@
 //!
 //! | kind | keys | Fig. |
 //! |---|---|---|
-//! | `static-curve` | `voltages` | 3b |
+//! | `static-curve` | `voltages` (either `actuator.shape`) | 3b |
 //! | `design-map` | `x`, `y` (each `{ key, values }`), `voltage` | 4 |
 //! | `failure-map` | `x`, `y` | 5 |
 //! | `parameter-study` | `parameter`, `values`, `report` (of `reference-position`, `displacement`, `failure`, `natural-frequency`), `voltage` (for `displacement`) | – |
@@ -13,7 +13,7 @@
 //! | `resonance-study` | `parameter`, `values`, `bias`, `amplitude`, `frequencies` | 8 |
 //! | `swept-sine` | `bias`, `amplitude`, `start`, `rate`, `duration`, `sample_rate` | 7c–d |
 //! | `identify-damping` | `data` (a CSV `frequency,amplitude`, or a list of pairs), `bias`, `amplitude`, `degree` | 7a |
-//! | `natural-frequency` | `biases` | – |
+//! | `natural-frequency` | `biases` (either `actuator.shape`) | – |
 //! | `envelope` | `bias`, `frequencies` | – |
 //! | `bifurcation` | `bias`, `frequency`, `amplitudes`, `points`, `settle_periods` | – |
 //! | `branch` | `parameter` (`frequency`, the default, `amplitude` or `bias`), `from`, `to`, `bias`, `amplitude`, `frequency`, `method`, `harmonics` | – |
@@ -57,6 +57,8 @@ pub(crate) use kind::{Kind, Tick};
 pub use limits::{MAX_CELLS, MAX_MAP_CELLS, MAX_SAMPLES};
 pub use parameter_study::Quantity;
 pub use response::ResponseCurve;
+
+use registry::shaped;
 
 registry::registry! {
     StaticCurve "static-curve" static_curve StaticCurveOutcome;

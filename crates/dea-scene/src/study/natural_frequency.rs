@@ -1,7 +1,9 @@
 //! `natural-frequency`: the small-signal natural frequency against the bias (needs the block
-//! mass, no damping or ODE solver).
+//! mass, no damping or ODE solver), √(∂R/∂D / M) / 2π at the equilibrium under the bias, for
+//! either film shape.
 
 use dea_analysis::linear::{self, natural_frequency};
+use dea_dynamics::membrane::{MembraneActuator, MembraneOptions};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -12,7 +14,7 @@ use crate::SceneError;
 use crate::answer::{Answer, PointError};
 use crate::charts::{ChartError, Charts, KV, ok_points};
 use crate::plot::Series;
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed};
 use crate::tables::{Table, cells, number, status};
 use crate::values::Values;
@@ -34,39 +36,97 @@ pub struct NaturalFrequencyOutcome {
 
 /// A natural-frequency study, checked.
 #[derive(Debug, Clone)]
-pub(crate) struct Plan {
-    scene: Box<Scene>,
-    biases: Vec<f64>,
+pub(crate) enum Plan {
+    Cone {
+        scene: Box<Scene>,
+        biases: Vec<f64>,
+    },
+    Membrane {
+        actuator: Box<MembraneActuator>,
+        mass: f64,
+        biases: Vec<f64>,
+    },
+}
+
+/// The membrane actuator's natural frequency at `bias`.
+fn membrane_frequency(
+    a: &MembraneActuator,
+    mass: f64,
+    bias: f64,
+) -> Answer<linear::NaturalFrequency> {
+    let e = a.equilibrium(bias, &MembraneOptions::default())?;
+    if e.stiffness <= 0.0 {
+        return Err(PointError::Unanswered {
+            label: "unstable",
+            reason: format!(
+                "the equilibrium under {bias} V is unstable (stiffness {} N/m)",
+                e.stiffness
+            ),
+        });
+    }
+    Ok(linear::NaturalFrequency {
+        frequency: (e.stiffness / mass).sqrt() / std::f64::consts::TAU,
+        position: e.position,
+        bias,
+    })
 }
 
 impl Kind for NaturalFrequency {
     type Plan = Plan;
     type Outcome = NaturalFrequencyOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
         let biases = values(&self.biases, "biases")?;
-        scene.oscillator("the natural frequency needs the block mass")?;
-        Ok(Plan {
-            scene: Box::new(scene.clone()),
-            biases,
+        let why = "the natural frequency needs the block mass";
+        Ok(match scene.shape() {
+            FilmShape::Cone => {
+                scene.oscillator(why)?;
+                Plan::Cone {
+                    scene: Box::new(scene.clone()),
+                    biases,
+                }
+            }
+            FilmShape::Membrane => Plan::Membrane {
+                mass: scene.mass(why)?,
+                actuator: Box::new(scene.membrane_actuator()?),
+                biases,
+            },
         })
     }
 
     fn size(plan: &Plan) -> usize {
-        plan.biases.len()
+        match plan {
+            Plan::Cone { biases, .. } | Plan::Membrane { biases, .. } => biases.len(),
+        }
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<NaturalFrequencyOutcome> {
-        let oscillator = plan.scene.oscillator("")?;
-        let points = plan
-            .biases
-            .par_iter()
-            .map(|&b| {
-                let p = natural_frequency(&oscillator, b).map_err(PointError::from);
-                tick(1);
-                (b, p)
-            })
-            .collect();
+        let points = match plan {
+            Plan::Cone { scene, biases } => {
+                let oscillator = scene.oscillator("")?;
+                biases
+                    .par_iter()
+                    .map(|&b| {
+                        let p = natural_frequency(&oscillator, b).map_err(PointError::from);
+                        tick(1);
+                        (b, p)
+                    })
+                    .collect()
+            }
+            Plan::Membrane {
+                actuator,
+                mass,
+                biases,
+            } => biases
+                .par_iter()
+                .map(|&b| {
+                    let p = membrane_frequency(actuator, *mass, b);
+                    tick(1);
+                    (b, p)
+                })
+                .collect(),
+        };
         Ok(NaturalFrequencyOutcome { points })
     }
 

@@ -33,7 +33,10 @@ macro_rules! registry {
             /// The kind's plan for `scene`.
             pub(crate) fn plan(&self, scene: &crate::scene::Scene) -> Result<Work, SceneError> {
                 Ok(match self {
-                    $(Self::$kind(k) => Work::$kind(Kind::plan(k, scene)?),)*
+                    $(Self::$kind(k) => {
+                        shaped::<$module::$kind>($name, scene)?;
+                        Work::$kind(Kind::plan(k, scene)?)
+                    })*
                 })
             }
         }
@@ -111,3 +114,27 @@ macro_rules! registry {
 }
 
 pub(super) use registry;
+
+/// Refuses a scene whose film shape the kind `K` (`name`) does not answer for, naming
+/// `actuator.shape`.
+pub(super) fn shaped<K: super::Kind>(
+    name: &str,
+    scene: &crate::scene::Scene,
+) -> Result<(), crate::SceneError> {
+    let shape = scene.shape();
+    if K::SHAPES.contains(&shape) {
+        return Ok(());
+    }
+    let answered: Vec<String> = K::SHAPES
+        .iter()
+        .map(|s| format!("{:?}", s.name()))
+        .collect();
+    Err(crate::SceneError::invalid(
+        "actuator.shape",
+        format!("{:?}", shape.name()),
+        format!(
+            "{} for a {name} study (the membrane answers static-curve and natural-frequency so far)",
+            answered.join(" or ")
+        ),
+    ))
+}

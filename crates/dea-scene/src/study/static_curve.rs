@@ -1,9 +1,12 @@
 //! `static-curve`: the exact static curve (Fig. 3b), each voltage's equilibrium found alone,
-//! and the first failure. No mass, damping or ODE solver.
+//! and the first failure. No mass, damping or ODE solver. For either film shape: a membrane
+//! scene's curve (`actuator.shape = "membrane"`) has the films' local margins at each point
+//! and the first failure where they cross, with its place.
 
 use dea_analysis::failure::{Failure, FailureOptions, failure};
 use dea_analysis::statics::{Equilibrium, EquilibriumOptions, equilibrium};
 use dea_dynamics::Actuator;
+use dea_dynamics::membrane::{MembraneActuator, MembraneFailure, MembraneOptions};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -14,7 +17,7 @@ use crate::SceneError;
 use crate::answer::{Answer, PointError};
 use crate::charts::{ChartError, Charts, KV, MM, ok_points};
 use crate::plot::{Mark, Series};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed, failure_json};
 use crate::tables::{Table, cells, number, status};
 use crate::values::Values;
@@ -27,9 +30,18 @@ pub struct StaticCurve {
     pub voltages: Values,
 }
 
-/// Each voltage (V) with its equilibrium; and the first failure.
+/// A static curve of either shape.
 #[derive(Debug, Clone)]
-pub struct StaticCurveOutcome {
+pub enum StaticCurveOutcome {
+    /// The paper's cones.
+    Cone(ConeCurve),
+    /// Membranes.
+    Membrane(MembraneCurve),
+}
+
+/// Each voltage (V) with its equilibrium; and the first failure (the cones).
+#[derive(Debug, Clone)]
+pub struct ConeCurve {
     /// D0, in m.
     pub reference_position: f64,
     /// Each voltage with its equilibrium.
@@ -38,11 +50,43 @@ pub struct StaticCurveOutcome {
     pub failure: Answer<Failure>,
 }
 
+/// One equilibrium of a membrane actuator, with the active film's local margins.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MembranePoint {
+    /// D, in m.
+    pub position: f64,
+    /// D − D0, in m.
+    pub displacement: f64,
+    /// ∂R/∂D, in N/m.
+    pub stiffness: f64,
+    /// The least true stress anywhere on the active film, in Pa.
+    pub least_stress: f64,
+    /// The largest ratio of the field to Eq. 10's breakdown field on the active film.
+    pub breakdown_ratio: f64,
+}
+
+/// Each voltage (V) with its membrane equilibrium; and the first failure (membranes).
+#[derive(Debug, Clone)]
+pub struct MembraneCurve {
+    /// D0, in m.
+    pub reference_position: f64,
+    /// Each voltage with its equilibrium.
+    pub points: Vec<(f64, Answer<MembranePoint>)>,
+    /// The first failure on the static path, with its place.
+    pub failure: Answer<MembraneFailure>,
+}
+
 /// A static curve, checked.
 #[derive(Debug, Clone)]
-pub(crate) struct Plan {
-    actuator: Actuator,
-    voltages: Vec<f64>,
+pub(crate) enum Plan {
+    Cone {
+        actuator: Actuator,
+        voltages: Vec<f64>,
+    },
+    Membrane {
+        actuator: Box<MembraneActuator>,
+        voltages: Vec<f64>,
+    },
 }
 
 /// The equilibrium of `a` at `voltage`.
@@ -50,79 +94,123 @@ pub(crate) fn displacement(a: &Actuator, voltage: f64) -> Answer<Equilibrium> {
     Ok(equilibrium(a, voltage, &EquilibriumOptions::default())?)
 }
 
+/// The membrane actuator's equilibrium at `voltage`, with its active film's margins.
+fn membrane_point(a: &MembraneActuator, d0: f64, voltage: f64) -> Answer<MembranePoint> {
+    let options = MembraneOptions::default();
+    let e = a.equilibrium(voltage, &options)?;
+    let m = a.active().local_margins(&e.active, 65, options.tolerance)?;
+    Ok(MembranePoint {
+        position: e.position,
+        displacement: e.position - d0,
+        stiffness: e.stiffness,
+        least_stress: m.least_stress,
+        breakdown_ratio: m.breakdown_ratio,
+    })
+}
+
 impl Kind for StaticCurve {
     type Plan = Plan;
     type Outcome = StaticCurveOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
-        Ok(Plan {
-            voltages: values(&self.voltages, "voltages")?,
-            actuator: scene.actuator()?,
+        let voltages = values(&self.voltages, "voltages")?;
+        Ok(match scene.shape() {
+            FilmShape::Cone => Plan::Cone {
+                voltages,
+                actuator: scene.actuator()?,
+            },
+            FilmShape::Membrane => Plan::Membrane {
+                voltages,
+                actuator: Box::new(scene.membrane_actuator()?),
+            },
         })
     }
 
     fn size(plan: &Plan) -> usize {
-        plan.voltages.len() + 1
+        match plan {
+            Plan::Cone { voltages, .. } | Plan::Membrane { voltages, .. } => voltages.len() + 1,
+        }
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<StaticCurveOutcome> {
-        let points = plan
-            .voltages
-            .par_iter()
-            .map(|&v| {
-                let p = displacement(&plan.actuator, v);
+        Ok(match plan {
+            Plan::Cone { actuator, voltages } => {
+                let points = voltages
+                    .par_iter()
+                    .map(|&v| {
+                        let p = displacement(actuator, v);
+                        tick(1);
+                        (v, p)
+                    })
+                    .collect();
+                let f = failure(actuator, &FailureOptions::default()).map_err(PointError::from);
                 tick(1);
-                (v, p)
-            })
-            .collect();
-        let f = failure(&plan.actuator, &FailureOptions::default()).map_err(PointError::from);
-        tick(1);
-        Ok(StaticCurveOutcome {
-            reference_position: plan.actuator.reference_position(),
-            points,
-            failure: f,
+                StaticCurveOutcome::Cone(ConeCurve {
+                    reference_position: actuator.reference_position(),
+                    points,
+                    failure: f,
+                })
+            }
+            Plan::Membrane { actuator, voltages } => {
+                let options = MembraneOptions::default();
+                let d0 = actuator.equilibrium(0.0, &options)?.position;
+                let points = voltages
+                    .par_iter()
+                    .map(|&v| {
+                        let p = membrane_point(actuator, d0, v);
+                        tick(1);
+                        (v, p)
+                    })
+                    .collect();
+                let f = actuator.first_failure(&options).map_err(PointError::from);
+                tick(1);
+                StaticCurveOutcome::Membrane(MembraneCurve {
+                    reference_position: d0,
+                    points,
+                    failure: f,
+                })
+            }
         })
     }
 
     fn tables(outcome: &StaticCurveOutcome, name: &str) -> Vec<Table> {
-        let mut t = Table::new(
-            name,
-            &[
-                "voltage",
-                "position",
-                "displacement",
-                "active_radial_stretch",
-                "passive_radial_stretch",
-                "stiffness",
-                "stable",
-                "status",
-            ],
-        );
-        for (v, e) in &outcome.points {
-            let mut row = vec![number(*v)];
-            row.extend(cells(e, 6, |e| {
-                vec![
-                    number(e.position),
-                    number(e.displacement),
-                    number(e.active_radial_stretch),
-                    number(e.passive_radial_stretch),
-                    number(e.stiffness),
-                    e.stable.to_string(),
-                ]
-            }));
-            row.push(status(e));
-            t.rows.push(row);
+        match outcome {
+            StaticCurveOutcome::Cone(c) => vec![cone_table(c, name)],
+            StaticCurveOutcome::Membrane(c) => vec![membrane_table(c, name)],
         }
-        vec![t]
     }
 
     fn charts(outcome: &StaticCurveOutcome, charts: &mut Charts<'_>) -> Result<(), ChartError> {
-        let pts = ok_points(&outcome.points, |v, e| (v * KV, e.displacement * MM));
-        let mut s = vec![Series::line("static equilibrium", pts)];
-        if let Ok(f) = &outcome.failure {
+        let (mut s, failed) = match outcome {
+            StaticCurveOutcome::Cone(c) => (
+                vec![Series::line(
+                    "static equilibrium",
+                    ok_points(&c.points, |v, e| (v * KV, e.displacement * MM)),
+                )],
+                c.failure
+                    .as_ref()
+                    .ok()
+                    .map(|f| (f.mode.name(), f.voltage, f.displacement)),
+            ),
+            StaticCurveOutcome::Membrane(c) => (
+                vec![Series::line(
+                    "static equilibrium (membranes)",
+                    ok_points(&c.points, |v, e| (v * KV, e.displacement * MM)),
+                )],
+                c.failure.as_ref().ok().map(|f| {
+                    (
+                        membrane_mode(f),
+                        f.voltage,
+                        f.balance.position - c.reference_position,
+                    )
+                }),
+            ),
+        };
+        if let Some((mode, voltage, displacement)) = failed {
             s.push(Series::marks(
-                format!("first failure: {}", f.mode.name()),
-                vec![(f.voltage * KV, f.displacement * MM)],
+                format!("first failure: {mode}"),
+                vec![(voltage * KV, displacement * MM)],
                 Mark::Triangle,
             ));
         }
@@ -131,11 +219,112 @@ impl Kind for StaticCurve {
     }
 
     fn summary(outcome: &StaticCurveOutcome) -> Value {
-        let (bad, n) = count_err(outcome.points.iter().map(|p| &p.1));
-        json!({
-            "reference_position": outcome.reference_position,
-            "failure": failure_json(&outcome.failure),
-            "points": failed(bad, n),
-        })
+        match outcome {
+            StaticCurveOutcome::Cone(c) => {
+                let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
+                json!({
+                    "reference_position": c.reference_position,
+                    "failure": failure_json(&c.failure),
+                    "points": failed(bad, n),
+                })
+            }
+            StaticCurveOutcome::Membrane(c) => {
+                let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
+                let failure = match &c.failure {
+                    Ok(f) => json!({
+                        "mode": membrane_mode(f),
+                        "voltage": f.voltage,
+                        "displacement": f.balance.position - c.reference_position,
+                        "location": {
+                            "reference_radius": f.place.reference_radius,
+                            "radius": f.place.radius,
+                        },
+                    }),
+                    Err(e) => json!({ "error": e.to_string() }),
+                };
+                json!({
+                    "shape": "membrane",
+                    "reference_position": c.reference_position,
+                    "failure": failure,
+                    "points": failed(bad, n),
+                })
+            }
+        }
     }
+}
+
+/// The output name of a membrane failure's mode, as the cone's (`loss-of-tension`,
+/// `electrical-breakdown`).
+fn membrane_mode(f: &MembraneFailure) -> &'static str {
+    use dea_dynamics::membrane::MembraneFailureMode as M;
+    match f.mode {
+        M::LossOfTension => "loss-of-tension",
+        M::ElectricalBreakdown => "electrical-breakdown",
+    }
+}
+
+fn cone_table(c: &ConeCurve, name: &str) -> Table {
+    let mut t = Table::new(
+        name,
+        &[
+            "voltage",
+            "position",
+            "displacement",
+            "active_radial_stretch",
+            "passive_radial_stretch",
+            "stiffness",
+            "stable",
+            "status",
+        ],
+    );
+    for (v, e) in &c.points {
+        let mut row = vec![number(*v)];
+        row.extend(cells(e, 6, |e| {
+            vec![
+                number(e.position),
+                number(e.displacement),
+                number(e.active_radial_stretch),
+                number(e.passive_radial_stretch),
+                number(e.stiffness),
+                e.stable.to_string(),
+            ]
+        }));
+        row.push(status(e));
+        t.rows.push(row);
+    }
+    t
+}
+
+/// A membrane curve's table: the active film's least stress and largest breakdown ratio in
+/// place of the cone's uniform stretches.
+fn membrane_table(c: &MembraneCurve, name: &str) -> Table {
+    let mut t = Table::new(
+        name,
+        &[
+            "voltage",
+            "position",
+            "displacement",
+            "stiffness",
+            "stable",
+            "least_stress",
+            "breakdown_ratio",
+            "status",
+        ],
+    );
+    for (v, e) in &c.points {
+        let mut row = vec![number(*v)];
+        row.extend(cells(e, 6, |e| {
+            vec![
+                number(e.position),
+                number(e.displacement),
+                number(e.stiffness),
+                (e.stiffness > 0.0).to_string(),
+                number(e.least_stress),
+                number(e.breakdown_ratio),
+            ]
+        }));
+        row.push(status(e));
+        t.rows.push(row);
+    }
+    t
 }

@@ -4,6 +4,7 @@
 //! | kind | file | columns (units) |
 //! |---|---|---|
 //! | static-curve | NAME.csv | voltage (V), position (m), displacement (m), active_radial_stretch, passive_radial_stretch, stiffness (N/m), stable, status |
+//! | static-curve of a membrane scene | NAME.csv | voltage (V), position (m), displacement (m), stiffness (N/m), stable, least_stress (Pa, the least true stress on the active film), breakdown_ratio (its largest field over Eq. 10's), status |
 //! | design-map | NAME.csv | X, Y (key paths), position (m), displacement (m), stable, status |
 //! | failure-map | NAME.csv | X, Y, mode, voltage (V), displacement (m) |
 //! | parameter-study | NAME.csv | KEY, reference_position (m), displacement (m), mode, critical_voltage (V), critical_displacement (m), natural_frequency (Hz) (those reported), status |

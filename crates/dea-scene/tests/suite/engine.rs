@@ -25,6 +25,7 @@ use dea_dynamics::{Actuator, Damping, Model, SimulationOptions, fit_polynomial};
 use dea_geometry::{Geometry, GeometryParameters};
 use dea_material::Material;
 use dea_scene::engine::{Outcome, TransientRun, prepare};
+use dea_scene::study::static_curve::ConeCurve;
 use dea_scene::study::{
     BifurcationOutcome, DesignMapOutcome, EnvelopeOutcome, FrequencyResponseOutcome,
     IdentifyDampingOutcome, NaturalFrequencyOutcome, ParameterStudyOutcome, ResonanceStudyOutcome,
@@ -75,9 +76,9 @@ fn design(edit: impl Fn(&mut GeometryParameters)) -> Actuator {
 
 #[test]
 fn static_curve_is_the_library_equilibrium_and_failure() {
-    let Outcome::StaticCurve(StaticCurveOutcome {
+    let Outcome::StaticCurve(StaticCurveOutcome::Cone(ConeCurve {
         points, failure: f, ..
-    }) = outcome("kind = \"static-curve\"\nvoltages = [0.0, 2500.0, 7000.0, 20000.0]")
+    })) = outcome("kind = \"static-curve\"\nvoltages = [0.0, 2500.0, 7000.0, 20000.0]")
     else {
         panic!("kind")
     };
@@ -641,4 +642,72 @@ fn the_solver_tolerance_reaches_the_studies() {
         panic!("section")
     };
     assert_eq!(a.transient.position, b.transient.position);
+}
+
+/// `actuator.shape = "membrane"`: the static curve and the natural frequency are the membrane
+/// actuator's own calls; other kinds, a viscoelastic film and an unknown shape are refused
+/// naming `actuator.shape`; a cone scene writes no shape.
+#[test]
+fn a_membrane_scene_is_the_membrane_actuator() {
+    use dea_dynamics::membrane::{MembraneActuator, MembraneOptions};
+    use dea_scene::study::natural_frequency::NaturalFrequencyOutcome;
+    use dea_scene::study::static_curve::MembraneCurve;
+    let design = DESIGN;
+    let membrane = design.replace("[actuator]", "[actuator]\nshape = \"membrane\"");
+    let scene =
+        |study: &str| Scene::from_toml(&format!("{membrane}\n[[study]]\nname = \"s\"\n{study}"));
+    let run = |study: &str| {
+        let s = scene(study).unwrap();
+        prepare(&s, &s.studies[0])
+            .unwrap()
+            .run(&|_| {})
+            .unwrap()
+            .outcome
+    };
+    let direct = MembraneActuator::new(&Geometry::paper(), &Material::oppo_band_8003()).unwrap();
+    let options = MembraneOptions::default();
+    let Outcome::StaticCurve(StaticCurveOutcome::Membrane(MembraneCurve {
+        points, failure, ..
+    })) = run("kind = \"static-curve\"\nvoltages = [0.0, 3000.0]")
+    else {
+        panic!("kind")
+    };
+    assert_eq!(points.len(), 2);
+    let at3 = direct.equilibrium(3000.0, &options).unwrap();
+    let p = points[1].1.as_ref().unwrap();
+    assert_eq!(p.position, at3.position);
+    assert!((points[0].1.as_ref().unwrap().displacement).abs() < 1e-12);
+    assert_eq!(failure.unwrap(), direct.first_failure(&options).unwrap());
+    let Outcome::NaturalFrequency(NaturalFrequencyOutcome { points }) =
+        run("kind = \"natural-frequency\"\nbiases = [0.0]")
+    else {
+        panic!("kind")
+    };
+    let rest = direct.equilibrium(0.0, &options).unwrap();
+    let expected = (rest.stiffness / 0.01516).sqrt() / std::f64::consts::TAU;
+    assert_eq!(points[0].1.as_ref().unwrap().frequency, expected);
+    // Refusals name actuator.shape.
+    let s = scene("kind = \"transient\"\nfrequency = 24.1\nperiods = 2\nsamples_per_period = 10")
+        .unwrap();
+    let e = prepare(&s, &s.studies[0]).unwrap_err().to_string();
+    assert!(e.contains("actuator.shape"), "{e}");
+    let e = Scene::from_toml(&design.replace("[actuator]", "[actuator]\nshape = \"sphere\""))
+        .unwrap_err();
+    assert!(e.to_string().contains("actuator.shape"), "{e}");
+    let viscous = membrane.replace(
+        "[damping]",
+        "[[material.branch]]\nshear_modulus = 300e3\nrelaxation_time = 0.05\n[damping]",
+    );
+    let e = Scene::from_toml(&viscous).unwrap_err();
+    assert!(e.to_string().contains("actuator.shape"), "{e}");
+    // The shape round-trips; a cone scene writes none, as before.
+    let s = Scene::from_toml(&membrane).unwrap();
+    assert!(s.to_toml().unwrap().contains("shape = \"membrane\""));
+    assert!(
+        !Scene::from_toml(design)
+            .unwrap()
+            .to_toml()
+            .unwrap()
+            .contains("shape")
+    );
 }

@@ -9,6 +9,8 @@
 //! active_prestretch = 1.5
 //! passive_prestretch = 1.5
 //! mass = 0.01516                  # M, kg; dynamic analyses only
+//! shape = "cone"                  # or "membrane": the films as axisymmetric membranes
+//!                                 # (static-curve and natural-frequency studies so far)
 //! [material]                      # required: a preset, or every field
 //! preset = "oppo-band-8003"       # or "vhb-4910"; the fields below override it
 //! model = "gent"                  # or "neo-hookean"
@@ -39,7 +41,7 @@
 //! voltages = "0:6000:7"
 //! ```
 //!
-//! The `[actuator]` geometry is the library's [`GeometryParameters`] and `[solver]` holds the
+//! The `[actuator]` geometry is the library's [`GeometryParameters`](dea_geometry::GeometryParameters) and `[solver]` holds the
 //! library's [`SolverOptions`] (or a `tolerance` in their place, [`SolverTable`]), read with
 //! their own serde and validated by their own constructors; a preset is looked up with [`Material::preset`]. An analysis reads only the
 //! tables it needs: a static scene with no mass and no damping is complete. Unknown keys,
@@ -47,102 +49,22 @@
 
 use std::path::{Path, PathBuf};
 
+use dea_dynamics::membrane::MembraneActuator;
 use dea_dynamics::{Actuator, Damping, Model, Oscillator, SolverOptions};
-use dea_geometry::{Geometry, GeometryParameters};
+use dea_geometry::Geometry;
 use dea_material::{BreakdownLaw, ElasticModel, Gent, Material, NeoHookean, StrainEnergy};
 use serde::{Deserialize, Serialize};
 
 use crate::SceneError;
-use crate::error::{dynamics_error, geometry_error, material_error, one_line, parameter};
+use crate::error::{
+    dynamics_error, geometry_error, material_error, membrane_error, one_line, parameter,
+};
 pub use crate::solver::SolverTable;
 use crate::study::Study;
 
-/// The `[actuator]` table: the library's geometry parameters and the block mass. It is read
-/// as the mass plus a [`GeometryParameters`] with that type's own serde (unknown keys
-/// refused).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(try_from = "toml::Table")]
-pub struct ActuatorTable {
-    /// A, B, L0, H0 and the two pre-stretches, as [`GeometryParameters`] names them.
-    #[serde(flatten)]
-    pub geometry: GeometryParameters,
-    /// M, in kg.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass: Option<f64>,
-}
+mod tables;
 
-impl TryFrom<toml::Table> for ActuatorTable {
-    type Error = String;
-    fn try_from(mut t: toml::Table) -> Result<Self, String> {
-        let mass = match t.remove("mass") {
-            None => None,
-            Some(toml::Value::Float(m)) => Some(m),
-            #[allow(clippy::cast_precision_loss)]
-            Some(toml::Value::Integer(m)) => Some(m as f64),
-            Some(other) => return Err(format!("actuator.mass: expected a number, found {other}")),
-        };
-        let geometry = GeometryParameters::deserialize(toml::Value::Table(t))
-            .map_err(|e| format!("actuator: {}", one_line(&e.to_string())))?;
-        Ok(Self { geometry, mass })
-    }
-}
-
-/// The `[material]` table: a preset, and any field overriding it.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct MaterialTable {
-    /// A name of [`Material::PRESETS`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub preset: Option<String>,
-    /// `gent` or `neo-hookean`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<String>,
-    /// μ, in Pa.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub shear_modulus: Option<f64>,
-    /// J_lim.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub limiting_stretch: Option<f64>,
-    /// ε_r.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub relative_permittivity: Option<f64>,
-    /// E_B, in V/m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub breakdown_strength: Option<f64>,
-    /// n.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub breakdown_exponent: Option<f64>,
-    /// Maxwell branches (`[[material.branch]]`): a viscoelastic film. They replace a preset's.
-    #[serde(default, rename = "branch", skip_serializing_if = "Vec::is_empty")]
-    pub branches: Vec<BranchTable>,
-}
-
-/// The `[damping]` table: exactly one of its keys.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DampingTable {
-    /// A constant ζ, in N s/m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub coefficient: Option<f64>,
-    /// ζ(f) coefficients, ascending, f in Hz.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub polynomial: Option<Vec<f64>>,
-}
-
-/// The `[drive]` table: the voltage that studies use when they name none.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct DriveTable {
-    /// Φdc, in V.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub bias: Option<f64>,
-    /// Φac, in V.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub amplitude: Option<f64>,
-    /// f, in Hz.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub frequency: Option<f64>,
-}
+pub use tables::{ActuatorTable, DampingTable, DriveTable, FilmShape, MaterialTable};
 
 /// A scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -257,7 +179,11 @@ impl Scene {
 
     /// Checks every table that is present.
     pub fn validate(&self) -> Result<(), SceneError> {
-        self.actuator()?;
+        // The design, whatever the films' shape.
+        Actuator::new(self.geometry()?, self.material()?).map_err(dynamics_error)?;
+        if self.actuator.shape == FilmShape::Membrane {
+            self.membrane_actuator()?;
+        }
         self.branches()?;
         if self.actuator.mass.is_some() {
             self.mass("")?;
@@ -301,6 +227,7 @@ impl Scene {
             actuator: ActuatorTable {
                 geometry: Geometry::paper().into(),
                 mass: Some(0.01516),
+                shape: FilmShape::Cone,
             },
             material: MaterialTable {
                 preset: Some("oppo-band-8003".into()),
@@ -397,7 +324,41 @@ impl Scene {
 
     /// The actuator: geometry and material. A static analysis needs no more.
     pub fn actuator(&self) -> Result<Actuator, SceneError> {
+        self.cone_only()?;
         Actuator::new(self.geometry()?, self.material()?).map_err(dynamics_error)
+    }
+
+    /// `actuator.shape`.
+    #[must_use]
+    pub fn shape(&self) -> FilmShape {
+        self.actuator.shape
+    }
+
+    /// Refuses a membrane scene, naming `actuator.shape`: what the cone's force law
+    /// (`Actuator`) answers, the membrane does not yet.
+    pub(crate) fn cone_only(&self) -> Result<(), SceneError> {
+        match self.actuator.shape {
+            FilmShape::Cone => Ok(()),
+            FilmShape::Membrane => Err(SceneError::invalid(
+                "actuator.shape",
+                "\"membrane\"",
+                "\"cone\" for this analysis: the membrane shape answers the static-curve and natural-frequency studies so far (issue 33)",
+            )),
+        }
+    }
+
+    /// The actuator with both films as membranes (whatever `actuator.shape` says). A
+    /// viscoelastic film is refused, naming `actuator.shape`: its internal states would vary
+    /// along the meridian.
+    pub fn membrane_actuator(&self) -> Result<MembraneActuator, SceneError> {
+        if self.is_viscous() {
+            return Err(SceneError::invalid(
+                "actuator.shape",
+                "\"membrane\"",
+                "\"cone\" for a viscoelastic film ([[material.branch]]): a membrane's branches would vary along its meridian",
+            ));
+        }
+        MembraneActuator::new(&self.geometry()?, &self.material()?).map_err(membrane_error)
     }
 
     /// The damping law of `[damping]`: exactly one of `coefficient` and `polynomial`.
