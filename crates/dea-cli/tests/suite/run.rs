@@ -445,6 +445,7 @@ fn example_scenes_reproduce_their_committed_runs() {
         "design",
         "vhb-4910-viscoelastic",
         "paper-viscoelastic",
+        "paper-membrane",
     ] {
         let out = tmp.path().join(name);
         let r = Command::new(env!("CARGO_BIN_EXE_dea"))
