@@ -16,7 +16,7 @@ use crate::charts::{ChartError, Charts, KV, MM, ok_points};
 use crate::plot::Series;
 use crate::scene::Scene;
 use crate::summary::{count_err, failed, tally};
-use crate::tables::{Table, cells, number, status};
+use crate::tables::{Table, number, point_rows};
 
 /// The keys of an `envelope` study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -89,18 +89,13 @@ impl Kind for Envelope {
             name,
             &["frequency", "amplitude_limit", "limit", "stroke", "status"],
         );
-        for (f, p) in &outcome.points {
-            let mut row = vec![number(*f)];
-            row.extend(cells(p, 3, |p| {
-                vec![
-                    number(p.amplitude_limit),
-                    p.limit.name().into(),
-                    number(p.stroke),
-                ]
-            }));
-            row.push(status(p));
-            t.rows.push(row);
-        }
+        point_rows(&mut t, &outcome.points, 3, |p| {
+            vec![
+                number(p.amplitude_limit),
+                p.limit.name().into(),
+                number(p.stroke),
+            ]
+        });
         vec![t]
     }
 

@@ -16,7 +16,7 @@ use crate::charts::{ChartError, Charts, KV, ok_points};
 use crate::plot::Series;
 use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed};
-use crate::tables::{Table, cells, number, status};
+use crate::tables::{Table, number, point_rows};
 use crate::values::Values;
 
 /// The keys of a `natural-frequency` study.
@@ -132,14 +132,9 @@ impl Kind for NaturalFrequency {
 
     fn tables(outcome: &NaturalFrequencyOutcome, name: &str) -> Vec<Table> {
         let mut t = Table::new(name, &["bias", "frequency", "position", "status"]);
-        for (b, n) in &outcome.points {
-            let mut row = vec![number(*b)];
-            row.extend(cells(n, 2, |n| {
-                vec![number(n.frequency), number(n.position)]
-            }));
-            row.push(status(n));
-            t.rows.push(row);
-        }
+        point_rows(&mut t, &outcome.points, 2, |n| {
+            vec![number(n.frequency), number(n.position)]
+        });
         vec![t]
     }
 

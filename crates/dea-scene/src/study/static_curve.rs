@@ -19,7 +19,7 @@ use crate::charts::{ChartError, Charts, KV, MM, ok_points};
 use crate::plot::{Mark, Series};
 use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed, failure_json};
-use crate::tables::{Table, cells, number, status};
+use crate::tables::{Table, number, point_rows};
 use crate::values::Values;
 
 /// The keys of a `static-curve` study.
@@ -277,21 +277,16 @@ fn cone_table(c: &ConeCurve, name: &str) -> Table {
             "status",
         ],
     );
-    for (v, e) in &c.points {
-        let mut row = vec![number(*v)];
-        row.extend(cells(e, 6, |e| {
-            vec![
-                number(e.position),
-                number(e.displacement),
-                number(e.active_radial_stretch),
-                number(e.passive_radial_stretch),
-                number(e.stiffness),
-                e.stable.to_string(),
-            ]
-        }));
-        row.push(status(e));
-        t.rows.push(row);
-    }
+    point_rows(&mut t, &c.points, 6, |e| {
+        vec![
+            number(e.position),
+            number(e.displacement),
+            number(e.active_radial_stretch),
+            number(e.passive_radial_stretch),
+            number(e.stiffness),
+            e.stable.to_string(),
+        ]
+    });
     t
 }
 
@@ -311,20 +306,15 @@ fn membrane_table(c: &MembraneCurve, name: &str) -> Table {
             "status",
         ],
     );
-    for (v, e) in &c.points {
-        let mut row = vec![number(*v)];
-        row.extend(cells(e, 6, |e| {
-            vec![
-                number(e.position),
-                number(e.displacement),
-                number(e.stiffness),
-                (e.stiffness > 0.0).to_string(),
-                number(e.least_stress),
-                number(e.breakdown_ratio),
-            ]
-        }));
-        row.push(status(e));
-        t.rows.push(row);
-    }
+    point_rows(&mut t, &c.points, 6, |e| {
+        vec![
+            number(e.position),
+            number(e.displacement),
+            number(e.stiffness),
+            (e.stiffness > 0.0).to_string(),
+            number(e.least_stress),
+            number(e.breakdown_ratio),
+        ]
+    });
     t
 }

@@ -88,3 +88,19 @@ pub(crate) fn status<T>(a: &Answer<T>) -> String {
 pub(crate) fn cells<T>(a: &Answer<T>, n: usize, f: impl Fn(&T) -> Vec<String>) -> Vec<String> {
     a.as_ref().map_or_else(|_| vec![String::new(); n], f)
 }
+
+/// One row a point: its abscissa, then `n` cells of its answer (`cells`, or as many empty
+/// ones), then its status; the table's columns are those three parts.
+pub(crate) fn point_rows<T>(
+    t: &mut Table,
+    points: &[(f64, Answer<T>)],
+    n: usize,
+    cells_of: impl Fn(&T) -> Vec<String>,
+) {
+    for (x, a) in points {
+        let mut row = vec![number(*x)];
+        row.extend(cells(a, n, &cells_of));
+        row.push(status(a));
+        t.rows.push(row);
+    }
+}
