@@ -62,19 +62,20 @@ proptest! {
             (phi, m.loss_of_tension_voltage(h0, c.radial_stretch, c.hoop_stretch).unwrap(),
              m.breakdown_voltage(h0, c.radial_stretch, c.hoop_stretch).unwrap())
         };
+        // The holding voltage can be compared with the critical ones unless the crossing lies
+        // within the first millionth of the path. There Φ² = −r0/r1 is ill-conditioned: r0 is
+        // the difference of the two films' nearly equal pulls, whose rounding (about 1e-12 of
+        // each pull, measured) is no longer small next to r0 itself, and Φ jumps by parts per
+        // million between neighbouring D (a draw with its crossing at Φ = 0.016 V had Φ above
+        // the breakdown voltage by 1e-7 just before it).
+        let unresolved = f.position - d0 < 1e-6 * (end - d0);
         // Just before the failure every margin is positive.
         let before = d0 + (f.position - d0) * (1.0 - 1e-6);
-        if f.position > d0 {
+        if f.position > d0 && !unresolved {
             let (phi, lt, eb) = check(before);
             prop_assert!(phi < lt && phi < eb, "{phi} {lt} {eb}");
         }
         let (phi, lt, eb) = check(f.position);
-        // The holding voltage matches the critical one at the crossing, unless the crossing
-        // lies within the first millionth of the path. There Φ² = −r0/r1 is ill-conditioned:
-        // r0 is the difference of the two films' nearly equal pulls, whose rounding (about
-        // 1e-12 of each pull, measured) is no longer small next to r0 itself, and Φ jumps by
-        // parts per million between neighbouring D.
-        let unresolved = f.position - d0 < 1e-6 * (end - d0);
         let close = |crit: f64| unresolved || (crit / phi - 1.0).abs() < 1e-6;
         match f.mode {
             FailureMode::LossOfTension => {
