@@ -66,6 +66,10 @@ mod tables;
 
 pub use tables::{ActuatorTable, DampingTable, DriveTable, FilmShape, MaterialTable};
 
+/// What a membrane scene answers so far, as the refusals of everything else say it.
+pub(crate) const MEMBRANE_ANSWERS: &str =
+    "the membrane shape answers the static-curve and natural-frequency studies so far (issue 33)";
+
 /// A scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -342,7 +346,7 @@ impl Scene {
             FilmShape::Membrane => Err(SceneError::invalid(
                 "actuator.shape",
                 "\"membrane\"",
-                "\"cone\" for this analysis: the membrane shape answers the static-curve and natural-frequency studies so far (issue 33)",
+                format!("\"cone\" for this analysis ({MEMBRANE_ANSWERS})"),
             )),
         }
     }

@@ -7,6 +7,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
+use super::drive::bias;
 use super::limits::{axis, with_value};
 use super::static_curve::displacement;
 use super::{Kind, Tick};
@@ -254,8 +255,7 @@ fn point(plan: &Plan, value: f64) -> Answer<ParameterPoint> {
         None
     };
     let natural_frequency = if wants(Quantity::NaturalFrequency) {
-        let bias = s.drive.and_then(|d| d.bias).unwrap_or(0.0);
-        Some(natural_frequency(&s.oscillator("")?, bias)?.frequency)
+        Some(natural_frequency(&s.oscillator("")?, bias(&s))?.frequency)
     } else {
         None
     };

@@ -133,8 +133,9 @@ pub(super) fn shaped<K: super::Kind>(
         "actuator.shape",
         format!("{:?}", shape.name()),
         format!(
-            "{} for a {name} study (the membrane answers static-curve and natural-frequency so far)",
-            answered.join(" or ")
+            "{} for a {name} study ({})",
+            answered.join(" or "),
+            crate::scene::MEMBRANE_ANSWERS
         ),
     ))
 }
