@@ -1,6 +1,7 @@
 //! The error type of this crate, and the failure mode it reports (here rather than in
 //! `failure`, so that the two modules do not depend on each other).
 
+use dea_dynamics::membrane::MembraneError;
 use dea_dynamics::{DynamicsError, Event};
 use dea_geometry::GeometryError;
 use dea_material::MaterialError;
@@ -27,6 +28,9 @@ pub enum AnalysisError {
     /// The force balance, an ODE run or a fit failed.
     #[error(transparent)]
     Dynamics(DynamicsError),
+    /// A membrane film has no equilibrium of the kind asked for (slack, locked, not converged).
+    #[error(transparent)]
+    Membrane(MembraneError),
     /// A run that the analysis needs whole stopped at an event (the block at a frame, or the
     /// film at loss of tension or breakdown).
     #[error(
@@ -176,6 +180,16 @@ impl From<DynamicsError> for AnalysisError {
             DynamicsError::Geometry(g) => Self::Geometry(g),
             DynamicsError::InvalidParameter(p) => Self::InvalidParameter(p),
             other => Self::Dynamics(other),
+        }
+    }
+}
+
+impl From<MembraneError> for AnalysisError {
+    /// A membrane error, its parameter errors unwrapped.
+    fn from(e: MembraneError) -> Self {
+        match e {
+            MembraneError::Invalid(p) => Self::InvalidParameter(p),
+            other => Self::Membrane(other),
         }
     }
 }

@@ -4,6 +4,8 @@
 
 use serde_json::{Value, json};
 
+use dea_analysis::failure::{Failure, FailureReport};
+
 use crate::answer::Answer;
 
 /// `{ "points": total, "without_answer": bad }`.
@@ -27,10 +29,38 @@ pub(crate) fn tally<S: Into<String>>(labels: impl Iterator<Item = S>) -> Value {
 }
 
 /// A first failure's mode, voltage and displacement, or its error.
-pub(crate) fn failure_json(f: &Answer<dea_analysis::failure::Failure>) -> Value {
+pub(crate) fn failure_json(f: &Answer<Failure>) -> Value {
     match f {
-        Ok(f) => {
-            json!({ "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement })
+        Ok(f) => failure_fields(f),
+        Err(e) => json!({ "error": e.to_string() }),
+    }
+}
+
+/// A failure's mode, voltage and displacement, and where a membrane fails, its `location`.
+pub(crate) fn failure_fields(f: &Failure) -> Value {
+    let mut v =
+        json!({ "mode": f.mode.name(), "voltage": f.voltage, "displacement": f.displacement });
+    if let Some(p) = f.location {
+        v["location"] = json!({ "reference_radius": p.reference_radius, "radius": p.radius });
+    }
+    v
+}
+
+/// Each mode's own first voltage on the static path, null where the path does not meet it.
+pub(crate) fn mode_voltages(r: &FailureReport) -> Value {
+    json!({
+        "loss-of-tension": r.loss_of_tension.map(|f| f.voltage),
+        "electrical-breakdown": r.breakdown.map(|f| f.voltage),
+    })
+}
+
+/// A first failure's fields with each mode's own `voltages`, or its error.
+pub(crate) fn report_json(r: &Answer<FailureReport>) -> Value {
+    match r {
+        Ok(r) => {
+            let mut v = failure_fields(&r.first);
+            v["voltages"] = mode_voltages(r);
+            v
         }
         Err(e) => json!({ "error": e.to_string() }),
     }

@@ -96,7 +96,7 @@ pub fn fig3b(scene: &Scene) -> R<StaticCurve> {
                 ))
             })
             .collect::<R<_>>()?,
-        failure: failure.map_err(FigureError::Point)?,
+        failure: failure.map_err(FigureError::Point)?.first,
     })
 }
 

@@ -367,6 +367,7 @@ impl crate::failure::StaticPath for InstantaneousPath<'_> {
             loss_of_tension,
             breakdown: critical.breakdown,
             stiffness: s.stiffness(phi) + b.d_position,
+            places: None,
         })
     }
 }

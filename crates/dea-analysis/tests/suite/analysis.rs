@@ -193,6 +193,7 @@ fn fold_detector_finds_a_built_fold() {
                 loss_of_tension: 1e9,
                 breakdown: 1e9,
                 stiffness: 100.0 * x.cos(),
+                places: None,
             })
         }
     }

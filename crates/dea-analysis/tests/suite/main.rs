@@ -6,6 +6,7 @@ mod accuracy;
 mod analysis;
 mod continuation;
 mod extremes;
+mod failure;
 mod large_drives;
 mod options;
 mod reference_models;

@@ -101,9 +101,48 @@ fn static_failure_and_natural_frequency() {
     assert_eq!(v["mode"], "electrical-breakdown");
     assert_eq!(v["voltage"].as_f64().unwrap(), f.voltage);
     assert_eq!(v["displacement"].as_f64().unwrap(), f.displacement);
+    // Each mode's own first voltage on the path: the first failure's is its own; the cone's
+    // film is uniform, so no location.
+    assert_eq!(v["voltages"]["electrical-breakdown"], v["voltage"]);
+    assert!(v["voltages"]["loss-of-tension"].as_f64().unwrap() > f.voltage);
+    assert!(v.get("location").is_none());
     let v = json(&dea(&["natural-frequency", path(&p), "--bias", "0"]));
     assert!((v["frequency"].as_f64().unwrap() / 47.28 - 1.0).abs() < 2e-3);
     assert_eq!(v["bias"].as_f64().unwrap(), 0.0);
+}
+
+/// `dea failure` on a membrane scene: the library's membrane path, with the place it fails.
+#[test]
+fn failure_of_a_membrane_names_its_place() {
+    use dea_analysis::failure::{MembranePath, failure_report};
+    use dea_dynamics::membrane::{MembraneActuator, MembraneOptions};
+    let p = scene_file(
+        "membrane.toml",
+        PAPER
+            .replace("[actuator]", "[actuator]\nshape = \"membrane\"")
+            .as_bytes(),
+    );
+    let v = json(&dea(&["failure", path(&p)]));
+    let paper = dea_dynamics::Actuator::paper();
+    let a = MembraneActuator::new(paper.geometry(), paper.material()).unwrap();
+    let path_ = MembranePath::new(&a, MembraneOptions::default()).unwrap();
+    let r = failure_report(&path_, &FailureOptions::default()).unwrap();
+    assert_eq!(v["mode"], r.first.mode.name());
+    assert_eq!(v["voltage"].as_f64().unwrap(), r.first.voltage);
+    let place = r.first.location.unwrap();
+    assert_eq!(
+        v["location"]["reference_radius"].as_f64().unwrap(),
+        place.reference_radius
+    );
+    assert_eq!(v["location"]["radius"].as_f64().unwrap(), place.radius);
+    assert_eq!(
+        v["voltages"]["loss-of-tension"].as_f64().unwrap(),
+        r.loss_of_tension.unwrap().voltage
+    );
+    assert_eq!(
+        v["voltages"]["electrical-breakdown"].as_f64().unwrap(),
+        r.breakdown.unwrap().voltage
+    );
 }
 
 #[test]

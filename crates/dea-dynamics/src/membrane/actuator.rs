@@ -2,13 +2,14 @@
 //! of the paper's cones. The active film (under Φ) is deflected by D, the passive one by
 //! L0 − D; the restoring force on the block is R(D, Φ) = F_a(D, Φ) − F_p(L0 − D, 0), as the
 //! cone's R = M G of Eq. 8, its stiffness ∂R/∂D = k_a(D) + k_p(L0 − D), and its equilibria are
-//! its roots in D.
+//! its roots in D. Its first failure on the static path is `dea_analysis::failure`'s, the walk
+//! written once for both shapes.
 
 use dea_geometry::Geometry;
 use dea_material::Material;
 use dea_numerics::roots::newton_bracketed;
 
-use super::{MembraneEquilibrium, MembraneError, MembraneFilm, MembraneOptions, Place};
+use super::{MembraneEquilibrium, MembraneError, MembraneFilm, MembraneOptions};
 
 /// The push-pull actuator with membrane films.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,29 +17,6 @@ pub struct MembraneActuator {
     active: MembraneFilm,
     passive: MembraneFilm,
     support_length: f64,
-}
-
-/// How a membrane actuator first fails on its static path.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MembraneFailureMode {
-    /// A true stress of the active film reaches zero somewhere on it: it wrinkles there.
-    LossOfTension,
-    /// The field reaches the breakdown law of Eq. 10, applied pointwise, somewhere on the
-    /// active film.
-    ElectricalBreakdown,
-}
-
-/// The first failure of a membrane actuator's static path, from Φ = 0 up.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MembraneFailure {
-    /// The mode.
-    pub mode: MembraneFailureMode,
-    /// The critical voltage, in V.
-    pub voltage: f64,
-    /// The equilibrium there (the last one that holds, within the voltage's tolerance).
-    pub balance: MembraneBalance,
-    /// Where on the active film it fails.
-    pub place: Place,
 }
 
 /// The two films in equilibrium with the block at one position.
@@ -79,6 +57,12 @@ impl MembraneActuator {
             passive: film(geometry.passive_prestretch())?,
             support_length: geometry.support_length(),
         })
+    }
+
+    /// L0, the support length, in m.
+    #[must_use]
+    pub fn support_length(&self) -> f64 {
+        self.support_length
     }
 
     /// The active film.
@@ -129,86 +113,6 @@ impl MembraneActuator {
             stiffness: k,
             active,
             passive,
-        })
-    }
-
-    /// The first failure of the static path: the voltage is raised from 0 in steps of a
-    /// twentieth of the flat active film's breakdown voltage, each equilibrium started from
-    /// the last, until the active film's least true stress falls to zero or its field reaches
-    /// the breakdown law anywhere (`MembraneFilm::local_margins`, 65 points), or the film can
-    /// no longer be taut; the step that crosses is then halved down to 10⁻⁷ of the voltage.
-    ///
-    /// # Errors
-    /// As [`MembraneActuator::equilibrium`] at a voltage below the failure.
-    pub fn first_failure(
-        &self,
-        options: &MembraneOptions,
-    ) -> Result<MembraneFailure, MembraneError> {
-        const POINTS: usize = 65;
-        const MAX_STEPS: usize = 10_000;
-        type Checked = (MembraneBalance, Option<(MembraneFailureMode, Place)>);
-        // Whether the path holds at `voltage`: the balance and, where it has failed, how.
-        let check =
-            |voltage: f64, near: &MembraneBalance| -> Result<Option<Checked>, MembraneError> {
-                let b = match self.equilibrium_near(voltage, options, Some(near)) {
-                    Ok(b) => b,
-                    Err(MembraneError::NoTautMembrane { .. }) => return Ok(None),
-                    Err(e) => return Err(e),
-                };
-                let m = self
-                    .active
-                    .local_margins(&b.active, POINTS, options.tolerance)?;
-                let failed = if m.least_stress <= 0.0 {
-                    Some((MembraneFailureMode::LossOfTension, m.least_stress_at))
-                } else if m.breakdown_ratio >= 1.0 {
-                    Some((MembraneFailureMode::ElectricalBreakdown, m.breakdown_at))
-                } else {
-                    None
-                };
-                Ok(Some((b, failed)))
-            };
-        let step = 0.05 * self.active.flat_breakdown_voltage()?;
-        let mut lo = (0.0, self.equilibrium(0.0, options)?);
-        let mut hi = None;
-        for k in 1..=MAX_STEPS {
-            #[allow(clippy::cast_precision_loss)]
-            let v = step * k as f64;
-            match check(v, &lo.1)? {
-                Some((b, None)) => lo = (v, b),
-                other => {
-                    hi = Some((v, other));
-                    break;
-                }
-            }
-        }
-        let Some(mut hi) = hi else {
-            return Err(MembraneError::NoEquilibrium {
-                voltage: step * 1e4,
-            });
-        };
-        while hi.0 - lo.0 > 1e-7 * hi.0 {
-            let v = 0.5 * (lo.0 + hi.0);
-            match check(v, &lo.1)? {
-                Some((b, None)) => lo = (v, b),
-                other => hi = (v, other),
-            }
-        }
-        // How it failed: as the crossing's end says, or (a film that can no longer be taut)
-        // by loss of tension where the last taut one was least tense.
-        let (mode, place) = match hi.1 {
-            Some((_, Some(how))) => how,
-            _ => {
-                let m = self
-                    .active
-                    .local_margins(&lo.1.active, POINTS, options.tolerance)?;
-                (MembraneFailureMode::LossOfTension, m.least_stress_at)
-            }
-        };
-        Ok(MembraneFailure {
-            mode,
-            voltage: hi.0,
-            balance: lo.1,
-            place,
         })
     }
 

@@ -41,7 +41,7 @@ mod meridian;
 mod newton;
 mod scan;
 
-pub use actuator::{MembraneActuator, MembraneBalance, MembraneFailure, MembraneFailureMode};
+pub use actuator::{MembraneActuator, MembraneBalance};
 use meridian::nominal;
 
 /// Why a membrane has no equilibrium here.
@@ -201,7 +201,7 @@ pub struct MeridianPoint {
 }
 
 /// A place on the film: its radius in the unstretched film and now, in m.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Place {
     /// R.
     pub reference_radius: f64,
@@ -212,7 +212,9 @@ pub struct Place {
 /// How near one equilibrium is to failing anywhere along the meridian: the least true stress
 /// (loss of tension where it reaches zero, in either direction) and the largest ratio of the
 /// true field to the breakdown field E_B (λ1 λ2)^(1−n) of Eq. 10 applied pointwise
-/// (breakdown where it reaches one), each with its place.
+/// (breakdown where it reaches one), each with its place; and the same two limits as voltages
+/// at the film's present stretches, the least over the meridian of each point's critical
+/// voltage (as the cone's Eqs. 9–10 are at its uniform stretches).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalMargins {
     /// The least of σ1 and σ2 over the meridian, in Pa.
@@ -223,6 +225,19 @@ pub struct LocalMargins {
     pub breakdown_ratio: f64,
     /// Where it is.
     pub breakdown_at: Place,
+    /// The least over the meridian of the voltage at which a true stress there would reach
+    /// zero at its present stretches, H0/(λ1 λ2) √((min(σ1, σ2) + εE²)/ε), in V (zero where
+    /// a stress is not positive even without the field). It equals Φ exactly where the least
+    /// stress is zero.
+    pub loss_of_tension_voltage: f64,
+    /// Where it is.
+    pub loss_of_tension_voltage_at: Place,
+    /// The least over the meridian of the voltage at which the field there would reach the
+    /// breakdown law at its present stretches, E_B (λ1 λ2)^(1−n) H0/(λ1 λ2), in V: Φ over the
+    /// point's breakdown ratio, so it equals Φ exactly where the largest ratio is one.
+    pub breakdown_voltage: f64,
+    /// Where it is.
+    pub breakdown_voltage_at: Place,
 }
 
 /// One film between the block's rim (radius A) and the frame (radius B).

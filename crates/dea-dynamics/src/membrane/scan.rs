@@ -67,26 +67,51 @@ impl MembraneFilm {
     ) -> Result<LocalMargins, MembraneError> {
         let p = self.profile(equilibrium, points.max(3), tolerance)?;
         let stress = |q: &MeridianPoint| q.stress_1.min(q.stress_2);
-        let ratio = |q: &MeridianPoint| -> Result<f64, MembraneError> {
-            let critical = self
-                .breakdown
-                .critical_field(q.stretch_1, q.stretch_2)
-                .map_err(|e| MembraneError::NoTautMembrane {
-                    deflection: equilibrium.deflection,
-                    voltage: equilibrium.voltage,
-                    reason: Slack::Material(e),
-                })?;
-            Ok(q.field.abs() / critical)
-        };
+        // H0/(λ1 λ2): a point's voltage over its field.
+        let gap = |q: &MeridianPoint| self.thickness / (q.stretch_1 * q.stretch_2);
+        let eps = self.permittivity;
+        let critical_fields: Vec<f64> = p
+            .iter()
+            .map(|q| {
+                self.breakdown
+                    .critical_field(q.stretch_1, q.stretch_2)
+                    .map_err(|e| MembraneError::NoTautMembrane {
+                        deflection: equilibrium.deflection,
+                        voltage: equilibrium.voltage,
+                        reason: Slack::Material(e),
+                    })
+            })
+            .collect::<Result<_, _>>()?;
         let stresses: Vec<f64> = p.iter().map(stress).collect();
-        let ratios: Vec<f64> = p.iter().map(ratio).collect::<Result<_, _>>()?;
+        let ratios: Vec<f64> = p
+            .iter()
+            .zip(&critical_fields)
+            .map(|(q, e)| q.field.abs() / e)
+            .collect();
+        let slack_voltages: Vec<f64> = p
+            .iter()
+            .map(|q| gap(q) * ((stress(q) + eps * q.field * q.field).max(0.0) / eps).sqrt())
+            .collect();
+        let breakdown_voltages: Vec<f64> = p
+            .iter()
+            .zip(&critical_fields)
+            .map(|(q, e)| e * gap(q))
+            .collect();
         let (least_stress, least_stress_at) = extremum(&p, &stresses, |a, b| a < b);
         let (breakdown_ratio, breakdown_at) = extremum(&p, &ratios, |a, b| a > b);
+        let (loss_of_tension_voltage, loss_of_tension_voltage_at) =
+            extremum(&p, &slack_voltages, |a, b| a < b);
+        let (breakdown_voltage, breakdown_voltage_at) =
+            extremum(&p, &breakdown_voltages, |a, b| a < b);
         Ok(LocalMargins {
             least_stress,
             least_stress_at,
             breakdown_ratio,
             breakdown_at,
+            loss_of_tension_voltage,
+            loss_of_tension_voltage_at,
+            breakdown_voltage,
+            breakdown_voltage_at,
         })
     }
 }

@@ -243,8 +243,9 @@ fn at_rest_the_membrane_is_stiffer_than_the_cone_by_the_logarithmic_factor() {
     }
 }
 
-/// The local margins (least stress, largest breakdown ratio, each with its place) are the
-/// extremes of a fine scan of the meridian, found from a coarse one.
+/// The local margins (least stress, largest breakdown ratio, each with its place, and the two
+/// critical voltages at the film's stretches) are the extremes of a fine scan of the meridian,
+/// found from a coarse one.
 #[test]
 fn local_margins_are_the_extremes_of_the_meridian() {
     let m = material();
@@ -256,6 +257,9 @@ fn local_margins_are_the_extremes_of_the_meridian() {
         let fine = film.profile(&e, 4001, options.tolerance).unwrap();
         let (mut least, mut least_at) = (f64::INFINITY, 0.0);
         let (mut ratio, mut ratio_at) = (0.0_f64, 0.0);
+        // The critical voltages at each point's stretches: Eq. 10's breakdown voltage, and the
+        // voltage whose Maxwell stress ε (Φ λ1 λ2/H0)² equals the least stress without a field.
+        let (mut breakdown, mut slack) = (f64::INFINITY, f64::INFINITY);
         for p in &fine {
             let s = p.stress_1.min(p.stress_2);
             if s < least {
@@ -269,7 +273,20 @@ fn local_margins_are_the_extremes_of_the_meridian() {
             if r > ratio {
                 (ratio, ratio_at) = (r, p.reference_radius);
             }
+            let b = m.breakdown().voltage(H0, p.stretch_1, p.stretch_2).unwrap();
+            breakdown = breakdown.min(b);
+            let [s1, s2] = m.cauchy_stresses(p.stretch_1, p.stretch_2, 0.0).unwrap();
+            let v = H0 / (p.stretch_1 * p.stretch_2) * (s1.min(s2) / m.permittivity()).sqrt();
+            slack = slack.min(v);
         }
+        assert!(
+            (margins.breakdown_voltage / breakdown - 1.0).abs() < 1e-6,
+            "{margins:?} vs {breakdown}"
+        );
+        assert!(
+            (margins.loss_of_tension_voltage / slack - 1.0).abs() < 1e-6,
+            "{margins:?} vs {slack}"
+        );
         let spacing = (fine[fine.len() - 1].reference_radius - fine[0].reference_radius) / 64.0;
         assert!(
             (margins.least_stress / least - 1.0).abs() < 1e-6,
@@ -316,35 +333,27 @@ fn the_membrane_actuator_rests_at_mid_travel_and_the_voltage_moves_it() {
     }
 }
 
-/// The first failure of the membrane actuator's static path lies where the active film's
-/// local margins cross: just below its voltage the film holds everywhere, just above it does
-/// not (in the mode and near the place reported).
+/// The flat film's critical voltages are the uniform film's: Eq. 10's at λ, and the voltage
+/// whose Maxwell stress equals the pre-stress, from the material's own laws.
 #[test]
-fn the_first_failure_is_where_the_local_margins_cross() {
-    use dea_dynamics::membrane::{MembraneActuator, MembraneFailureMode};
-    use dea_geometry::Geometry;
-    let actuator = MembraneActuator::new(&Geometry::paper(), &material()).unwrap();
+fn the_flat_films_critical_voltages_are_the_uniform_films() {
+    let m = material();
+    let film = paper();
     let options = MembraneOptions::default();
-    let f = actuator.first_failure(&options).unwrap();
-    let margins = |v: f64| {
-        let e = actuator.equilibrium(v, &options).unwrap();
-        actuator
-            .active()
-            .local_margins(&e.active, 65, options.tolerance)
-            .unwrap()
-    };
-    let below = margins(f.voltage * (1.0 - 1e-5));
-    assert!(
-        below.least_stress > 0.0 && below.breakdown_ratio < 1.0,
-        "{below:?}"
-    );
-    let above = margins(f.voltage * (1.0 + 1e-5));
-    match f.mode {
-        MembraneFailureMode::ElectricalBreakdown => {
-            assert!(above.breakdown_ratio >= 1.0, "{above:?}");
-            assert!((above.breakdown_at.reference_radius - f.place.reference_radius).abs() < 1e-4);
-        }
-        MembraneFailureMode::LossOfTension => assert!(above.least_stress <= 0.0, "{above:?}"),
+    let l = 1.5;
+    let [s, _] = m.cauchy_stresses(l, l, 0.0).unwrap();
+    let slack = H0 / (l * l) * (s / m.permittivity()).sqrt();
+    let breakdown = m.breakdown().voltage(H0, l, l).unwrap();
+    for voltage in [0.0, 3000.0] {
+        let e = film.solve(0.0, voltage, &options, None).unwrap();
+        let c = film.local_margins(&e, 9, options.tolerance).unwrap();
+        assert!(
+            (c.breakdown_voltage / breakdown - 1.0).abs() < 1e-12,
+            "{c:?}"
+        );
+        assert!(
+            (c.loss_of_tension_voltage / slack - 1.0).abs() < 1e-12,
+            "{c:?}"
+        );
     }
-    assert!((f.balance.voltage / f.voltage - 1.0).abs() < 1e-6);
 }

@@ -5,7 +5,7 @@
 use dea_analysis::accuracy::simulate_to_tolerance;
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
-use dea_analysis::failure::{FailureOptions, failure as failure_of};
+use dea_analysis::failure::{ActuatorPath, FailureOptions, MembranePath, failure_report};
 use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
@@ -16,11 +16,14 @@ use dea_analysis::spectrum::{Sweep, SweepOptions, swept_sine};
 use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_analysis::traced::response_through_folds;
 use dea_dynamics::SineVoltages;
+use dea_dynamics::membrane::MembraneOptions;
 use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
 
 use super::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use super::{AskError, Output};
 use crate::Scene;
+use crate::scene::FilmShape;
+use crate::summary::{failure_fields, mode_voltages};
 
 /// `dea equilibrium`: the static equilibrium at `voltage` (V).
 pub fn equilibrium(scene: &Scene, voltage: f64) -> Result<Output, AskError> {
@@ -49,23 +52,28 @@ pub fn static_curve(scene: &Scene, voltages: &[f64]) -> Result<Output, AskError>
     })
 }
 
-/// `dea failure`: the first failure on the static path.
+/// `dea failure`: the first failure on the static path, each mode's own first voltage on it,
+/// and on a membrane the place where it fails.
 pub fn failure(scene: &Scene) -> Result<Output, AskError> {
-    let a = scene.actuator()?;
-    let f = failure_of(&a, &FailureOptions::default())?;
-    let mut json = serde_json::json!({
-        "mode": f.mode.name(),
-        "voltage": f.voltage,
-        "displacement": f.displacement,
-        "position": f.position,
-    });
+    let options = FailureOptions::default();
+    let report = match scene.shape() {
+        FilmShape::Cone => failure_report(&ActuatorPath(&scene.actuator()?), &options)?,
+        FilmShape::Membrane => {
+            let a = scene.membrane_actuator()?;
+            failure_report(
+                &MembranePath::new(&a, MembraneOptions::default())?,
+                &options,
+            )?
+        }
+    };
+    let f = report.first;
+    let mut json = failure_fields(&f);
+    json["position"] = f.position.into();
+    json["voltages"] = mode_voltages(&report);
     // A viscoelastic film: the fields above are the relaxed (long-time) film's; a voltage
     // applied faster than the branches relax meets the instantaneous one.
     if scene.is_viscous() {
-        let i = dea_analysis::viscous::instantaneous_failure(
-            &scene.viscous_actuator()?,
-            &FailureOptions::default(),
-        )?;
+        let i = dea_analysis::viscous::instantaneous_failure(&scene.viscous_actuator()?, &options)?;
         json["instantaneous"] = serde_json::json!({
             "mode": i.mode.name(),
             "voltage": i.voltage,

@@ -3,10 +3,12 @@
 //! scene's curve (`actuator.shape = "membrane"`) has the films' local margins at each point
 //! and the first failure where they cross, with its place.
 
-use dea_analysis::failure::{Failure, FailureOptions, failure};
+use dea_analysis::failure::{
+    ActuatorPath, FailureOptions, FailureReport, MembranePath, failure_report,
+};
 use dea_analysis::statics::{Equilibrium, EquilibriumOptions, equilibrium};
 use dea_dynamics::Actuator;
-use dea_dynamics::membrane::{MembraneActuator, MembraneFailure, MembraneOptions};
+use dea_dynamics::membrane::{MembraneActuator, MembraneOptions};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
@@ -18,7 +20,7 @@ use crate::answer::{Answer, PointError};
 use crate::charts::{ChartError, Charts, KV, MM, ok_points};
 use crate::plot::{Mark, Series};
 use crate::scene::{FilmShape, Scene};
-use crate::summary::{count_err, failed, failure_json};
+use crate::summary::{count_err, failed, report_json};
 use crate::tables::{Table, number, point_rows};
 use crate::values::Values;
 
@@ -46,8 +48,8 @@ pub struct ConeCurve {
     pub reference_position: f64,
     /// Each voltage with its equilibrium.
     pub points: Vec<(f64, Answer<Equilibrium>)>,
-    /// The first failure on the static path.
-    pub failure: Answer<Failure>,
+    /// The first failure on the static path, and each mode's own first voltage on it.
+    pub failure: Answer<FailureReport>,
 }
 
 /// One equilibrium of a membrane actuator, with the active film's local margins.
@@ -72,8 +74,9 @@ pub struct MembraneCurve {
     pub reference_position: f64,
     /// Each voltage with its equilibrium.
     pub points: Vec<(f64, Answer<MembranePoint>)>,
-    /// The first failure on the static path, with its place.
-    pub failure: Answer<MembraneFailure>,
+    /// The first failure on the static path, with its place, and each mode's own first
+    /// voltage on it.
+    pub failure: Answer<FailureReport>,
 }
 
 /// A static curve, checked.
@@ -144,7 +147,8 @@ impl Kind for StaticCurve {
                         (v, p)
                     })
                     .collect();
-                let f = failure(actuator, &FailureOptions::default()).map_err(PointError::from);
+                let f = failure_report(&ActuatorPath(actuator), &FailureOptions::default())
+                    .map_err(PointError::from);
                 tick(1);
                 StaticCurveOutcome::Cone(ConeCurve {
                     reference_position: actuator.reference_position(),
@@ -163,7 +167,9 @@ impl Kind for StaticCurve {
                         (v, p)
                     })
                     .collect();
-                let f = actuator.first_failure(&options).map_err(PointError::from);
+                let f = MembranePath::new(actuator, options)
+                    .and_then(|path| failure_report(&path, &FailureOptions::default()))
+                    .map_err(PointError::from);
                 tick(1);
                 StaticCurveOutcome::Membrane(MembraneCurve {
                     reference_position: d0,
@@ -191,20 +197,17 @@ impl Kind for StaticCurve {
                 c.failure
                     .as_ref()
                     .ok()
-                    .map(|f| (f.mode.name(), f.voltage, f.displacement)),
+                    .map(|f| (f.first.mode.name(), f.first.voltage, f.first.displacement)),
             ),
             StaticCurveOutcome::Membrane(c) => (
                 vec![Series::line(
                     "static equilibrium (membranes)",
                     ok_points(&c.points, |v, e| (v * KV, e.displacement * MM)),
                 )],
-                c.failure.as_ref().ok().map(|f| {
-                    (
-                        membrane_mode(f),
-                        f.voltage,
-                        f.balance.position - c.reference_position,
-                    )
-                }),
+                c.failure
+                    .as_ref()
+                    .ok()
+                    .map(|f| (f.first.mode.name(), f.first.voltage, f.first.displacement)),
             ),
         };
         if let Some((mode, voltage, displacement)) = failed {
@@ -224,42 +227,20 @@ impl Kind for StaticCurve {
                 let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
                 json!({
                     "reference_position": c.reference_position,
-                    "failure": failure_json(&c.failure),
+                    "failure": report_json(&c.failure),
                     "points": failed(bad, n),
                 })
             }
             StaticCurveOutcome::Membrane(c) => {
                 let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
-                let failure = match &c.failure {
-                    Ok(f) => json!({
-                        "mode": membrane_mode(f),
-                        "voltage": f.voltage,
-                        "displacement": f.balance.position - c.reference_position,
-                        "location": {
-                            "reference_radius": f.place.reference_radius,
-                            "radius": f.place.radius,
-                        },
-                    }),
-                    Err(e) => json!({ "error": e.to_string() }),
-                };
                 json!({
                     "shape": "membrane",
                     "reference_position": c.reference_position,
-                    "failure": failure,
+                    "failure": report_json(&c.failure),
                     "points": failed(bad, n),
                 })
             }
         }
-    }
-}
-
-/// The output name of a membrane failure's mode, as the cone's (`loss-of-tension`,
-/// `electrical-breakdown`).
-fn membrane_mode(f: &MembraneFailure) -> &'static str {
-    use dea_dynamics::membrane::MembraneFailureMode as M;
-    match f.mode {
-        M::LossOfTension => "loss-of-tension",
-        M::ElectricalBreakdown => "electrical-breakdown",
     }
 }
 

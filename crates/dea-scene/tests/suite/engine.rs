@@ -96,7 +96,16 @@ fn static_curve_is_the_library_equilibrium_and_failure() {
             ),
         }
     }
-    assert_eq!(f.unwrap(), failure(&a, &FailureOptions::default()).unwrap());
+    let f = f.unwrap();
+    assert_eq!(f.first, failure(&a, &FailureOptions::default()).unwrap());
+    assert_eq!(
+        f,
+        dea_analysis::failure::failure_report(
+            &dea_analysis::failure::ActuatorPath(&a),
+            &FailureOptions::default()
+        )
+        .unwrap()
+    );
 }
 
 #[test]
@@ -677,7 +686,13 @@ fn a_membrane_scene_is_the_membrane_actuator() {
     let p = points[1].1.as_ref().unwrap();
     assert_eq!(p.position, at3.position);
     assert!((points[0].1.as_ref().unwrap().displacement).abs() < 1e-12);
-    assert_eq!(failure.unwrap(), direct.first_failure(&options).unwrap());
+    let path = dea_analysis::failure::MembranePath::new(&direct, options).unwrap();
+    let report = dea_analysis::failure::failure_report(
+        &path,
+        &dea_analysis::failure::FailureOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(failure.unwrap(), report);
     let Outcome::NaturalFrequency(NaturalFrequencyOutcome { points }) =
         run("kind = \"natural-frequency\"\nbiases = [0.0]")
     else {

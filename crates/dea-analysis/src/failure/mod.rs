@@ -10,9 +10,18 @@
 //! or the Gent lock-up first).
 //!
 //! The walk works on any [`StaticPath`], so the fold detector can be tested on a path built to
-//! have one: for this model none was found (see docs/numerics.md).
+//! have one: for this model none was found (see docs/numerics.md). The cone's path is
+//! [`ActuatorPath`], the membrane's [`MembranePath`] (its margins the least over the meridian,
+//! each with its place); one walk serves both.
+//!
+//! [`failure_report`] walks on past the first failure to give each mode's own first voltage
+//! on the path, or none where the mode is not met before the path ends (or can no longer be
+//! followed: a membrane's film that cannot be solved past the first failure).
+
+mod membrane;
 
 use dea_dynamics::Actuator;
+use dea_dynamics::membrane::Place;
 use serde::{Deserialize, Serialize};
 
 use dea_numerics::check;
@@ -21,6 +30,7 @@ use dea_numerics::roots::bisect;
 use crate::error::AnalysisError;
 
 pub use crate::error::FailureMode;
+pub use membrane::MembranePath;
 
 /// The first failure on a static path.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -33,6 +43,23 @@ pub struct Failure {
     pub position: f64,
     /// D − D0 at failure, the largest actuation displacement, in m.
     pub displacement: f64,
+    /// Where on the film it fails, for a path that knows (a membrane's); the cone's film is
+    /// uniform.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub location: Option<Place>,
+}
+
+/// The first failure of a static path and each mode's own first crossing on it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FailureReport {
+    /// The first failure, as [`first_failure`] gives it.
+    pub first: Failure,
+    /// Where the holding voltage first meets the loss-of-tension voltage, if it does.
+    pub loss_of_tension: Option<Failure>,
+    /// Where it first meets the breakdown voltage, if it does.
+    pub breakdown: Option<Failure>,
+    /// Where the path first folds (pull-in), if it does.
+    pub pull_in: Option<Failure>,
 }
 
 /// Options of the failure walk: the trade of speed for accuracy.
@@ -82,6 +109,17 @@ pub struct PathPoint {
     pub breakdown: f64,
     /// The stiffness at that voltage, in N/m: positive on a rising branch of Φ(D).
     pub stiffness: f64,
+    /// Where on the film each critical voltage is met, for a path that knows.
+    pub places: Option<ModePlaces>,
+}
+
+/// Where on a film its two critical voltages are the least.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ModePlaces {
+    /// The loss-of-tension voltage's place.
+    pub loss_of_tension: Place,
+    /// The breakdown voltage's place.
+    pub breakdown: Place,
 }
 
 /// A static path parametrised by the block position.
@@ -111,6 +149,7 @@ impl StaticPath for ActuatorPath<'_> {
             loss_of_tension: critical.loss_of_tension,
             breakdown: critical.breakdown,
             stiffness: s.stiffness(phi),
+            places: None,
         })
     }
 }
@@ -162,7 +201,7 @@ pub fn failure(actuator: &Actuator, options: &FailureOptions) -> Result<Failure,
 /// impl StaticPath for Line {
 ///     fn span(&self) -> (f64, f64) { (0.0, 0.01) }
 ///     fn point(&self, d: f64) -> Result<PathPoint, AnalysisError> {
-///         Ok(PathPoint { voltage: 1e6 * d, loss_of_tension: 1e9, breakdown: 2.5e3, stiffness: 1.0 })
+///         Ok(PathPoint { voltage: 1e6 * d, loss_of_tension: 1e9, breakdown: 2.5e3, stiffness: 1.0, places: None })
 ///     }
 /// }
 /// let f = first_failure(&Line, &FailureOptions::default())?;
@@ -174,6 +213,38 @@ pub fn first_failure(
     path: &impl StaticPath,
     options: &FailureOptions,
 ) -> Result<Failure, AnalysisError> {
+    Ok(walk(path, options, false)?.first)
+}
+
+/// The first failure on any static path and each mode's own first crossing: the walk of
+/// [`first_failure`] goes on to the end of the path. A point that cannot be evaluated after
+/// the first failure ends it there, the modes not yet met left as none.
+///
+/// # Example
+/// ```
+/// use dea_analysis::failure::{failure_report, FailureMode, FailureOptions, ActuatorPath};
+/// use dea_dynamics::Actuator;
+/// let r = failure_report(&ActuatorPath(&Actuator::paper()), &FailureOptions::default())?;
+/// // The paper's film breaks down first; it would lose tension later on the same path.
+/// assert_eq!(r.first.mode, FailureMode::ElectricalBreakdown);
+/// assert_eq!(r.breakdown, Some(r.first));
+/// assert!(r.loss_of_tension.is_none_or(|l| l.position > r.first.position));
+/// # Ok::<(), dea_analysis::AnalysisError>(())
+/// ```
+pub fn failure_report(
+    path: &impl StaticPath,
+    options: &FailureOptions,
+) -> Result<FailureReport, AnalysisError> {
+    walk(path, options, true)
+}
+
+/// The walk of [`first_failure`] (to the first failure) and [`failure_report`] (`all`: to the
+/// end of the path).
+fn walk(
+    path: &impl StaticPath,
+    options: &FailureOptions,
+    all: bool,
+) -> Result<FailureReport, AnalysisError> {
     options.validate()?;
     let (start, end) = path.span();
     let steps = options.steps;
@@ -186,49 +257,79 @@ pub fn first_failure(
     } else {
         1.0
     };
-    let failed_at = |position: f64, mode: FailureMode, voltage: f64| Failure {
-        mode,
-        voltage,
-        position,
-        displacement: position - start,
-    };
     // At the crossing the holding voltage equals the critical one. The critical voltage varies
     // slowly with D where the holding voltage may not (it rises as √(D − D0) near D0), so it
     // is the better-conditioned value to report.
-    let critical = |p: &PathPoint, mode: FailureMode| match mode {
-        FailureMode::LossOfTension => p.loss_of_tension,
-        FailureMode::ElectricalBreakdown => p.breakdown,
-        _ => p.voltage,
+    let failed_at = |position: f64, j: usize, p: &PathPoint| Failure {
+        mode: MODES[j],
+        voltage: match MODES[j] {
+            FailureMode::LossOfTension => p.loss_of_tension,
+            FailureMode::ElectricalBreakdown => p.breakdown,
+            _ => p.voltage,
+        },
+        position,
+        displacement: position - start,
+        location: p.places.and_then(|at| match MODES[j] {
+            FailureMode::LossOfTension => Some(at.loss_of_tension),
+            FailureMode::ElectricalBreakdown => Some(at.breakdown),
+            _ => None,
+        }),
     };
+    let mut found: [Option<Failure>; 3] = [None; 3];
     let m0 = margins(&p0, k0);
-    if let Some(j) = m0.iter().position(|&m| m <= 0.0) {
-        return Ok(failed_at(start, MODES[j], critical(&p0, MODES[j])));
+    for (j, &m) in m0.iter().enumerate() {
+        if m <= 0.0 {
+            found[j] = Some(failed_at(start, j, &p0));
+        }
     }
     let mut prev = (start, m0);
     for i in 1..=steps {
+        if found.iter().any(Option::is_some) && !all {
+            break;
+        }
         let d = crate::statics::along(start, end, i, steps);
-        let p = path.point(d)?;
-        let m = margins(&p, k0);
-        if m.iter().any(|&x| x <= 0.0) {
-            // Locate each crossing in this step and keep the earliest.
-            let mut best: Option<(f64, usize)> = None;
+        // Locate each mode's first crossing in this step.
+        let mut step = || -> Result<[f64; 3], AnalysisError> {
+            let m = margins(&path.point(d)?, k0);
             for (j, &mj) in m.iter().enumerate() {
-                if mj <= 0.0 {
+                if mj <= 0.0 && found[j].is_none() {
                     let at = locate(path, k0, j, (prev.0, d), (tol, options.margin_tolerance))?;
-                    if best.is_none_or(|(b, _)| at < b) {
-                        best = Some((at, j));
-                    }
+                    found[j] = Some(failed_at(at, j, &path.point(at)?));
                 }
             }
-            if let Some((at, j)) = best {
-                let p = path.point(at)?;
-                return Ok(failed_at(at, MODES[j], critical(&p, MODES[j])));
+            Ok(m)
+        };
+        match step() {
+            Ok(m) => prev = (d, m),
+            // Past the first failure, a path that can no longer be followed ends the walk.
+            Err(_) if found.iter().any(Option::is_some) => break,
+            Err(e) => return Err(e),
+        }
+    }
+    let first = match found
+        .iter()
+        .flatten()
+        .min_by(|a, b| a.position.total_cmp(&b.position))
+    {
+        Some(f) => *f,
+        None => {
+            let p = path.point(end)?;
+            Failure {
+                mode: FailureMode::None,
+                voltage: p.voltage,
+                position: end,
+                displacement: end - start,
+                location: None,
             }
         }
-        prev = (d, m);
-    }
-    let p = path.point(end)?;
-    Ok(failed_at(end, FailureMode::None, p.voltage))
+    };
+    let [loss_of_tension, breakdown, pull_in] = found;
+    Ok(FailureReport {
+        first,
+        loss_of_tension,
+        breakdown,
+        pull_in,
+    })
 }
 
 /// The position in [lo, hi] where margin j falls to zero, the margin positive at lo and
