@@ -225,10 +225,42 @@ fn membrane(c: &mut Criterion) {
     });
 }
 
+/// The membrane actuator's surrogate (issue 33, item 4) on the paper's design, D from 12 to
+/// 18 mm (D0 = 14 mm) and |Φ| up to 11 kV (its first failure), to 1e-8: one build, and one
+/// evaluation of R and ∂R/∂D. Targets: built in ≤ 100 ms, evaluated in ≤ 150 ns. And the
+/// membrane's first failure on its static path (the walk written once for both shapes).
+fn membrane_surrogate(c: &mut Criterion) {
+    use dea_analysis::failure::{MembranePath, first_failure};
+    use dea_dynamics::membrane::{
+        MembraneActuator, MembraneOptions, MembraneSurrogate, SurrogateDomain,
+    };
+    let paper = Actuator::paper();
+    let a = MembraneActuator::new(paper.geometry(), paper.material()).unwrap();
+    let options = MembraneOptions::default();
+    let domain = SurrogateDomain {
+        positions: (0.012, 0.018),
+        max_voltage: 11e3,
+        tolerance: 1e-8,
+    };
+    c.bench_function("membrane surrogate, build to 1e-8", |b| {
+        b.iter(|| MembraneSurrogate::build(&a, black_box(&domain), &options).unwrap())
+    });
+    let s = MembraneSurrogate::build(&a, &domain, &options).unwrap();
+    c.bench_function("membrane surrogate, one R and dR/dD", |b| {
+        b.iter(|| s.force_unchecked(black_box(0.0145), black_box(2e3)))
+    });
+    c.bench_function("membrane first failure", |b| {
+        b.iter(|| {
+            let path = MembranePath::new(&a, options).unwrap();
+            first_failure(&path, &FailureOptions::default()).unwrap()
+        })
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
-    targets = statics, dynamics, membrane
+    targets = statics, dynamics, membrane, membrane_surrogate
 }
 criterion_group! {
     name = slow;

@@ -7,6 +7,8 @@
 //!   ([`check::positive`], [`check::finite`], [`check::increasing_positive`], ...).
 //! - [`roots`]: scalar searches on a bracket: bisection to a root, Newton's method safeguarded
 //!   by its bracket, and golden-section search for a maximum.
+//! - [`chebyshev`]: Chebyshev series on an interval and a rectangle, interpolated at the
+//!   Lobatto points and evaluated with their derivative (the membrane force's surrogate).
 //! - [`turns`]: the sine of an angle in turns, sin(2π p), reduced exactly in turns (a drive's
 //!   phase at every force evaluation).
 //!
@@ -26,6 +28,7 @@
 //! ## Features
 //! None.
 
+pub mod chebyshev;
 pub mod check;
 mod error;
 pub mod roots;

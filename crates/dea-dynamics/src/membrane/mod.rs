@@ -40,9 +40,11 @@ pub mod actuator;
 mod meridian;
 mod newton;
 mod scan;
+pub mod surrogate;
 
 pub use actuator::{MembraneActuator, MembraneBalance};
 use meridian::nominal;
+pub use surrogate::{MembraneSurrogate, SurrogateDomain};
 
 /// Why a membrane has no equilibrium here.
 #[derive(Debug, Clone, PartialEq, Error)]

@@ -357,3 +357,122 @@ fn the_flat_films_critical_voltages_are_the_uniform_films() {
         );
     }
 }
+
+mod surrogate {
+    use dea_dynamics::membrane::{
+        MembraneActuator, MembraneError, MembraneFilm, MembraneOptions, MembraneSurrogate,
+        SurrogateDomain,
+    };
+    use dea_geometry::{Geometry, GeometryParameters};
+    use proptest::prelude::*;
+
+    use super::material;
+
+    /// The voltage that would make the flat film of `film` slack.
+    fn flat_slack(film: &MembraneFilm) -> f64 {
+        let o = MembraneOptions::default();
+        let flat = film.solve(0.0, 0.0, &o, None).unwrap();
+        film.local_margins(&flat, 9, o.tolerance)
+            .unwrap()
+            .loss_of_tension_voltage
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(6))]
+
+        /// Over random designs, the surrogate built to a tolerance agrees with the direct
+        /// solution to it at random points of its domain (none of them a node), force and
+        /// stiffness, and its own error estimate is within the tolerance.
+        #[test]
+        fn the_surrogate_agrees_with_the_direct_solution(
+            a in 0.008..0.025_f64,
+            ratio in 1.3..3.0_f64,
+            l0 in 0.01..0.04_f64,
+            prestretch in 1.2..2.5_f64,
+            points in proptest::collection::vec((0.0..1.0_f64, 0.0..1.0_f64), 12),
+        ) {
+            let mut p: GeometryParameters = Geometry::paper().into();
+            (p.block_radius, p.frame_radius, p.support_length) = (a, a * ratio, l0);
+            (p.active_prestretch, p.passive_prestretch) = (prestretch, prestretch);
+            let g = Geometry::new(p).unwrap();
+            let actuator = MembraneActuator::new(&g, &material()).unwrap();
+            let o = MembraneOptions::default();
+            let tolerance = 1e-6;
+            let domain = SurrogateDomain {
+                positions: (0.3 * l0, 0.7 * l0),
+                max_voltage: 0.4 * flat_slack(actuator.active()),
+                tolerance,
+            };
+            let s = MembraneSurrogate::build(&actuator, &domain, &o).unwrap();
+            prop_assert!(s.error() <= tolerance, "{s:?}");
+            let mut scale = 0.0_f64;
+            let mut worst = (0.0_f64, 0.0_f64);
+            for (x, y) in points {
+                let d = 0.3 * l0 + 0.4 * l0 * x;
+                let v = domain.max_voltage * y;
+                let b = actuator.balance(d, v, &o, None).unwrap();
+                let (r, k) = s.restoring_force(d, v).unwrap();
+                scale = scale.max(b.active.force.abs());
+                worst.0 = worst.0.max((r - b.restoring_force).abs());
+                worst.1 = worst.1.max(((k - b.stiffness) / b.stiffness).abs());
+            }
+            // The estimate is the worst of 35 points; these are others, so allow it twice.
+            prop_assert!(worst.0 <= 2.0 * tolerance * scale, "force {worst:?} of {scale}");
+            // The stiffness is the series' derivative: one order of the series less accurate.
+            prop_assert!(worst.1 <= 1e-4, "stiffness {worst:?}");
+        }
+    }
+
+    #[test]
+    fn a_bad_domain_is_refused_by_name() {
+        let actuator = MembraneActuator::new(&Geometry::paper(), &material()).unwrap();
+        let o = MembraneOptions::default();
+        let build = |positions, max_voltage, tolerance| {
+            MembraneSurrogate::build(
+                &actuator,
+                &SurrogateDomain {
+                    positions,
+                    max_voltage,
+                    tolerance,
+                },
+                &o,
+            )
+        };
+        let name = |e: MembraneError| match e {
+            MembraneError::Invalid(p) => p.name,
+            other => panic!("{other:?}"),
+        };
+        assert_eq!(
+            name(build((0.0, 0.02), 1e3, 1e-8).unwrap_err()),
+            "positions"
+        );
+        assert_eq!(
+            name(build((0.02, 0.01), 1e3, 1e-8).unwrap_err()),
+            "positions"
+        );
+        assert_eq!(
+            name(build((0.01, 0.03), 1e3, 1e-8).unwrap_err()),
+            "positions"
+        );
+        assert_eq!(
+            name(build((0.01, 0.02), -1.0, 1e-8).unwrap_err()),
+            "max_voltage"
+        );
+        assert_eq!(
+            name(build((0.01, 0.02), 1e3, 0.0).unwrap_err()),
+            "tolerance"
+        );
+        // A domain whose films cannot all be taut: the film's own refusal, with its D and Φ.
+        let e = build((0.01, 0.02), 60e3, 1e-6).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                MembraneError::NoTautMembrane { .. } | MembraneError::NotConverged { .. }
+            ),
+            "{e:?}"
+        );
+        let s = build((0.012, 0.016), 5e3, 1e-6).unwrap();
+        assert_eq!(name(s.restoring_force(0.017, 0.0).unwrap_err()), "position");
+        assert_eq!(name(s.restoring_force(0.014, 6e3).unwrap_err()), "voltage");
+    }
+}
