@@ -99,10 +99,24 @@ pub enum DynamicsError {
         /// What diffsol reported.
         message: String,
     },
+    /// A membrane film could not be solved, or its surrogate not built or asked outside its
+    /// domain.
+    #[error(transparent)]
+    Membrane(Box<crate::membrane::MembraneError>),
     /// A least-squares problem has too few points or is singular.
     #[error("ill-posed fit: {reason}")]
     IllPosedFit {
         /// What is wrong.
         reason: String,
     },
+}
+
+impl From<crate::membrane::MembraneError> for DynamicsError {
+    /// A membrane error, its parameter errors unwrapped.
+    fn from(e: crate::membrane::MembraneError) -> Self {
+        match e {
+            crate::membrane::MembraneError::Invalid(p) => Self::InvalidParameter(p),
+            other => Self::Membrane(Box::new(other)),
+        }
+    }
 }

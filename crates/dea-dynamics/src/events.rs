@@ -4,8 +4,8 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::{Actuator, Events};
-use dea_ode::UNSEEN;
+use crate::Events;
+use crate::films::Films;
 
 /// What stopped a run early.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,33 +47,23 @@ pub(crate) const ROOTS: [EventKind; 4] = [
 /// The value of each root function of [`ROOTS`] with the block at D (`position`, m, which must
 /// lie in the admissible travel for the failure margins) under Φ (`voltage`, V). Events that
 /// `events` does not ask for, and failure margins that cannot be evaluated, stay at 1. With
-/// `screen`, the two failure margins are [`UNSEEN`] where [`Actuator::holds`] shows |Φ| below
-/// both critical voltages by more than round-off: their square root and power (a seventh of
-/// a swept sine's time) are then not needed.
-pub(crate) fn root_values(
-    actuator: &Actuator,
+/// `screen`, the films may give the two failure margins as [`dea_ode::UNSEEN`] where they hold by far
+/// ([`Films::failure_margins`]; the cone's `Actuator::holds`): their square root and power
+/// (a seventh of a swept sine's time) are then not needed.
+pub(crate) fn root_values<F: Films + ?Sized>(
+    films: &F,
     events: Events,
     (position, evaluable): (f64, f64),
     voltage: f64,
     screen: bool,
     g: &mut [f64],
 ) {
-    // (Φ_LT² − Φ², Φ_EB² − Φ²) / Φ_EB², positive while the film holds.
-    let margins = if !events.failure {
-        None
-    } else if screen && actuator.holds(evaluable, voltage) {
-        Some([UNSEEN, UNSEEN])
+    let margins = if events.failure {
+        films.failure_margins(evaluable, voltage, screen)
     } else {
-        actuator.critical_voltages(evaluable).ok().map(|c| {
-            let p2 = voltage * voltage;
-            let s = c.breakdown * c.breakdown;
-            [
-                (c.loss_of_tension * c.loss_of_tension - p2) / s,
-                (c.breakdown * c.breakdown - p2) / s,
-            ]
-        })
+        None
     };
-    let l0 = actuator.geometry().support_length();
+    let l0 = films.support_length();
     for (gi, kind) in g.iter_mut().zip(ROOTS) {
         *gi = match kind {
             EventKind::LowerFrame if events.frames => position / l0,

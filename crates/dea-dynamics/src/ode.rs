@@ -32,6 +32,7 @@ use serde::{Deserialize, Serialize};
 mod own;
 
 use crate::events::ROOTS;
+use crate::films::Films;
 use crate::system::{ForceField, System, Variational};
 use crate::trajectory::Sampler;
 use crate::{
@@ -64,6 +65,22 @@ type Vec64 = NalgebraVec<f64>;
 /// ```
 pub fn simulate(
     model: &Model,
+    drive: &Drive,
+    sampling: &Sampling,
+    options: &SimulationOptions,
+) -> Result<Trajectory, DynamicsError> {
+    // The cone's run is compiled here, with the crate's own inlining, rather than in each
+    // caller's crate: 11 % faster on the Fig. 6 transient (docs/performance.md).
+    simulate_films(model, drive, sampling, options)
+}
+
+/// [`simulate`] for any film model: the paper's cones, or a membrane actuator's films
+/// (`crate::membrane::MembraneFilms`), through the same integrators.
+///
+/// # Errors
+/// As [`simulate`].
+pub fn simulate_films<F: Films + Clone>(
+    model: &Model<F>,
     drive: &Drive,
     sampling: &Sampling,
     options: &SimulationOptions,
@@ -118,6 +135,21 @@ pub fn flow_map(
     duration: f64,
     solver: &SolverOptions,
 ) -> Result<FlowMap, DynamicsError> {
+    flow_map_films(model, drive, start_time, start, duration, solver)
+}
+
+/// [`flow_map`] for any film model.
+///
+/// # Errors
+/// As [`flow_map`].
+pub fn flow_map_films<F: Films + Clone>(
+    model: &Model<F>,
+    drive: &Drive,
+    start_time: f64,
+    start: [f64; 2],
+    duration: f64,
+    solver: &SolverOptions,
+) -> Result<FlowMap, DynamicsError> {
     check::positive("duration", duration)?;
     check_run(model, drive, solver, start_time, start_time + duration)?;
     check::finite("initial position", start[0])?;
@@ -165,16 +197,16 @@ pub struct FlowMap {
     pub stats: RunStats,
 }
 
-pub(crate) fn initial_state(
-    model: &Model,
+pub(crate) fn initial_state<F: Films + Clone>(
+    model: &Model<F>,
     initial: Option<[f64; 2]>,
 ) -> Result<[f64; 2], DynamicsError> {
-    let a = model.actuator();
+    let a = model.films();
     match initial {
         None => Ok([a.reference_position(), 0.0]),
         Some([d, v]) => {
             // The position must be one where the force balance holds.
-            a.split(d)?;
+            a.force_and_stiffness(d, 0.0)?;
             check::finite("initial velocity", v)?;
             Ok([d, v])
         }
@@ -183,8 +215,8 @@ pub(crate) fn initial_state(
 
 /// Validates a run: drive, solver options, and a damping law that the drive can feed and that
 /// stays non-negative over the run.
-pub(crate) fn check_run(
-    model: &Model,
+pub(crate) fn check_run<F: Films + Clone>(
+    model: &Model<F>,
     drive: &Drive,
     solver: &SolverOptions,
     t0: f64,
@@ -370,8 +402,8 @@ fn event_at_start<S: System>(sys: &S, events: Events, t0: f64, x0: &[f64]) -> Op
 }
 
 /// The event `index` at time t with the ODE state (D − D0, Ḋ).
-fn event(
-    field: &ForceField<'_>,
+fn event<F: Films + ?Sized>(
+    field: &ForceField<'_, F>,
     index: usize,
     time: f64,
     displacement: f64,

@@ -8,12 +8,15 @@ use std::cell::Cell;
 use dea_numerics::ParameterError;
 
 use crate::events::root_values;
-use crate::{Drive, DynamicsError, Events, Model};
+use crate::films::Films;
+use crate::{Actuator, Damping, Drive, DynamicsError, Events, Model};
 
-/// The force and stiffness of the actuator at any D, continued linearly past the admissible
+/// The force and stiffness of the films at any D, continued linearly past the admissible
 /// travel, and counting its evaluations; failures are kept to be reported after the step.
-pub(crate) struct ForceField<'a> {
-    pub(crate) model: &'a Model,
+/// Written once for every film model ([`Films`]); the cone's is the default.
+pub(crate) struct ForceField<'a, F: Films + ?Sized = Actuator> {
+    pub(crate) films: &'a F,
+    pub(crate) damping_law: &'a Damping,
     pub(crate) drive: &'a Drive,
     /// The admissible travel, nudged inside where an end is a lock-up.
     pub(crate) inner: (f64, f64),
@@ -33,19 +36,28 @@ pub(crate) struct ForceField<'a> {
     pub(crate) per_mass: f64,
 }
 
-impl<'a> ForceField<'a> {
-    pub(crate) fn new(model: &'a Model, drive: &'a Drive) -> Self {
+impl<'a, F: Films + Clone> ForceField<'a, F> {
+    /// The field of a model's films.
+    pub(crate) fn new(model: &'a Model<F>, drive: &'a Drive) -> Self {
+        ForceField::of(model.films(), model.mass(), model.damping(), drive)
+    }
+}
+
+impl<'a, F: Films + ?Sized> ForceField<'a, F> {
+    /// The field of `films` on a block of `mass` (kg) with the damping law `damping`.
+    pub(crate) fn of(films: &'a F, mass: f64, damping: &'a Damping, drive: &'a Drive) -> Self {
         Self {
-            model,
+            films,
+            damping_law: damping,
             drive,
-            inner: model.actuator().evaluable_travel(),
-            origin: model.actuator().reference_position(),
+            inner: films.evaluable_travel(),
+            origin: films.reference_position(),
             evaluations: Cell::new(0),
             jacobians: Cell::new(0),
             failure: Cell::new(None),
             voltage_at: Cell::new((f64::NAN, f64::NAN)),
             damping_at: Cell::new((f64::NAN, f64::NAN)),
-            per_mass: 1.0 / model.mass(),
+            per_mass: 1.0 / mass,
         }
     }
 
@@ -82,11 +94,8 @@ impl<'a> ForceField<'a> {
             return (0.0, 0.0);
         }
         let clamped = position.clamp(self.inner.0, self.inner.1);
-        match self.model.actuator().split(clamped) {
-            Ok(s) => {
-                let k = s.stiffness(phi);
-                (s.restoring_force(phi) + k * (position - clamped), k)
-            }
+        match self.films.force_and_stiffness(clamped, phi) {
+            Ok((r, k)) => (r + k * (position - clamped), k),
             Err(e) => {
                 self.fail(e);
                 (0.0, 0.0)
@@ -101,7 +110,7 @@ impl<'a> ForceField<'a> {
             return zeta;
         }
         let f = self.drive.frequency(time).unwrap_or(0.0);
-        let zeta = self.model.damping().at_frequency(f);
+        let zeta = self.damping_law.at_frequency(f);
         self.damping_at.set((time, zeta));
         zeta
     }
@@ -117,8 +126,8 @@ impl<'a> ForceField<'a> {
             self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
             return 0.0;
         }
-        match self.model.actuator().force_terms(position) {
-            Ok((r0, r1)) => r0 + phi * phi * r1,
+        match self.films.force(position, phi) {
+            Ok(r) => r,
             Err(e) => {
                 self.fail(e);
                 0.0
@@ -163,27 +172,22 @@ impl<'a> ForceField<'a> {
         let d = self.origin + x[0];
         let phi = if events.failure { self.voltage(t) } else { 0.0 };
         let evaluable = d.clamp(self.inner.0, self.inner.1);
-        root_values(
-            self.model.actuator(),
-            events,
-            (d, evaluable),
-            phi,
-            screen,
-            g,
-        );
+        root_values(self.films, events, (d, evaluable), phi, screen, g);
     }
 }
 
 /// A state-space system that diffsol integrates: the plain (D, Ḋ) system or its variational
 /// extension.
 pub(crate) trait System {
+    /// The film model of the system's force field.
+    type Films: Films + ?Sized;
     const N: usize;
     /// The leading states whose block of the Jacobian holds its whole spectrum
     /// (`dea_ode::Ode::spectral_states`): all of them, or the base system's for a
     /// variational extension, whose Jacobian is block triangular with the base Jacobian on its
     /// diagonal.
     const SPECTRAL_STATES: usize = Self::N;
-    fn field(&self) -> &ForceField<'_>;
+    fn field(&self) -> &ForceField<'_, Self::Films>;
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);
     /// The leading `columns.len() / N` columns of the Jacobian at (x, t), column c (J e_c) in
@@ -204,9 +208,10 @@ pub(crate) trait System {
     }
 }
 
-impl<'a> System for ForceField<'a> {
+impl<F: Films + ?Sized> System for ForceField<'_, F> {
+    type Films = F;
     const N: usize = 2;
-    fn field(&self) -> &ForceField<'_> {
+    fn field(&self) -> &ForceField<'_, F> {
         self
     }
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
@@ -233,12 +238,15 @@ impl<'a> System for ForceField<'a> {
 
 /// The state (D, Ḋ) with the two columns of ∂x/∂x0, six states in all: each column obeys
 /// dY/dt = A(t) Y with A the Jacobian of the plain system.
-pub(crate) struct Variational<'f, 'a>(pub(crate) &'f ForceField<'a>);
+pub(crate) struct Variational<'f, 'a, F: Films + ?Sized = Actuator>(
+    pub(crate) &'f ForceField<'a, F>,
+);
 
-impl System for Variational<'_, '_> {
+impl<F: Films + ?Sized> System for Variational<'_, '_, F> {
+    type Films = F;
     const N: usize = 6;
     const SPECTRAL_STATES: usize = 2;
-    fn field(&self) -> &ForceField<'_> {
+    fn field(&self) -> &ForceField<'_, F> {
         self.0
     }
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {

@@ -37,12 +37,14 @@ use dea_ode::StepError;
 use thiserror::Error;
 
 pub mod actuator;
+mod films;
 mod meridian;
 mod newton;
 mod scan;
 pub mod surrogate;
 
 pub use actuator::{MembraneActuator, MembraneBalance};
+pub use films::MembraneFilms;
 use meridian::nominal;
 pub use surrogate::{MembraneSurrogate, SurrogateDomain};
 

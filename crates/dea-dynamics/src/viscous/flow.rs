@@ -32,7 +32,7 @@ impl<const N: usize, const NV: usize> ViscousVariational<'_, '_, N, NV> {
         let f = v.field;
         let (_, k) = f.force(f.origin + x[0], t);
         let b = v.branches(x)?;
-        let m = f.model.mass();
+        let m = v.viscous.model().mass();
         let mut j = [[0.0; N]; N];
         j[0][1] = 1.0;
         j[1][0] = -(k + b.d_position) / m;
@@ -49,6 +49,7 @@ impl<const N: usize, const NV: usize> ViscousVariational<'_, '_, N, NV> {
 }
 
 impl<const N: usize, const NV: usize> System for ViscousVariational<'_, '_, N, NV> {
+    type Films = crate::Actuator;
     const N: usize = NV;
     const SPECTRAL_STATES: usize = N;
     fn field(&self) -> &ForceField<'_> {

@@ -36,7 +36,7 @@ impl<const N: usize> ViscousField<'_, '_, N> {
     fn product(&self, b: &super::BranchForces, k: f64, z: f64, v: &[f64], y: &mut [f64]) {
         let coupling: f64 = (0..N - 2).map(|i| b.d_internal[i] * v[2 + i]).sum();
         y[0] = v[1];
-        y[1] = -((k + b.d_position) * v[0] + coupling + z * v[1]) / self.field.model.mass();
+        y[1] = -((k + b.d_position) * v[0] + coupling + z * v[1]) / self.viscous.model().mass();
         for i in 0..N - 2 {
             // The pair (i even, i + 1) of one film's branch.
             let first = i - i % 2;
@@ -47,6 +47,7 @@ impl<const N: usize> ViscousField<'_, '_, N> {
 }
 
 impl<const N: usize> System for ViscousField<'_, '_, N> {
+    type Films = crate::Actuator;
     const N: usize = N;
 
     fn field(&self) -> &ForceField<'_> {
@@ -62,7 +63,7 @@ impl<const N: usize> System for ViscousField<'_, '_, N> {
             return;
         };
         y[0] = x[1];
-        y[1] = -(r + b.force + f.damping(t) * x[1]) / f.model.mass();
+        y[1] = -(r + b.force + f.damping(t) * x[1]) / self.viscous.model().mass();
         y[2..N].copy_from_slice(&b.rates[..N - 2]);
     }
 
@@ -112,7 +113,7 @@ impl<const N: usize> System for ViscousField<'_, '_, N> {
         };
         let d = (f.origin + x[0]).clamp(f.inner.0, f.inner.1);
         let phi = f.voltage(t);
-        let a = f.model.actuator();
+        let a = f.films;
         let (Ok(cone), Some(b), Ok(c)) = (
             a.geometry().active_cone(d),
             self.branches(x),

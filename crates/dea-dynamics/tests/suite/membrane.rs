@@ -476,3 +476,151 @@ mod surrogate {
         assert_eq!(name(s.restoring_force(0.014, 6e3).unwrap_err()), "voltage");
     }
 }
+
+/// The block's motion on membrane films, through the same integrators as the cone's.
+mod motion {
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+    use dea_dynamics::{
+        Actuator, Damping, Drive, DynamicsError, Films, Model, Sampling, SimulationOptions,
+        SolverOptions, simulate_films as simulate,
+    };
+
+    const MASS: f64 = 0.01516;
+
+    fn films(max_voltage: f64) -> MembraneFilms {
+        let paper = Actuator::paper();
+        let a = MembraneActuator::new(paper.geometry(), paper.material()).unwrap();
+        MembraneFilms::new(a, max_voltage, 1e-8, MembraneOptions::default()).unwrap()
+    }
+
+    fn tight() -> SimulationOptions {
+        SimulationOptions {
+            solver: SolverOptions {
+                rtol: 1e-10,
+                atol: 1e-14,
+                ..SolverOptions::default()
+            },
+            ..SimulationOptions::default()
+        }
+    }
+
+    /// A small free vibration about the rest position has the period 2π √(M/k), with k the
+    /// direct solution's stiffness at rest (not the surrogate's).
+    #[test]
+    fn a_small_free_vibration_has_the_direct_stiffness_period() {
+        let f = films(1e3);
+        let o = MembraneOptions::default();
+        let rest = f.actuator().equilibrium(0.0, &o).unwrap();
+        let period = std::f64::consts::TAU * (MASS / rest.stiffness).sqrt();
+        let model = Model::new(f, MASS, Damping::Constant(0.0)).unwrap();
+        let d0 = model.films().reference_position();
+        let mut options = tight();
+        options.initial = Some([d0 + 1e-7, 0.0]);
+        let times: Vec<f64> = (0..=4000)
+            .map(|i| 5.0 * period * f64::from(i) / 4000.0)
+            .collect();
+        let run = simulate(
+            &model,
+            &Drive::Constant { voltage: 0.0 },
+            &Sampling::Times(times.clone()),
+            &options,
+        )
+        .unwrap();
+        // Downward crossings of D0, interpolated linearly between samples.
+        let x: Vec<f64> = run.position.iter().map(|d| d - d0).collect();
+        let crossings: Vec<f64> = (1..x.len())
+            .filter(|&i| x[i - 1] > 0.0 && x[i] <= 0.0)
+            .map(|i| times[i - 1] + (times[i] - times[i - 1]) * x[i - 1] / (x[i - 1] - x[i]))
+            .collect();
+        assert!(crossings.len() >= 4, "{crossings:?}");
+        let measured =
+            (crossings[crossings.len() - 1] - crossings[0]) / (crossings.len() - 1) as f64;
+        assert!(
+            (measured / period - 1.0).abs() < 1e-5,
+            "period {measured} s against {period} s"
+        );
+    }
+
+    /// Under a constant voltage with heavy damping the block settles at the direct solution's
+    /// equilibrium.
+    #[test]
+    fn a_damped_run_settles_at_the_direct_equilibrium() {
+        let f = films(3e3);
+        let o = MembraneOptions::default();
+        let expected = f.actuator().equilibrium(3e3, &o).unwrap().position;
+        let model = Model::new(f, MASS, Damping::Constant(5.0)).unwrap();
+        let run = simulate(
+            &model,
+            &Drive::Constant { voltage: 3e3 },
+            &Sampling::Times(vec![0.0, 2.0]),
+            &tight(),
+        )
+        .unwrap();
+        let end = run.position[1];
+        assert!((end - expected).abs() < 1e-9, "{end} against {expected}");
+        assert!((end - model.films().reference_position()) > 1e-4);
+    }
+
+    /// Leaving the surrogate's domain, or a voltage above it, stops the run with an error
+    /// that names the position or the voltage: never an extrapolated force.
+    #[test]
+    fn outside_the_surrogates_domain_is_an_error_by_name() {
+        let model = Model::new(films(2e3), MASS, Damping::Constant(0.0)).unwrap();
+        let d0 = model.films().reference_position();
+        let name = |r: Result<_, DynamicsError>| match r {
+            Err(DynamicsError::InvalidParameter(p)) => p.name,
+            other => panic!("{other:?}"),
+        };
+        let options = SimulationOptions {
+            initial: Some([d0, 30.0]),
+            ..SimulationOptions::default()
+        };
+        let run = simulate(
+            &model,
+            &Drive::Constant { voltage: 0.0 },
+            &Sampling::Times(vec![0.0, 0.01]),
+            &options,
+        );
+        assert_eq!(name(run), "position");
+        let run = simulate(
+            &model,
+            &Drive::Sine {
+                bias: 0.0,
+                amplitude: 3e3,
+                frequency: 24.1,
+            },
+            &Sampling::Times(vec![0.0, 0.05]),
+            &SimulationOptions::default(),
+        );
+        assert_eq!(name(run), "voltage");
+    }
+
+    /// A slow ramp of the voltage: the run stops at the active film's breakdown, where the
+    /// film's own local margin (a direct solve) says the field reaches the law, near the
+    /// static path's first failure (11.09 kV).
+    #[test]
+    fn a_ramp_stops_at_breakdown() {
+        let f = films(12e3);
+        let film = *f.actuator().active();
+        let model = Model::new(f, MASS, Damping::Constant(0.181)).unwrap();
+        let ramp = Drive::Custom(std::sync::Arc::new(|t| 2e4 * t));
+        let run = simulate(
+            &model,
+            &ramp,
+            &Sampling::Times(vec![0.0, 0.59]),
+            &SimulationOptions::default(),
+        )
+        .unwrap();
+        let ev = run.event.unwrap();
+        assert_eq!(
+            ev.kind,
+            dea_dynamics::EventKind::ElectricalBreakdown,
+            "{ev:?}"
+        );
+        let o = MembraneOptions::default();
+        let e = film.solve(ev.position, ev.voltage, &o, None).unwrap();
+        let m = film.local_margins(&e, 65, o.tolerance).unwrap();
+        assert!((m.breakdown_ratio - 1.0).abs() < 1e-6, "{ev:?} {m:?}");
+        assert!((ev.voltage / 11.09e3 - 1.0).abs() < 0.02, "{ev:?}");
+    }
+}
