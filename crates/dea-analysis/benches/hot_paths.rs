@@ -249,6 +249,38 @@ fn membrane_surrogate(c: &mut Criterion) {
     c.bench_function("membrane surrogate, one R and dR/dD", |b| {
         b.iter(|| s.force_unchecked(black_box(0.0145), black_box(2e3)))
     });
+    // The Fig. 6 transient in the membrane shape (2 s at 1 kHz, DOP853 rtol 1e-8 as the
+    // cone's benchmark), its films built once: target within 2x of the cone's.
+    let films = dea_dynamics::membrane::MembraneFilms::new(a, 2e3, 1e-8, options).unwrap();
+    let model = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let fig6 = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
+    let opts = SimulationOptions {
+        solver: SolverOptions {
+            method: Method::Dop853,
+            rtol: 1e-8,
+            atol: 1e-14,
+            ..SolverOptions::default()
+        },
+        ..SimulationOptions::default()
+    };
+    c.bench_function("Fig. 6 transient in the membrane shape, DOP853 rtol 1e-8", |b| {
+        b.iter(|| {
+            dea_dynamics::simulate_films(
+                &model,
+                &fig6,
+                &Sampling::Rate {
+                    rate: 1e3,
+                    duration: 2.0,
+                },
+                &opts,
+            )
+            .unwrap()
+        })
+    });
     c.bench_function("membrane first failure", |b| {
         b.iter(|| {
             let path = MembranePath::new(&a, options).unwrap();

@@ -170,6 +170,7 @@ pub fn fig6(scene: &Scene) -> R<Transient> {
         amplitude,
         frequency: Some(frequency),
         run: TransientRun::Periodic { section, cycle },
+        ..
     }) = run(scene, "fig6")?
     else {
         return Err(wrong("the sine transient of study fig6"));

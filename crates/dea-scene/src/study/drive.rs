@@ -102,7 +102,7 @@ pub(crate) fn steady_scene(
 pub(crate) fn simulation(scene: &Scene) -> Result<SimulationOptions, SceneError> {
     let mut solver = scene.solver()?;
     if let Some(t) = scene.tolerance()? {
-        let l0 = scene.actuator()?.geometry().support_length();
+        let l0 = scene.geometry()?.support_length();
         solver.rtol = 0.5 * t;
         solver.atol = 0.5 * t * l0;
     }

@@ -1,11 +1,18 @@
 //! `transient`: a run from rest at D0 (Fig. 6). Under a sine, also its Poincaré section, the
 //! periodic orbit found by shooting and one sampled cycle of it; under a constant voltage,
-//! the run alone.
+//! the run alone. On a membrane scene (`actuator.shape = "membrane"`) the run alone under
+//! either drive, its force from the membrane's surrogate (built to [`SURROGATE_TOLERANCE`]
+//! on the travel and the drive's voltages), which the summary names with its error; the
+//! section and the orbit are the cone's alone so far.
 
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::poincare::{PoincareOptions, PoincareSection, poincare_section};
 use dea_analysis::shooting::ShootingOptions;
-use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+use dea_dynamics::{
+    Damping, Drive, Films, Model, Sampling, SimulationOptions, Trajectory, simulate,
+    simulate_films,
+};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
@@ -16,11 +23,16 @@ use crate::SceneError;
 use crate::answer::Answer;
 use crate::charts::{ChartError, Charts, MM};
 use crate::plot::{Mark, Series};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::tables::{Table, number};
 
 /// Samples of the periodic orbit's one drawn cycle.
 const CYCLE_SAMPLES: u32 = 200;
+
+/// The membrane's surrogate tolerance in a transient, relative to the largest pull
+/// (`dea_dynamics::membrane::MembraneSurrogate`): at it the series reaches the direct solves'
+/// own accuracy (docs/performance.md).
+pub const SURROGATE_TOLERANCE: f64 = 1e-8;
 
 /// The keys of a `transient` study: the drive (the scene's where not given), and how long and
 /// how finely to record it.
@@ -71,6 +83,19 @@ pub struct TransientOutcome {
     pub frequency: Option<f64>,
     /// The run.
     pub run: TransientRun,
+    /// On a membrane scene, the surrogate the force came from.
+    pub surrogate: Option<SurrogateUsed>,
+}
+
+/// The membrane surrogate a run's force came from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SurrogateUsed {
+    /// The tolerance asked for.
+    pub tolerance: f64,
+    /// Its error at points it was not built from, relative to the largest pull.
+    pub error: f64,
+    /// Its orders: the active film's in D and Φ², the passive film's in D.
+    pub orders: (usize, usize, usize),
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -86,10 +111,23 @@ pub(crate) enum Timing {
     },
 }
 
+/// The films of a transient's plan.
+#[derive(Debug, Clone)]
+pub(crate) enum Motion {
+    Cone(Box<Model>),
+    /// The membrane actuator with its block's mass and damping; its surrogate is built in the
+    /// run, on the drive's voltages.
+    Membrane {
+        actuator: Box<MembraneActuator>,
+        mass: f64,
+        damping: Damping,
+    },
+}
+
 /// A transient, checked.
 #[derive(Debug, Clone)]
 pub(crate) struct Plan {
-    model: Box<Model>,
+    motion: Motion,
     bias: f64,
     amplitude: f64,
     timing: Timing,
@@ -189,14 +227,20 @@ fn whole(x: f64, key: &'static str) -> Result<usize, SceneError> {
 }
 
 /// The section, the orbit by shooting and one sampled cycle of it, under a sine.
-fn periodic_run(plan: &Plan, frequency: f64, periods: usize, spp: usize) -> Answer<TransientRun> {
+fn periodic_run(
+    plan: &Plan,
+    model: &Model,
+    frequency: f64,
+    periods: usize,
+    spp: usize,
+) -> Answer<TransientRun> {
     let forcing = SineForcing::new(Sine {
         bias: plan.bias,
         amplitude: plan.amplitude,
         frequency,
     })?;
     let section = poincare_section(
-        &plan.model,
+        model,
         &forcing,
         &PoincareOptions {
             periods,
@@ -207,7 +251,7 @@ fn periodic_run(plan: &Plan, frequency: f64, periods: usize, spp: usize) -> Answ
     )?;
     let o = &section.orbit;
     let cycle = simulate(
-        &plan.model,
+        model,
         &forcing.to_drive(),
         &Sampling::Times(
             (0..=CYCLE_SAMPLES)
@@ -226,9 +270,73 @@ fn periodic_run(plan: &Plan, frequency: f64, periods: usize, spp: usize) -> Answ
     })
 }
 
+/// The membrane's run alone, under the plan's drive, sampled as its timing asks.
+fn membrane_run(
+    plan: &Plan,
+    actuator: &MembraneActuator,
+    (mass, damping): (f64, &Damping),
+) -> Answer<(TransientRun, SurrogateUsed, f64)> {
+    let max_voltage = (plan.bias.abs() + plan.amplitude.abs()).max(1.0);
+    let films = MembraneFilms::new(
+        *actuator,
+        max_voltage,
+        SURROGATE_TOLERANCE,
+        MembraneOptions::default(),
+    )
+    .map_err(dea_dynamics::DynamicsError::from)
+    .map_err(dea_analysis::AnalysisError::from)?;
+    let used = SurrogateUsed {
+        tolerance: SURROGATE_TOLERANCE,
+        error: films.surrogate().error(),
+        orders: films.surrogate().orders(),
+    };
+    let d0 = films.reference_position();
+    let model = Model::new(films, mass, damping.clone()).map_err(dea_analysis::AnalysisError::from)?;
+    let (drive, sampling) = match plan.timing {
+        Timing::Periodic {
+            frequency,
+            periods,
+            samples_per_period,
+        } => {
+            let forcing = SineForcing::new(Sine {
+                bias: plan.bias,
+                amplitude: plan.amplitude,
+                frequency,
+            })?;
+            #[allow(clippy::cast_precision_loss)]
+            let n = (periods * samples_per_period) as f64;
+            let period = forcing.period();
+            (
+                forcing.to_drive(),
+                Sampling::Rate {
+                    rate: samples_per_period as f64 / period,
+                    duration: period * n / samples_per_period as f64,
+                },
+            )
+        }
+        Timing::Plain {
+            duration,
+            sample_rate,
+        } => (
+            Drive::Constant { voltage: plan.bias },
+            Sampling::Rate {
+                rate: sample_rate,
+                duration,
+            },
+        ),
+    };
+    let t = simulate_films(&model, &drive, &sampling, &plan.simulation)
+        .map_err(dea_analysis::AnalysisError::from)?;
+    if let Some(ev) = t.event {
+        return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
+    }
+    Ok((TransientRun::Plain(t), used, d0))
+}
+
 impl Kind for Transient {
     type Plan = Plan;
     type Outcome = TransientOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
         let s = with_drive(
@@ -239,7 +347,14 @@ impl Kind for Transient {
                 ("frequency", self.frequency),
             ],
         )?;
-        let model = s.model()?;
+        let motion = match s.shape() {
+            FilmShape::Cone => Motion::Cone(Box::new(s.model()?)),
+            FilmShape::Membrane => Motion::Membrane {
+                actuator: Box::new(s.membrane_actuator()?),
+                mass: s.mass("a dynamic analysis needs the block mass")?,
+                damping: s.damping()?,
+            },
+        };
         let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
         let timing = if amplitude == 0.0 {
             self.plain()?
@@ -249,7 +364,7 @@ impl Kind for Transient {
         Ok(Plan {
             bias: bias(&s),
             amplitude,
-            model: Box::new(model),
+            motion,
             timing,
             simulation: simulation(&s)?,
         })
@@ -260,34 +375,47 @@ impl Kind for Transient {
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<TransientOutcome> {
-        let run = match plan.timing {
-            Timing::Periodic {
-                frequency,
-                periods,
-                samples_per_period,
-            } => periodic_run(plan, frequency, periods, samples_per_period)?,
-            Timing::Plain {
-                duration,
-                sample_rate,
+        let (run, surrogate, reference_position) = match &plan.motion {
+            Motion::Membrane {
+                actuator,
+                mass,
+                damping,
             } => {
-                let t = simulate(
-                    &plan.model,
-                    &Drive::Constant { voltage: plan.bias },
-                    &Sampling::Rate {
-                        rate: sample_rate,
+                let (run, used, d0) = membrane_run(plan, actuator, (*mass, damping))?;
+                (run, Some(used), d0)
+            }
+            Motion::Cone(model) => {
+                let run = match plan.timing {
+                    Timing::Periodic {
+                        frequency,
+                        periods,
+                        samples_per_period,
+                    } => periodic_run(plan, model, frequency, periods, samples_per_period)?,
+                    Timing::Plain {
                         duration,
-                    },
-                    &plan.simulation,
-                )?;
-                if let Some(ev) = t.event {
-                    return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
-                }
-                TransientRun::Plain(t)
+                        sample_rate,
+                    } => {
+                        let t = simulate(
+                            model,
+                            &Drive::Constant { voltage: plan.bias },
+                            &Sampling::Rate {
+                                rate: sample_rate,
+                                duration,
+                            },
+                            &plan.simulation,
+                        )?;
+                        if let Some(ev) = t.event {
+                            return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
+                        }
+                        TransientRun::Plain(t)
+                    }
+                };
+                (run, None, model.actuator().reference_position())
             }
         };
         tick(1);
         Ok(TransientOutcome {
-            reference_position: plan.model.actuator().reference_position(),
+            reference_position,
             bias: plan.bias,
             amplitude: plan.amplitude,
             frequency: match plan.timing {
@@ -295,6 +423,7 @@ impl Kind for Transient {
                 Timing::Plain { .. } => None,
             },
             run,
+            surrogate,
         })
     }
 
@@ -406,7 +535,17 @@ impl Kind for Transient {
                 "final_displacement": t.position.last().map(|d| d - d0),
             }),
         };
-        json!({ "bias": outcome.bias, "amplitude": outcome.amplitude,
-                "frequency": outcome.frequency, "orbit": orbit })
+        let mut v = json!({ "bias": outcome.bias, "amplitude": outcome.amplitude,
+                "frequency": outcome.frequency, "orbit": orbit });
+        if let Some(s) = outcome.surrogate {
+            v["shape"] = json!("membrane");
+            v["force"] = json!({
+                "method": "surrogate",
+                "tolerance": s.tolerance,
+                "error": s.error,
+                "orders": [s.orders.0, s.orders.1, s.orders.2],
+            });
+        }
+        v
     }
 }

@@ -701,9 +701,43 @@ fn a_membrane_scene_is_the_membrane_actuator() {
     let rest = direct.equilibrium(0.0, &options).unwrap();
     let expected = (rest.stiffness / 0.01516).sqrt() / std::f64::consts::TAU;
     assert_eq!(points[0].1.as_ref().unwrap().frequency, expected);
+    // The transient is the library's run on the membrane's films, bit for bit, and says
+    // which surrogate its force came from.
+    let Outcome::Transient(t) =
+        run("kind = \"transient\"\nfrequency = 24.1\nperiods = 2\nsamples_per_period = 10")
+    else {
+        panic!("kind")
+    };
+    let TransientRun::Plain(trajectory) = &t.run else {
+        panic!("a membrane's transient is its run alone")
+    };
+    let films = dea_dynamics::membrane::MembraneFilms::new(direct, 2000.0, 1e-8, options).unwrap();
+    let used = t.surrogate.unwrap();
+    assert_eq!(used.error, films.surrogate().error());
+    assert!(used.error <= used.tolerance);
+    let model = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    })
+    .unwrap();
+    let period = forcing.period();
+    let expected = dea_dynamics::simulate_films(
+        &model,
+        &forcing.to_drive(),
+        &dea_dynamics::Sampling::Rate {
+            rate: 10.0 / period,
+            duration: period * 20.0 / 10.0,
+        },
+        &SimulationOptions::default(),
+    )
+    .unwrap();
+    assert_eq!(trajectory.position.len(), 21);
+    assert_eq!(trajectory.position, expected.position);
+    assert_eq!(t.reference_position, rest.position);
     // Refusals name actuator.shape.
-    let s = scene("kind = \"transient\"\nfrequency = 24.1\nperiods = 2\nsamples_per_period = 10")
-        .unwrap();
+    let s = scene("kind = \"envelope\"\nfrequencies = [15.0, 23.0]").unwrap();
     let e = prepare(&s, &s.studies[0]).unwrap_err().to_string();
     assert!(e.contains("actuator.shape"), "{e}");
     let e = Scene::from_toml(&design.replace("[actuator]", "[actuator]\nshape = \"sphere\""))
