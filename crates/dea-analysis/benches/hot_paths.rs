@@ -267,20 +267,23 @@ fn membrane_surrogate(c: &mut Criterion) {
         },
         ..SimulationOptions::default()
     };
-    c.bench_function("Fig. 6 transient in the membrane shape, DOP853 rtol 1e-8", |b| {
-        b.iter(|| {
-            dea_dynamics::simulate_films(
-                &model,
-                &fig6,
-                &Sampling::Rate {
-                    rate: 1e3,
-                    duration: 2.0,
-                },
-                &opts,
-            )
-            .unwrap()
-        })
-    });
+    c.bench_function(
+        "Fig. 6 transient in the membrane shape, DOP853 rtol 1e-8",
+        |b| {
+            b.iter(|| {
+                dea_dynamics::simulate_films(
+                    &model,
+                    &fig6,
+                    &Sampling::Rate {
+                        rate: 1e3,
+                        duration: 2.0,
+                    },
+                    &opts,
+                )
+                .unwrap()
+            })
+        },
+    );
     c.bench_function("membrane first failure", |b| {
         b.iter(|| {
             let path = MembranePath::new(&a, options).unwrap();

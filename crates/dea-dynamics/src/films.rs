@@ -68,13 +68,20 @@ impl Films for Actuator {
         if screen && self.holds(position, voltage) {
             return Some([dea_ode::UNSEEN, dea_ode::UNSEEN]);
         }
-        self.critical_voltages(position).ok().map(|c| {
-            let p2 = voltage * voltage;
-            let s = c.breakdown * c.breakdown;
-            [
-                (c.loss_of_tension * c.loss_of_tension - p2) / s,
-                (c.breakdown * c.breakdown - p2) / s,
-            ]
-        })
+        self.critical_voltages(position)
+            .ok()
+            .map(|c| margins(c.loss_of_tension, c.breakdown, voltage))
     }
+}
+
+/// The two failure margins of [`Films::failure_margins`] from the critical voltages Φ_LT and
+/// Φ_EB (V) at Φ (`voltage`, V): (Φ_LT² − Φ²)/Φ_EB² and (Φ_EB² − Φ²)/Φ_EB².
+#[must_use]
+pub fn margins(loss_of_tension: f64, breakdown: f64, voltage: f64) -> [f64; 2] {
+    let p2 = voltage * voltage;
+    let s = breakdown * breakdown;
+    [
+        (loss_of_tension * loss_of_tension - p2) / s,
+        (breakdown * breakdown - p2) / s,
+    ]
 }

@@ -121,12 +121,10 @@ impl Films for MembraneFilms {
         let m = film
             .local_margins(&e, MERIDIAN_POINTS, self.options.tolerance)
             .ok()?;
-        let (lt, eb, p2) = (
+        Some(crate::films::margins(
             m.loss_of_tension_voltage,
             m.breakdown_voltage,
-            voltage * voltage,
-        );
-        let s = eb * eb;
-        Some([(lt * lt - p2) / s, (eb * eb - p2) / s])
+            voltage,
+        ))
     }
 }

@@ -85,17 +85,15 @@ impl MembraneSurrogate {
         let passive = passive_series(actuator, (lo, hi), domain.tolerance, options, &mut solves)?;
         let (mut nd, mut nu) = (8, 2);
         loop {
-            let values = grid(actuator.active(), (lo, hi), u_range, nd, nu, options)?;
+            let values = grid(actuator.active(), ((lo, hi), u_range), (nd, nu), options)?;
             solves += values.len();
             let scale = values.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
             let active = Series2::interpolate((lo, hi), u_range, nd, nu, &values)?;
             let (error, checked) = check_error(
                 actuator.active(),
                 &active,
-                (lo, hi),
-                u_range,
-                nd,
-                nu,
+                ((lo, hi), u_range),
+                (nd, nu),
                 options,
             )?;
             solves += checked;
@@ -240,21 +238,17 @@ fn passive_series(
     }
 }
 
-/// The active film's pull at the Lobatto grid, row by row in Φ², each row swept up in D from
-/// the last solve.
-fn grid(
+/// The active film's pull at the grid of `ds` × `us` (D and Φ²), row by row in Φ², each row
+/// swept up in D from the last solve, its first started from the row before's first.
+fn pulls(
     film: &MembraneFilm,
-    positions: (f64, f64),
-    u_range: (f64, f64),
-    nd: usize,
-    nu: usize,
+    ds: &[f64],
+    us: &[f64],
     options: &MembraneOptions,
 ) -> Result<Vec<f64>, MembraneError> {
-    let ds = lobatto_points(positions.0, positions.1, nd);
-    let us = lobatto_points(u_range.0, u_range.1, nu);
     let mut values = Vec::with_capacity(ds.len() * us.len());
     let mut row_start: Option<Start> = None;
-    for &u in &us {
+    for &u in us {
         let mut start = row_start;
         for (i, &d) in ds.iter().enumerate() {
             let e = film.solve(d, u.sqrt(), options, start)?;
@@ -268,16 +262,26 @@ fn grid(
     Ok(values)
 }
 
+/// The active film's pull at the Lobatto grid of orders `nd` in D and `nu` in Φ².
+fn grid(
+    film: &MembraneFilm,
+    (positions, u_range): ((f64, f64), (f64, f64)),
+    (nd, nu): (usize, usize),
+    options: &MembraneOptions,
+) -> Result<Vec<f64>, MembraneError> {
+    let ds = lobatto_points(positions.0, positions.1, nd);
+    let us = lobatto_points(u_range.0, u_range.1, nu);
+    pulls(film, &ds, &us, options)
+}
+
 /// The largest |surrogate − direct| of the active film's pull at up to 7 × 5 points it was
 /// not built from: in each direction, Lobatto points of twice the order that are not the
 /// build's (θ = π (m + ½)/n), spread over the interval; and the solves taken.
 fn check_error(
     film: &MembraneFilm,
     series: &Series2,
-    positions: (f64, f64),
-    u_range: (f64, f64),
-    nd: usize,
-    nu: usize,
+    (positions, u_range): ((f64, f64), (f64, f64)),
+    (nd, nu): (usize, usize),
     options: &MembraneOptions,
 ) -> Result<(f64, usize), MembraneError> {
     let between = |(lo, hi): (f64, f64), n: usize, count: usize| -> Vec<f64> {
@@ -296,15 +300,12 @@ fn check_error(
     };
     let ds = between(positions, nd, 7);
     let us = between(u_range, nu, 5);
-    let mut worst = 0.0_f64;
-    let mut start: Option<Start> = None;
-    for &u in &us {
-        for &d in &ds {
-            let e = film.solve(d, u.sqrt(), options, start)?;
-            start = Some(e.start);
-            let (s, _) = series.value_and_slope_x(d, u);
-            worst = worst.max((s - e.force).abs());
-        }
-    }
-    Ok((worst, ds.len() * us.len()))
+    let direct = pulls(film, &ds, &us, options)?;
+    let worst = us
+        .iter()
+        .flat_map(|&u| ds.iter().map(move |&d| (d, u)))
+        .zip(&direct)
+        .map(|((d, u), f)| (series.value_and_slope_x(d, u).0 - f).abs())
+        .fold(0.0_f64, f64::max);
+    Ok((worst, direct.len()))
 }
