@@ -28,7 +28,15 @@ pub struct SolverTable {
     /// The error wanted, relative, instead of rtol and atol.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
+    /// A membrane scene's force surrogate in dynamics: its error wanted, relative to the
+    /// largest pull on its domain (1e-12 to 1e-2; by default 1e-8, where it reaches the direct
+    /// solves' own accuracy).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub surrogate_tolerance: Option<f64>,
 }
+
+/// The membrane surrogate's tolerance where a scene does not give one.
+pub(crate) const SURROGATE_TOLERANCE: f64 = 1e-8;
 
 impl SolverTable {
     /// The solver options: the table's fields over the defaults.
@@ -45,6 +53,23 @@ impl SolverTable {
 }
 
 impl Scene {
+    /// `solver.surrogate_tolerance`, or 1e-8 where not given: from 1e-12 to 1e-2.
+    pub fn surrogate_tolerance(&self) -> Result<f64, SceneError> {
+        let t = self
+            .solver
+            .and_then(|s| s.surrogate_tolerance)
+            .unwrap_or(SURROGATE_TOLERANCE);
+        if (1e-12..=1e-2).contains(&t) {
+            Ok(t)
+        } else {
+            Err(SceneError::invalid(
+                "solver.surrogate_tolerance",
+                t,
+                "a relative error from 1e-12 to 1e-2",
+            ))
+        }
+    }
+
     /// `solver.tolerance`, if given: finite, positive, below 1, and not beside rtol or atol.
     pub fn tolerance(&self) -> Result<Option<f64>, SceneError> {
         let table = self.solver.unwrap_or_default();

@@ -736,6 +736,29 @@ fn a_membrane_scene_is_the_membrane_actuator() {
     assert_eq!(trajectory.position.len(), 21);
     assert_eq!(trajectory.position, expected.position);
     assert_eq!(t.reference_position, rest.position);
+    // solver.surrogate_tolerance chooses the surrogate's tolerance, and a bad one is refused
+    // by its key.
+    let transient = "[[study]]\nname = \"s\"\nkind = \"transient\"\nfrequency = 24.1\nperiods = 2\nsamples_per_period = 10";
+    let with = |t: &str| {
+        Scene::from_toml(&format!(
+            "{membrane}\n[solver]\nsurrogate_tolerance = {t}\n{transient}"
+        ))
+    };
+    let s = with("1e-6").unwrap();
+    let Outcome::Transient(t) = prepare(&s, &s.studies[0])
+        .unwrap()
+        .run(&|_| {})
+        .unwrap()
+        .outcome
+    else {
+        panic!("kind")
+    };
+    let used = t.surrogate.unwrap();
+    assert_eq!(used.tolerance, 1e-6);
+    assert!(used.error <= 1e-6);
+    let s = with("0.5").unwrap();
+    let e = prepare(&s, &s.studies[0]).unwrap_err().to_string();
+    assert!(e.contains("solver.surrogate_tolerance"), "{e}");
     // Refusals name actuator.shape.
     let s = scene("kind = \"envelope\"\nfrequencies = [15.0, 23.0]").unwrap();
     let e = prepare(&s, &s.studies[0]).unwrap_err().to_string();

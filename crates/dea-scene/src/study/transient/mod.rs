@@ -1,18 +1,15 @@
 //! `transient`: a run from rest at D0 (Fig. 6). Under a sine, also its Poincaré section, the
 //! periodic orbit found by shooting and one sampled cycle of it; under a constant voltage,
 //! the run alone. On a membrane scene (`actuator.shape = "membrane"`) the run alone under
-//! either drive, its force from the membrane's surrogate (built to [`SURROGATE_TOLERANCE`]
-//! on the travel and the drive's voltages), which the summary names with its error; the
-//! section and the orbit are the cone's alone so far.
+//! either drive, its force from the membrane's surrogate (built to
+//! `solver.surrogate_tolerance`, 1e-8 by default, on the travel and the drive's voltages),
+//! which the summary names with its error; the section and the orbit are the cone's alone so
+//! far.
 
 use dea_analysis::forcing::{Sine, SineForcing};
-use dea_analysis::poincare::{PoincareOptions, PoincareSection, poincare_section};
-use dea_analysis::shooting::ShootingOptions;
-use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
-use dea_dynamics::{
-    Damping, Drive, Films, Model, Sampling, SimulationOptions, Trajectory, simulate,
-    simulate_films,
-};
+use dea_analysis::poincare::PoincareSection;
+use dea_dynamics::membrane::MembraneActuator;
+use dea_dynamics::{Damping, Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
@@ -26,13 +23,15 @@ use crate::plot::{Mark, Series};
 use crate::scene::{FilmShape, Scene};
 use crate::tables::{Table, number};
 
+mod membrane;
+mod periodic;
+
+use membrane::membrane_run;
+use periodic::periodic_run;
+
 /// Samples of the periodic orbit's one drawn cycle.
 const CYCLE_SAMPLES: u32 = 200;
 
-/// The membrane's surrogate tolerance in a transient, relative to the largest pull
-/// (`dea_dynamics::membrane::MembraneSurrogate`): at it the series reaches the direct solves'
-/// own accuracy (docs/performance.md).
-pub const SURROGATE_TOLERANCE: f64 = 1e-8;
 
 /// The keys of a `transient` study: the drive (the scene's where not given), and how long and
 /// how finely to record it.
@@ -121,6 +120,7 @@ pub(crate) enum Motion {
         actuator: Box<MembraneActuator>,
         mass: f64,
         damping: Damping,
+        tolerance: f64,
     },
 }
 
@@ -226,113 +226,6 @@ fn whole(x: f64, key: &'static str) -> Result<usize, SceneError> {
     Ok(n as usize)
 }
 
-/// The section, the orbit by shooting and one sampled cycle of it, under a sine.
-fn periodic_run(
-    plan: &Plan,
-    model: &Model,
-    frequency: f64,
-    periods: usize,
-    spp: usize,
-) -> Answer<TransientRun> {
-    let forcing = SineForcing::new(Sine {
-        bias: plan.bias,
-        amplitude: plan.amplitude,
-        frequency,
-    })?;
-    let section = poincare_section(
-        model,
-        &forcing,
-        &PoincareOptions {
-            periods,
-            samples_per_period: spp,
-            simulation: plan.simulation,
-            shooting: ShootingOptions::default(),
-        },
-    )?;
-    let o = &section.orbit;
-    let cycle = simulate(
-        model,
-        &forcing.to_drive(),
-        &Sampling::Times(
-            (0..=CYCLE_SAMPLES)
-                .map(|i| o.period * f64::from(i) / f64::from(CYCLE_SAMPLES))
-                .collect(),
-        ),
-        &SimulationOptions {
-            initial: Some(o.start),
-            solver: ShootingOptions::default().solver,
-            ..SimulationOptions::default()
-        },
-    )?;
-    Ok(TransientRun::Periodic {
-        section: Box::new(section),
-        cycle,
-    })
-}
-
-/// The membrane's run alone, under the plan's drive, sampled as its timing asks.
-fn membrane_run(
-    plan: &Plan,
-    actuator: &MembraneActuator,
-    (mass, damping): (f64, &Damping),
-) -> Answer<(TransientRun, SurrogateUsed, f64)> {
-    let max_voltage = (plan.bias.abs() + plan.amplitude.abs()).max(1.0);
-    let films = MembraneFilms::new(
-        *actuator,
-        max_voltage,
-        SURROGATE_TOLERANCE,
-        MembraneOptions::default(),
-    )
-    .map_err(dea_dynamics::DynamicsError::from)
-    .map_err(dea_analysis::AnalysisError::from)?;
-    let used = SurrogateUsed {
-        tolerance: SURROGATE_TOLERANCE,
-        error: films.surrogate().error(),
-        orders: films.surrogate().orders(),
-    };
-    let d0 = films.reference_position();
-    let model = Model::new(films, mass, damping.clone()).map_err(dea_analysis::AnalysisError::from)?;
-    let (drive, sampling) = match plan.timing {
-        Timing::Periodic {
-            frequency,
-            periods,
-            samples_per_period,
-        } => {
-            let forcing = SineForcing::new(Sine {
-                bias: plan.bias,
-                amplitude: plan.amplitude,
-                frequency,
-            })?;
-            #[allow(clippy::cast_precision_loss)]
-            let n = (periods * samples_per_period) as f64;
-            let period = forcing.period();
-            (
-                forcing.to_drive(),
-                Sampling::Rate {
-                    rate: samples_per_period as f64 / period,
-                    duration: period * n / samples_per_period as f64,
-                },
-            )
-        }
-        Timing::Plain {
-            duration,
-            sample_rate,
-        } => (
-            Drive::Constant { voltage: plan.bias },
-            Sampling::Rate {
-                rate: sample_rate,
-                duration,
-            },
-        ),
-    };
-    let t = simulate_films(&model, &drive, &sampling, &plan.simulation)
-        .map_err(dea_analysis::AnalysisError::from)?;
-    if let Some(ev) = t.event {
-        return Err(dea_analysis::AnalysisError::TransientStopped(ev).into());
-    }
-    Ok((TransientRun::Plain(t), used, d0))
-}
-
 impl Kind for Transient {
     type Plan = Plan;
     type Outcome = TransientOutcome;
@@ -353,6 +246,7 @@ impl Kind for Transient {
                 actuator: Box::new(s.membrane_actuator()?),
                 mass: s.mass("a dynamic analysis needs the block mass")?,
                 damping: s.damping()?,
+                tolerance: s.surrogate_tolerance()?,
             },
         };
         let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
@@ -380,8 +274,9 @@ impl Kind for Transient {
                 actuator,
                 mass,
                 damping,
+                tolerance,
             } => {
-                let (run, used, d0) = membrane_run(plan, actuator, (*mass, damping))?;
+                let (run, used, d0) = membrane_run(plan, actuator, (*mass, damping), *tolerance)?;
                 (run, Some(used), d0)
             }
             Motion::Cone(model) => {
