@@ -88,6 +88,18 @@ pub enum MembraneError {
         /// The last residual, scaled.
         residual: f64,
     },
+    /// The surrogate reached its largest orders before its tolerance.
+    #[error(
+        "the membrane's surrogate did not reach its tolerance at orders {orders_d} in D and {orders_u} in Φ²: error {error:e} of the largest pull"
+    )]
+    SurrogateNotConverged {
+        /// The order in D reached.
+        orders_d: usize,
+        /// The order in Φ² reached (1 for the passive film's series in D alone).
+        orders_u: usize,
+        /// Its error (or last coefficients' size), relative to the largest pull.
+        error: f64,
+    },
     /// The actuator's restoring force does not change sign inside the travel: no position of
     /// the block is in equilibrium under this voltage.
     #[error("no equilibrium of the membrane actuator inside the travel under Φ = {voltage} V")]

@@ -52,7 +52,7 @@ impl MembraneSurrogate {
     /// # Errors
     /// [`MembraneError::Invalid`] naming `positions`, `max_voltage` or `tolerance`; a node's
     /// solve as [`MembraneFilm::solve`] (a slack film inside the domain);
-    /// [`MembraneError::NotConverged`] where the orders reach their limits before the
+    /// [`MembraneError::SurrogateNotConverged`] where the orders reach their limits before the
     /// tolerance.
     pub fn build(
         actuator: &MembraneActuator,
@@ -197,12 +197,11 @@ impl MembraneSurrogate {
     }
 }
 
-fn not_converged(nd: usize, nu: usize, residual: f64) -> MembraneError {
-    MembraneError::NotConverged {
-        deflection: f64::NAN,
-        voltage: f64::NAN,
-        iterations: nd * nu,
-        residual,
+fn not_converged(nd: usize, nu: usize, error: f64) -> MembraneError {
+    MembraneError::SurrogateNotConverged {
+        orders_d: nd,
+        orders_u: nu,
+        error,
     }
 }
 

@@ -188,28 +188,26 @@ impl Kind for StaticCurve {
     }
 
     fn charts(outcome: &StaticCurveOutcome, charts: &mut Charts<'_>) -> Result<(), ChartError> {
-        let (mut s, failed) = match outcome {
+        let (mut s, failure) = match outcome {
             StaticCurveOutcome::Cone(c) => (
                 vec![Series::line(
                     "static equilibrium",
                     ok_points(&c.points, |v, e| (v * KV, e.displacement * MM)),
                 )],
-                c.failure
-                    .as_ref()
-                    .ok()
-                    .map(|f| (f.first.mode.name(), f.first.voltage, f.first.displacement)),
+                &c.failure,
             ),
             StaticCurveOutcome::Membrane(c) => (
                 vec![Series::line(
                     "static equilibrium (membranes)",
                     ok_points(&c.points, |v, e| (v * KV, e.displacement * MM)),
                 )],
-                c.failure
-                    .as_ref()
-                    .ok()
-                    .map(|f| (f.first.mode.name(), f.first.voltage, f.first.displacement)),
+                &c.failure,
             ),
         };
+        let failed = failure
+            .as_ref()
+            .ok()
+            .map(|f| (f.first.mode.name(), f.first.voltage, f.first.displacement));
         if let Some((mode, voltage, displacement)) = failed {
             s.push(Series::marks(
                 format!("first failure: {mode}"),
