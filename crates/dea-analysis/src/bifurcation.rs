@@ -147,7 +147,7 @@ fn slice_at(
     options: &BifurcationOptions,
 ) -> Result<(BifurcationSlice, [f64; 2]), AnalysisError> {
     let forcing = SineDrive::new(SineVoltages { bias, amplitude })?.at(frequency)?;
-    forcing.check_below_failure(model)?;
+    forcing.check_below_failure(model.films())?;
     let settled = settle(model, &forcing, start, options)?;
     let period = forcing.period();
     let (section, lyapunov, end) = record(model, &forcing.to_drive(), period, settled, options)?;

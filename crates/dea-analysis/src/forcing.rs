@@ -9,13 +9,12 @@
 //! [`SineVoltages`]), so a bias cannot take a frequency's or an amplitude's place unseen.
 
 pub use dea_dynamics::SineVoltages;
-use dea_dynamics::{Drive, Model};
+use dea_dynamics::Drive;
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::failure::{FailureOptions, check_below_failure};
-use crate::statics::{EquilibriumOptions, equilibrium};
+use crate::films::SteadyFilms;
 
 /// A sine drive without its frequency: the bias Φdc and the amplitude Φac, in V, both finite.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -167,20 +166,14 @@ impl SineForcing {
     }
 
     /// Fails with `PastFailure` when the peak voltage reaches the static failure voltage of
-    /// `model`: what every steady-state method checks first.
-    pub(crate) fn check_below_failure(&self, model: &Model) -> Result<(), AnalysisError> {
-        check_below_failure(
-            model.actuator(),
-            self.drive.peak_voltage(),
-            &FailureOptions::default(),
-        )?;
-        Ok(())
+    /// `films`: what every steady-state method checks first.
+    pub(crate) fn check_below_failure<F: SteadyFilms>(&self, films: &F) -> Result<(), AnalysisError> {
+        films.static_failure()?.admit(self.drive.peak_voltage())
     }
 
     /// The equilibrium position under the root-mean-square voltage, in m: the steady-state
     /// methods' default starting point.
-    pub(crate) fn rms_position(&self, model: &Model) -> Result<f64, AnalysisError> {
-        let rms = self.drive.rms_voltage();
-        Ok(equilibrium(model.actuator(), rms, &EquilibriumOptions::default())?.position)
+    pub(crate) fn rms_position<F: SteadyFilms>(&self, films: &F) -> Result<f64, AnalysisError> {
+        films.equilibrium_position(self.drive.rms_voltage())
     }
 }

@@ -51,6 +51,7 @@ pub mod envelope;
 mod error;
 pub mod extremes;
 pub mod failure;
+pub mod films;
 pub mod floquet;
 pub mod forcing;
 pub mod harmonic;

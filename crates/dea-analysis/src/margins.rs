@@ -3,7 +3,7 @@
 //! stretch, Eqs. 9–10 with |Φ(t)| and D(t); the two frames, 0 < D < L0), and where in the
 //! cycle each is smallest. A negative margin means the orbit crosses that limit.
 
-use dea_dynamics::{Actuator, Drive};
+use dea_dynamics::{Drive, Films};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
@@ -68,7 +68,7 @@ impl OrbitMargins {
 /// # Example
 /// ```
 /// use dea_analysis::margins::orbit_margins;
-/// use dea_dynamics::{Actuator, Drive};
+/// use dea_dynamics::{Drive, Films};
 /// let a = Actuator::paper();
 /// let d0 = a.reference_position();
 /// // At rest at D0 under 1 kV: the frames are D0 and L0 − D0 away.
@@ -78,7 +78,7 @@ impl OrbitMargins {
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn orbit_margins(
-    actuator: &Actuator,
+    films: &impl Films,
     drive: &Drive,
     time: &[f64],
     position: &[f64],
@@ -91,7 +91,7 @@ pub fn orbit_margins(
         )
         .into());
     }
-    let l0 = actuator.geometry().support_length();
+    let l0 = films.support_length();
     let far = Margin {
         value: f64::MAX,
         time: 0.0,
@@ -118,7 +118,7 @@ pub fn orbit_margins(
         let phi = drive.voltage(t);
         keep(&mut m.lower_frame, d, t, d, phi);
         keep(&mut m.upper_frame, l0 - d, t, d, phi);
-        let c = actuator.critical_voltages(d)?;
+        let c = films.critical_voltages(d, phi)?;
         keep(
             &mut m.loss_of_tension,
             c.loss_of_tension - phi.abs(),

@@ -15,14 +15,13 @@
 
 use std::f64::consts::TAU;
 
-use dea_dynamics::{
-    Drive, Model, RunStats, Sampling, SimulationOptions, SolverOptions, flow_map, simulate,
-};
+use dea_dynamics::{Drive, Model, RunStats, Sampling, SimulationOptions, SolverOptions};
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::extremes::sampled_extremes;
+use crate::films::SteadyFilms;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::SineForcing;
 use crate::margins::{OrbitMargins, orbit_margins};
@@ -145,14 +144,14 @@ pub struct PeriodicOrbit {
 /// assert!((det / (-0.181 * orbit.period / 0.01516_f64).exp() - 1.0).abs() < 1e-6);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn periodic_orbit(
-    model: &Model,
+pub fn periodic_orbit<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<[f64; 2]>,
     options: &ShootingOptions,
 ) -> Result<PeriodicOrbit, AnalysisError> {
     options.validate()?;
-    forcing.check_below_failure(model)?;
+    forcing.check_below_failure(model.films())?;
     shoot(model, forcing, guess, options)
 }
 
@@ -161,8 +160,8 @@ pub fn periodic_orbit(
 /// ([`PeriodicOrbit::margins`]) say whether its cycle meets a limit (the envelope continues
 /// orbits that far). Without a `guess` the drive's root-mean-square voltage must have an
 /// equilibrium.
-pub fn orbit_past_static_failure(
-    model: &Model,
+pub fn orbit_past_static_failure<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<[f64; 2]>,
     options: &ShootingOptions,
@@ -172,8 +171,8 @@ pub fn orbit_past_static_failure(
 }
 
 /// The shooting of [`periodic_orbit`] and [`orbit_past_static_failure`], with valid options.
-fn shoot(
-    model: &Model,
+fn shoot<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<[f64; 2]>,
     options: &ShootingOptions,
@@ -182,7 +181,7 @@ fn shoot(
     let drive = &forcing.to_drive();
     let x0 = match guess {
         Some(g) => g,
-        None => [forcing.rms_position(model)?, 0.0],
+        None => [forcing.rms_position(model.films())?, 0.0],
     };
     let mut stats = RunStats::default();
     let found = fixed_point(
@@ -219,8 +218,8 @@ fn shoot(
 /// One round of Newton's method on the period map from `guess`, without the settling restart
 /// of [`periodic_orbit`]: the start of the orbit it converges to, when it converges and the
 /// orbit is stable, else `None`. A cheap way to find the attractor near a state.
-pub(crate) fn nearby_stable_orbit(
-    model: &Model,
+pub(crate) fn nearby_stable_orbit<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: [f64; 2],
     options: &ShootingOptions,
@@ -255,18 +254,18 @@ fn square(j: &[Vec<f64>]) -> [[f64; 2]; 2] {
 
 /// The elastic film's period map: the state (D, Ḋ), the residual of D scaled by L0 and of Ḋ
 /// by L0 ω, its runs stopping only at a frame.
-impl PeriodicModel for Model {
+impl<F: SteadyFilms> PeriodicModel for Model<F> {
     fn states(&self) -> usize {
         2
     }
 
     fn scale(&self, i: usize, period: f64) -> f64 {
-        let l0 = self.actuator().geometry().support_length();
+        let l0 = self.films().support_length();
         if i == 0 { l0 } else { l0 * TAU / period }
     }
 
     fn travel(&self) -> (f64, f64) {
-        self.actuator().evaluable_travel()
+        self.films().evaluable_travel()
     }
 
     fn period_map(
@@ -276,7 +275,7 @@ impl PeriodicModel for Model {
         duration: f64,
         solver: &SolverOptions,
     ) -> Result<PeriodMap, AnalysisError> {
-        let map = flow_map(self, drive, 0.0, pair(x), duration, solver)?;
+        let map = F::flow_map(self, drive, pair(x), duration, solver)?;
         Ok(PeriodMap {
             state: map.state.to_vec(),
             jacobian: map.jacobian.iter().map(|row| row.to_vec()).collect(),
@@ -300,20 +299,20 @@ impl PeriodicModel for Model {
     }
 
     fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
-        forcing.check_below_failure(self)
+        forcing.check_below_failure(self.films())
     }
 }
 
 /// A run from state x at t = 0, sampled at `times`, stopping only at a frame: the film's
 /// failure along an orbit is reported by [`PeriodicOrbit::crosses_failure`] instead.
-fn run_from(
-    model: &Model,
+fn run_from<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &Drive,
     x: [f64; 2],
     times: Vec<f64>,
     solver: &SolverOptions,
 ) -> Result<dea_dynamics::Trajectory, AnalysisError> {
-    Ok(simulate(
+    Ok(F::simulate(
         model,
         drive,
         &Sampling::Times(times),
@@ -338,8 +337,8 @@ pub(crate) struct Sampled {
 }
 
 /// Samples one period of the orbit from x and finds its extremes and mean.
-pub(crate) fn sample_orbit(
-    model: &Model,
+pub(crate) fn sample_orbit<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &Drive,
     x: [f64; 2],
     period: f64,
@@ -359,7 +358,7 @@ pub(crate) fn sample_orbit(
     // accurate; the last sample repeats the first.
     #[allow(clippy::cast_precision_loss)]
     let mean = d[..n].iter().sum::<f64>() / n as f64;
-    let margins = orbit_margins(model.actuator(), drive, &run.time, d)?;
+    let margins = orbit_margins(model.films(), drive, &run.time, d)?;
     Ok(Sampled {
         max,
         min,

@@ -4,7 +4,7 @@
 //! paper's cones ([`crate::Actuator`]) and the membrane's surrogate
 //! ([`crate::membrane::MembraneFilms`]) implement it.
 
-use crate::{Actuator, DynamicsError};
+use crate::{Actuator, CriticalVoltages, DynamicsError};
 
 /// The two films as the block's motion sees them.
 pub trait Films {
@@ -28,6 +28,17 @@ pub trait Films {
     fn force(&self, position: f64, voltage: f64) -> Result<f64, DynamicsError> {
         Ok(self.force_and_stiffness(position, voltage)?.0)
     }
+    /// The active film's critical voltages with the block at D (`position`, m) under Φ
+    /// (`voltage`, V): the least |Φ| at which it loses tension and at which it breaks down,
+    /// at its present stretches (the cone's depend on D alone, a membrane's on both).
+    ///
+    /// # Errors
+    /// The film law's, where the film cannot be evaluated there.
+    fn critical_voltages(
+        &self,
+        position: f64,
+        voltage: f64,
+    ) -> Result<CriticalVoltages, DynamicsError>;
     /// The active film's margins to loss of tension and to breakdown at (D, Φ), each positive
     /// while it holds and zero where it fails (the cone's (Φ_LT² − Φ²)/Φ_EB² and
     /// (Φ_EB² − Φ²)/Φ_EB²); `None` where they cannot be evaluated. With `screen`, a film
@@ -62,6 +73,14 @@ impl Films for Actuator {
     fn force(&self, position: f64, voltage: f64) -> Result<f64, DynamicsError> {
         let (r0, r1) = self.force_terms(position)?;
         Ok(r0 + voltage * voltage * r1)
+    }
+
+    fn critical_voltages(
+        &self,
+        position: f64,
+        _voltage: f64,
+    ) -> Result<CriticalVoltages, DynamicsError> {
+        Actuator::critical_voltages(self, position)
     }
 
     fn failure_margins(&self, position: f64, voltage: f64, screen: bool) -> Option<[f64; 2]> {

@@ -49,6 +49,24 @@ pub struct Failure {
     pub location: Option<Place>,
 }
 
+impl Failure {
+    /// Refuses |Φ| (`voltage`, V) at or past this failure's voltage with
+    /// [`AnalysisError::PastFailure`]; a path without a failure admits any voltage.
+    ///
+    /// # Errors
+    /// As said.
+    pub fn admit(&self, voltage: f64) -> Result<(), AnalysisError> {
+        if self.mode != FailureMode::None && voltage.abs() >= self.voltage {
+            return Err(AnalysisError::PastFailure {
+                voltage,
+                mode: self.mode,
+                critical_voltage: self.voltage,
+            });
+        }
+        Ok(())
+    }
+}
+
 /// The first failure of a static path and each mode's own first crossing on it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FailureReport {
@@ -367,12 +385,6 @@ pub fn check_below_failure(
     options: &FailureOptions,
 ) -> Result<Failure, AnalysisError> {
     let f = failure(actuator, options)?;
-    if f.mode != FailureMode::None && voltage.abs() >= f.voltage {
-        return Err(AnalysisError::PastFailure {
-            voltage,
-            mode: f.mode,
-            critical_voltage: f.voltage,
-        });
-    }
+    f.admit(voltage)?;
     Ok(f)
 }

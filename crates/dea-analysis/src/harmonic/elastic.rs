@@ -9,11 +9,12 @@ use super::problem::{Block, Converged, HarmonicProblem, Rates};
 use super::solution::{HarmonicModel, HarmonicSolution, converge_model, finish};
 use super::{HarmonicOptions, HarmonicOrbit, HarmonicWorkspace, check_workspace};
 use crate::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::forcing::SineForcing;
 
-/// The elastic actuator under one sine forcing: its [`HarmonicProblem`].
-pub struct ElasticProblem<'a> {
-    actuator: &'a Actuator,
+/// An elastic film model under one sine forcing: its [`HarmonicProblem`].
+pub struct ElasticProblem<'a, F = Actuator> {
+    films: &'a F,
     drive: Drive,
     bias: f64,
     block: Block,
@@ -21,17 +22,17 @@ pub struct ElasticProblem<'a> {
     k0: f64,
 }
 
-impl<'a> ElasticProblem<'a> {
+impl<'a, F: SteadyFilms> ElasticProblem<'a, F> {
     /// `model` under `forcing`, at the parameters of a continuation's drive family: the period
     /// may differ from the forcing's own.
     pub(crate) fn new(
-        model: &'a Model,
+        model: &'a Model<F>,
         forcing: &SineForcing,
         period: f64,
     ) -> Result<Self, AnalysisError> {
         let block = film_block(model, forcing, period)?;
         Ok(Self {
-            actuator: model.actuator(),
+            films: model.films(),
             drive: forcing.to_drive(),
             bias: forcing.bias(),
             k0: block.stiffness,
@@ -42,26 +43,27 @@ impl<'a> ElasticProblem<'a> {
 
 /// The block's terms of `model` under `forcing` over orbits of `period`, with the film's
 /// scales (k0 at D0 without voltage, L0): every film's problem has them.
-pub(crate) fn film_block(
-    model: &Model,
+pub(crate) fn film_block<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     period: f64,
 ) -> Result<Block, AnalysisError> {
-    let a = model.actuator();
+    let a = model.films();
     Ok(Block {
         frequency: forcing.frequency(),
         period,
         mass: model.mass(),
         damping: model.damping().at_frequency(forcing.frequency()),
         stiffness: a
-            .stiffness(a.reference_position(), 0.0)?
+            .force_and_stiffness(a.reference_position(), 0.0)?
+            .1
             .abs()
             .max(f64::MIN_POSITIVE),
-        length_scale: a.geometry().support_length(),
+        length_scale: a.support_length(),
     })
 }
 
-impl HarmonicProblem for ElasticProblem<'_> {
+impl<F: SteadyFilms> HarmonicProblem for ElasticProblem<'_, F> {
     fn block(&self) -> Block {
         self.block
     }
@@ -78,33 +80,35 @@ impl HarmonicProblem for ElasticProblem<'_> {
         _: &[f64],
         _: &mut Rates<'_>,
     ) -> Result<[f64; 2], DynamicsError> {
-        let phi = self.drive.voltage(tau);
-        let s = self.actuator.split(d)?;
-        Ok([s.restoring_force(phi), s.stiffness(phi)])
+        let (force, stiffness) = self.films.force_and_stiffness(d, self.drive.voltage(tau))?;
+        Ok([force, stiffness])
     }
     fn stiffness_near(&self, mean: f64) -> f64 {
-        let (lo, hi) = self.actuator.evaluable_travel();
-        self.actuator
-            .stiffness(mean.clamp(lo, hi), self.bias)
-            .unwrap_or(self.k0)
+        let (lo, hi) = self.films.evaluable_travel();
+        self.films
+            .force_and_stiffness(mean.clamp(lo, hi), self.bias)
+            .map_or(self.k0, |(_, k)| k)
             .abs()
             .max(f64::MIN_POSITIVE)
     }
 }
 
-impl HarmonicModel for Model {
-    type Problem<'a> = ElasticProblem<'a>;
+impl<F: SteadyFilms> HarmonicModel for Model<F> {
+    type Problem<'a>
+        = ElasticProblem<'a, F>
+    where
+        F: 'a;
 
     fn problem(
         &self,
         forcing: &SineForcing,
         period: f64,
-    ) -> Result<ElasticProblem<'_>, AnalysisError> {
+    ) -> Result<ElasticProblem<'_, F>, AnalysisError> {
         ElasticProblem::new(self, forcing, period)
     }
 
     fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
-        forcing.check_below_failure(self)
+        forcing.check_below_failure(self.films())
     }
 
     fn first_guess(
@@ -113,15 +117,15 @@ impl HarmonicModel for Model {
         harmonics: usize,
     ) -> Result<Vec<f64>, AnalysisError> {
         let mut c = vec![0.0; 2 * harmonics + 1];
-        c[0] = forcing.rms_position(self)?;
+        c[0] = forcing.rms_position(self.films())?;
         Ok(c)
     }
 }
 
 /// Newton's method of [`super::harmonic_balance_in`], without the orbit's extremes.
-pub(crate) fn converge_in(
+pub(crate) fn converge_in<F: SteadyFilms>(
     ws: &mut HarmonicWorkspace,
-    model: &Model,
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<&[f64]>,
     options: &HarmonicOptions,
@@ -138,9 +142,9 @@ pub(crate) fn converge_in(
 }
 
 /// The orbit of converged coefficients: its extremes, residual on the fine grid and start.
-pub(crate) fn orbit_of(
+pub(crate) fn orbit_of<F: SteadyFilms>(
     ws: &HarmonicWorkspace,
-    model: &Model,
+    model: &Model<F>,
     forcing: &SineForcing,
     converged: Converged,
 ) -> Result<HarmonicOrbit, AnalysisError> {

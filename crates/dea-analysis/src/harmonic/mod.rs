@@ -30,6 +30,7 @@ use dea_numerics::{ParameterError, check};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::forcing::SineForcing;
 
 mod balance;
@@ -204,8 +205,8 @@ impl HarmonicOrbit {
 /// assert!(o.error_estimate < 1e-6 * o.amplitude);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn harmonic_balance(
-    model: &Model,
+pub fn harmonic_balance<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<&[f64]>,
     options: &HarmonicOptions,
@@ -232,9 +233,9 @@ pub fn harmonic_balance(
 /// }
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn harmonic_balance_in(
+pub fn harmonic_balance_in<F: SteadyFilms>(
     ws: &mut HarmonicWorkspace,
-    model: &Model,
+    model: &Model<F>,
     forcing: &SineForcing,
     guess: Option<&[f64]>,
     options: &HarmonicOptions,

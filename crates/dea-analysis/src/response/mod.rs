@@ -7,13 +7,14 @@
 //! curve. With [`SteadyMethod::Tolerance`] each point is found to a requested relative error
 //! by the cheapest method that meets it, and carries its estimate ([`tolerance`]).
 
-use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions, flow_map};
+use dea_dynamics::{DynamicsError, Model, RunStats, SolverOptions};
 use dea_numerics::check;
 use dea_numerics::roots::golden_section_max;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::floquet::{Multiplier, is_stable, multipliers};
 use crate::forcing::{SineDrive, SineForcing};
 use crate::harmonic::{
@@ -213,9 +214,9 @@ impl<'o> Solver<'o> {
 
     /// The steady state at drive frequency f by the chosen method, from the nearest known
     /// state.
-    fn steady(
+    fn steady<F: SteadyFilms>(
         &mut self,
-        model: &Model,
+        model: &Model<F>,
         drive: &SineDrive,
         f: f64,
         near: Option<&Steady>,
@@ -251,17 +252,16 @@ impl<'o> Solver<'o> {
 
     /// A harmonic-balance orbit as a response point, with its stability from one monodromy
     /// integration.
-    fn harmonic_point(
+    fn harmonic_point<F: SteadyFilms>(
         &self,
-        model: &Model,
+        model: &Model<F>,
         forcing: &SineForcing,
         o: HarmonicOrbit,
         accuracy: Option<SteadyAccuracy>,
     ) -> Result<Steady, AnalysisError> {
-        let map = flow_map(
+        let map = F::flow_map(
             model,
             &forcing.to_drive(),
-            0.0,
             o.start,
             o.period,
             &self.options.stability_solver,
@@ -311,8 +311,8 @@ fn shooting_point(o: PeriodicOrbit, accuracy: Option<SteadyAccuracy>) -> Steady 
 
 /// The margins to every limit of a harmonic-balance orbit, from its series on
 /// [`MARGIN_SAMPLES`] samples of the period.
-pub(crate) fn harmonic_margins(
-    model: &Model,
+pub(crate) fn harmonic_margins<F: SteadyFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     o: &HarmonicOrbit,
 ) -> Result<OrbitMargins, AnalysisError> {
@@ -321,7 +321,7 @@ pub(crate) fn harmonic_margins(
         .map(|i| o.period * i as f64 / MARGIN_SAMPLES as f64)
         .collect();
     let position: Vec<f64> = time.iter().map(|&t| o.position_at(t)).collect();
-    orbit_margins(model.actuator(), &forcing.to_drive(), &time, &position)
+    orbit_margins(model.films(), &forcing.to_drive(), &time, &position)
 }
 
 /// The amplitude of the steady state against drive frequency for Φdc + Φac sin(2πft) (`drive`)
@@ -340,8 +340,8 @@ pub(crate) fn harmonic_margins(
 /// assert!(r.resonance.frequency > 22.0 && r.resonance.frequency < 26.0);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn frequency_response(
-    model: &Model,
+pub fn frequency_response<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,
@@ -363,8 +363,8 @@ pub fn frequency_response(
 /// assert_eq!(calls, [(1, 3), (2, 3), (3, 3)]);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn frequency_response_observed(
-    model: &Model,
+pub fn frequency_response_observed<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,
@@ -438,9 +438,9 @@ pub fn frequency_response_observed(
 /// Golden-section search for the largest amplitude between the outer two of three states, the
 /// middle one having the largest amplitude; each evaluation starts from the nearest state
 /// solved so far.
-fn refine_peak(
+fn refine_peak<F: SteadyFilms>(
     solver: &mut Solver<'_>,
-    model: &Model,
+    model: &Model<F>,
     drive: &SineDrive,
     three: &[Steady],
 ) -> Result<(f64, f64, RunStats), AnalysisError> {
@@ -481,8 +481,8 @@ fn refine_peak(
 /// assert!(amplitude(1)? < amplitude(0)?);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn frequency_responses(
-    models: &[Model],
+pub fn frequency_responses<F: SteadyFilms + Sync>(
+    models: &[Model<F>],
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,

@@ -36,6 +36,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::accuracy::refine;
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::forcing::SineForcing;
 use crate::harmonic::{HarmonicOptions, HarmonicOrbit, orbit_of};
 use crate::shooting::{PeriodicOrbit, ShootingOptions, periodic_orbit};
@@ -129,13 +130,13 @@ impl ToleranceSolver {
 
     /// The steady state under `forcing` to the tolerance, from a neighbour's coefficients,
     /// start and amplitude when there is one.
-    pub(super) fn steady(
+    pub(super) fn steady<F: SteadyFilms>(
         &mut self,
-        model: &Model,
+        model: &Model<F>,
         forcing: &SineForcing,
         near: Option<(&[f64], [f64; 2], f64)>,
     ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
-        let l0 = model.actuator().geometry().support_length();
+        let l0 = model.films().support_length();
         let (tolerance, iterations) = (self.tolerance, HarmonicOptions::default().max_iterations);
         let ladder = self
             .ladder
@@ -166,14 +167,14 @@ impl ToleranceSolver {
     }
 
     /// Shooting to the tolerance by a pair of runs, tightened until they agree.
-    fn shoot(
+    fn shoot<F: SteadyFilms>(
         &self,
-        model: &Model,
+        model: &Model<F>,
         forcing: &SineForcing,
         start: Option<[f64; 2]>,
         hint: Option<f64>,
     ) -> Result<(Found, SteadyAccuracy), AnalysisError> {
-        let l0 = model.actuator().geometry().support_length();
+        let l0 = model.films().support_length();
         let base = self.shooting;
         let mut stats = dea_dynamics::RunStats::default();
         let (mut orbit, accuracy) = shoot_to_tolerance(

@@ -11,7 +11,7 @@
 use dea_ode::UNSEEN;
 
 use super::{MembraneActuator, MembraneError, MembraneOptions, MembraneSurrogate, SurrogateDomain};
-use crate::{DynamicsError, Films};
+use crate::{CriticalVoltages, DynamicsError, Films};
 
 /// Points of the meridian scanned for the failure margins.
 const MERIDIAN_POINTS: usize = 65;
@@ -88,6 +88,12 @@ impl MembraneFilms {
     pub fn actuator(&self) -> &MembraneActuator {
         &self.actuator
     }
+
+    /// The options each film is solved to.
+    #[must_use]
+    pub fn options(&self) -> &MembraneOptions {
+        &self.options
+    }
 }
 
 impl Films for MembraneFilms {
@@ -112,19 +118,25 @@ impl Films for MembraneFilms {
         Ok(self.surrogate.restoring_force(position, voltage)?)
     }
 
+    fn critical_voltages(
+        &self,
+        position: f64,
+        voltage: f64,
+    ) -> Result<CriticalVoltages, DynamicsError> {
+        let film = self.actuator.active();
+        let e = film.solve(position, voltage, &self.options, None)?;
+        let m = film.local_margins(&e, MERIDIAN_POINTS, self.options.tolerance)?;
+        Ok(CriticalVoltages {
+            loss_of_tension: m.loss_of_tension_voltage,
+            breakdown: m.breakdown_voltage,
+        })
+    }
+
     fn failure_margins(&self, position: f64, voltage: f64, screen: bool) -> Option<[f64; 2]> {
         if screen && voltage.abs() < self.safe_voltage {
             return Some([UNSEEN, UNSEEN]);
         }
-        let film = self.actuator.active();
-        let e = film.solve(position, voltage, &self.options, None).ok()?;
-        let m = film
-            .local_margins(&e, MERIDIAN_POINTS, self.options.tolerance)
-            .ok()?;
-        Some(crate::films::margins(
-            m.loss_of_tension_voltage,
-            m.breakdown_voltage,
-            voltage,
-        ))
+        let c = self.critical_voltages(position, voltage).ok()?;
+        Some(crate::films::margins(c.loss_of_tension, c.breakdown, voltage))
     }
 }
