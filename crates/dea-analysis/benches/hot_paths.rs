@@ -292,10 +292,46 @@ fn membrane_surrogate(c: &mut Criterion) {
     });
 }
 
+/// Steady states in the membrane shape through the generic shooting and harmonic balance: the
+/// Fig. 7b drive (2 kV, ζ = 0.181 N s/m) at 29 Hz, near the membrane's 2f resonance, one orbit
+/// each (with its margins along the cycle), against the cone's at the same drive.
+fn membrane_steady(c: &mut Criterion) {
+    use dea_analysis::films::SteadyMembrane;
+    use dea_analysis::forcing::{Sine, SineForcing};
+    use dea_analysis::harmonic::{HarmonicOptions, harmonic_balance};
+    use dea_analysis::shooting::{ShootingOptions, periodic_orbit};
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+    let paper = Actuator::paper();
+    let a = MembraneActuator::new(paper.geometry(), paper.material()).unwrap();
+    let films = MembraneFilms::new(a, 2e3, 1e-8, MembraneOptions::default()).unwrap();
+    let films = SteadyMembrane::new(films, &FailureOptions::default()).unwrap();
+    let membrane = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let cone = Model::paper();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 29.0,
+    })
+    .unwrap();
+    let (s, h) = (ShootingOptions::default(), HarmonicOptions::default());
+    c.bench_function("membrane orbit by shooting, 2 kV at 29 Hz", |b| {
+        b.iter(|| periodic_orbit(&membrane, black_box(&forcing), None, &s).unwrap())
+    });
+    c.bench_function("cone orbit by shooting, 2 kV at 29 Hz", |b| {
+        b.iter(|| periodic_orbit(&cone, black_box(&forcing), None, &s).unwrap())
+    });
+    c.bench_function("membrane orbit by harmonic balance, 2 kV at 29 Hz", |b| {
+        b.iter(|| harmonic_balance(&membrane, black_box(&forcing), None, &h).unwrap())
+    });
+    c.bench_function("cone orbit by harmonic balance, 2 kV at 29 Hz", |b| {
+        b.iter(|| harmonic_balance(&cone, black_box(&forcing), None, &h).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
-    targets = statics, dynamics, membrane, membrane_surrogate
+    targets = statics, dynamics, membrane, membrane_surrogate, membrane_steady
 }
 criterion_group! {
     name = slow;

@@ -14,13 +14,12 @@
 //! Below a target of 1e-13 L0 round-off over the thousands of steps of a run is of the order
 //! of the target itself: such a target is refused, naming the floor.
 
-use dea_dynamics::{
-    Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, Trajectory, simulate,
-};
+use dea_dynamics::{Drive, Method, Model, Sampling, SimulationOptions, SolverOptions, Trajectory};
 use dea_numerics::{ParameterError, check};
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
+use crate::films::FilmRuns;
 
 /// The smallest target, as a fraction of L0, that double precision can deliver.
 pub const TOLERANCE_FLOOR: f64 = 1e-13;
@@ -64,15 +63,15 @@ pub struct TransientAccuracy {
 /// assert!(acc.error_estimate <= 1e-9 && run.position.len() == 501);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn simulate_to_tolerance(
-    model: &Model,
+pub fn simulate_to_tolerance<F: FilmRuns>(
+    model: &Model<F>,
     drive: &Drive,
     sampling: &Sampling,
     tolerance: f64,
     options: &SimulationOptions,
 ) -> Result<(Trajectory, TransientAccuracy), AnalysisError> {
     check::positive("tolerance", tolerance)?;
-    let l0 = model.actuator().geometry().support_length();
+    let l0 = model.films().support_length();
     if tolerance < TOLERANCE_FLOOR * l0 {
         return Err(ParameterError::new(
             "tolerance",
@@ -96,7 +95,7 @@ pub fn simulate_to_tolerance(
     };
     let r = refine(
         tolerance,
-        |scale| Ok(simulate(model, drive, sampling, &at(scale))?),
+        |scale| Ok(F::simulate(model, drive, sampling, &at(scale))?),
         difference,
     )?;
     if r.estimate > tolerance {

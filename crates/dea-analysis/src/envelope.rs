@@ -23,7 +23,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::failure::{FailureOptions, failure};
+use crate::films::SteadyFilms;
 use crate::forcing::SineDrive;
 use crate::margins::OrbitMargins;
 use crate::shooting::{PeriodicOrbit, ShootingOptions, orbit_past_static_failure, periodic_orbit};
@@ -192,8 +192,8 @@ fn limit_of_error(e: &AnalysisError) -> Option<Limit> {
 /// assert!(above.amplitude_limit > 12.51e3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn envelope(
-    model: &Model,
+pub fn envelope<F: SteadyFilms + Sync>(
+    model: &Model<F>,
     bias: f64,
     frequencies: &[f64],
     options: &EnvelopeOptions,
@@ -201,7 +201,7 @@ pub fn envelope(
     options.validate()?;
     check::finite("bias", bias)?;
     check::increasing_positive("frequencies", frequencies)?;
-    let f = failure(model.actuator(), &FailureOptions::default())?;
+    let f = model.films().static_failure()?;
     let room = f.voltage - bias.abs();
     if room <= 0.0 || room.is_nan() {
         return Err(AnalysisError::PastFailure {
@@ -217,8 +217,8 @@ pub fn envelope(
 }
 
 /// The envelope at one frequency; `room` is the static failure voltage less |Φdc|.
-fn envelope_at(
-    model: &Model,
+fn envelope_at<F: SteadyFilms + Sync>(
+    model: &Model<F>,
     bias: f64,
     frequency: f64,
     room: f64,

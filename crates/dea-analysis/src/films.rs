@@ -2,7 +2,8 @@
 //! ([`dea_dynamics::Films`]): the static path's first failure, which a drive's peak voltage
 //! must stay below, and the static equilibrium the searches start from. Shooting, harmonic
 //! balance and the orbits' margins are written once against [`SteadyFilms`]; the paper's cones
-//! ([`Actuator`]) and a membrane actuator's films ([`SteadyMembrane`]) implement it.
+//! ([`Actuator`]) and a membrane actuator's films ([`SteadyMembrane`]) implement it. Below it,
+//! [`FilmRuns`] is what a run to a tolerance needs: the run itself.
 
 use dea_dynamics::membrane::MembraneFilms;
 use dea_dynamics::{
@@ -12,27 +13,14 @@ use dea_dynamics::{
 use dea_dynamics::{Sampling, membrane::MembraneActuator};
 
 use crate::AnalysisError;
-use crate::failure::{
-    Failure, FailureOptions, MembranePath, failure, first_failure,
-};
+use crate::failure::{Failure, FailureOptions, MembranePath, failure, first_failure};
 use crate::statics::{EquilibriumOptions, equilibrium};
 
-/// A film model the steady-state analyses can serve.
-pub trait SteadyFilms: Films + Clone {
-    /// The first failure along the static path from D0 ([`crate::failure`]).
-    ///
-    /// # Errors
-    /// As the failure walk.
-    fn static_failure(&self) -> Result<Failure, AnalysisError>;
-
-    /// The static equilibrium's D under Φ (`voltage`, V), on the branch from D0, in m.
-    ///
-    /// # Errors
-    /// Where there is none.
-    fn equilibrium_position(&self, voltage: f64) -> Result<f64, AnalysisError>;
-
-    /// The flow map of `model` ([`dea_dynamics::flow_map_films`]). The cone's is the one
-    /// compiled in `dea-dynamics` ([`dea_dynamics::flow_map`]), for its speed.
+/// A film model whose runs the analyses make: the flow map and the run of its model, by
+/// default dea-dynamics' generic ones. The cone's are the ones compiled in dea-dynamics, for
+/// their speed (generic, they were compiled in each caller's crate and ran 11 % slower).
+pub trait FilmRuns: Films + Clone {
+    /// The flow map of `model` ([`dea_dynamics::flow_map_films`]) from t = 0.
     ///
     /// # Errors
     /// As [`dea_dynamics::flow_map_films`].
@@ -46,8 +34,7 @@ pub trait SteadyFilms: Films + Clone {
         flow_map_films(model, drive, 0.0, start, duration, solver)
     }
 
-    /// A run of `model` ([`dea_dynamics::simulate_films`]). The cone's is
-    /// [`dea_dynamics::simulate`], for the same reason.
+    /// A run of `model` ([`dea_dynamics::simulate_films`]).
     ///
     /// # Errors
     /// As [`dea_dynamics::simulate_films`].
@@ -61,15 +48,22 @@ pub trait SteadyFilms: Films + Clone {
     }
 }
 
-impl SteadyFilms for Actuator {
-    fn static_failure(&self) -> Result<Failure, AnalysisError> {
-        failure(self, &FailureOptions::default())
-    }
+/// A film model the steady-state analyses can serve.
+pub trait SteadyFilms: FilmRuns {
+    /// The first failure along the static path from D0 ([`crate::failure`]).
+    ///
+    /// # Errors
+    /// As the failure walk.
+    fn static_failure(&self) -> Result<Failure, AnalysisError>;
 
-    fn equilibrium_position(&self, voltage: f64) -> Result<f64, AnalysisError> {
-        Ok(equilibrium(self, voltage, &EquilibriumOptions::default())?.position)
-    }
+    /// The static equilibrium's D under Φ (`voltage`, V), on the branch from D0, in m.
+    ///
+    /// # Errors
+    /// Where there is none.
+    fn equilibrium_position(&self, voltage: f64) -> Result<f64, AnalysisError>;
+}
 
+impl FilmRuns for Actuator {
     fn flow_map(
         model: &Model,
         drive: &Drive,
@@ -87,6 +81,20 @@ impl SteadyFilms for Actuator {
         options: &SimulationOptions,
     ) -> Result<Trajectory, DynamicsError> {
         simulate(model, drive, sampling, options)
+    }
+}
+
+impl FilmRuns for MembraneFilms {}
+
+impl FilmRuns for SteadyMembrane {}
+
+impl SteadyFilms for Actuator {
+    fn static_failure(&self) -> Result<Failure, AnalysisError> {
+        failure(self, &FailureOptions::default())
+    }
+
+    fn equilibrium_position(&self, voltage: f64) -> Result<f64, AnalysisError> {
+        Ok(equilibrium(self, voltage, &EquilibriumOptions::default())?.position)
     }
 }
 
@@ -147,6 +155,9 @@ impl Films for SteadyMembrane {
         voltage: f64,
     ) -> Result<CriticalVoltages, DynamicsError> {
         self.films.critical_voltages(position, voltage)
+    }
+    fn margin_stride(&self) -> usize {
+        self.films.margin_stride()
     }
     fn failure_margins(&self, position: f64, voltage: f64, screen: bool) -> Option<[f64; 2]> {
         self.films.failure_margins(position, voltage, screen)

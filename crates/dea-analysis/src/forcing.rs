@@ -8,8 +8,8 @@
 //! the wrong kind does not compile. Each is made from its values by name ([`Sine`],
 //! [`SineVoltages`]), so a bias cannot take a frequency's or an amplitude's place unseen.
 
-pub use dea_dynamics::SineVoltages;
 use dea_dynamics::Drive;
+pub use dea_dynamics::SineVoltages;
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
@@ -167,7 +167,10 @@ impl SineForcing {
 
     /// Fails with `PastFailure` when the peak voltage reaches the static failure voltage of
     /// `films`: what every steady-state method checks first.
-    pub(crate) fn check_below_failure<F: SteadyFilms>(&self, films: &F) -> Result<(), AnalysisError> {
+    pub(crate) fn check_below_failure<F: SteadyFilms>(
+        &self,
+        films: &F,
+    ) -> Result<(), AnalysisError> {
         films.static_failure()?.admit(self.drive.peak_voltage())
     }
 

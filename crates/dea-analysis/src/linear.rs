@@ -22,6 +22,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
 use crate::failure::{FailureOptions, check_below_failure};
+use crate::films::SteadyFilms;
 use crate::forcing::SineForcing;
 use crate::statics::{EquilibriumOptions, equilibrium};
 
@@ -49,22 +50,24 @@ pub struct NaturalFrequency {
 /// assert!((n.frequency / 47.28 - 1.0).abs() < 2e-3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn natural_frequency(
-    oscillator: &Oscillator,
+pub fn natural_frequency<F: SteadyFilms>(
+    oscillator: &Oscillator<F>,
     bias: f64,
 ) -> Result<NaturalFrequency, AnalysisError> {
     let bias = check::finite("bias", bias)?;
-    let actuator = oscillator.actuator();
-    check_below_failure(actuator, bias, &FailureOptions::default())?;
-    let eq = equilibrium(actuator, bias, &EquilibriumOptions::default())?;
-    let frequency =
-        natural_frequency_at(oscillator, eq.position, bias)?.ok_or(AnalysisError::Unstable {
-            position: eq.position,
-            stiffness: eq.stiffness,
-        })?;
+    let films = oscillator.films();
+    films.static_failure()?.admit(bias)?;
+    let position = films.equilibrium_position(bias)?;
+    let stiffness = films.force_and_stiffness(position, bias)?.1;
+    if stiffness <= 0.0 {
+        return Err(AnalysisError::Unstable {
+            position,
+            stiffness,
+        });
+    }
     Ok(NaturalFrequency {
-        frequency,
-        position: eq.position,
+        frequency: (stiffness / oscillator.mass()).sqrt() / TAU,
+        position,
         bias,
     })
 }
@@ -83,12 +86,13 @@ pub fn natural_frequency(
 /// assert_eq!(at_d0, natural_frequency(&o, 0.0)?.frequency);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn natural_frequency_at(
-    oscillator: &Oscillator,
+pub fn natural_frequency_at<F: SteadyFilms>(
+    oscillator: &Oscillator<F>,
     position: f64,
     voltage: f64,
 ) -> Result<Option<f64>, AnalysisError> {
-    let k = oscillator.actuator().stiffness(position, voltage)?;
+    let voltage = check::finite("voltage", voltage)?;
+    let k = oscillator.films().force_and_stiffness(position, voltage)?.1;
     Ok((k > 0.0).then(|| (k / oscillator.mass()).sqrt() / TAU))
 }
 

@@ -114,19 +114,66 @@ pub fn orbit_margins(
             };
         }
     };
-    for (&t, &d) in time.iter().zip(position) {
+    let n = time.len().min(position.len());
+    let film = film_margins(films, drive, &time[..n], &position[..n])?;
+    for (i, (&t, &d)) in time.iter().zip(position).enumerate() {
         let phi = drive.voltage(t);
         keep(&mut m.lower_frame, d, t, d, phi);
         keep(&mut m.upper_frame, l0 - d, t, d, phi);
-        let c = films.critical_voltages(d, phi)?;
-        keep(
-            &mut m.loss_of_tension,
-            c.loss_of_tension - phi.abs(),
-            t,
-            d,
-            phi,
-        );
-        keep(&mut m.breakdown, c.breakdown - phi.abs(), t, d, phi);
+        if let Some([lt, eb]) = film[i] {
+            keep(&mut m.loss_of_tension, lt, t, d, phi);
+            keep(&mut m.breakdown, eb, t, d, phi);
+        }
     }
     Ok(m)
+}
+
+/// The film's two margins (critical voltage − |Φ|, V) at the samples where they decide the
+/// least: every sample for a film whose [`Films::margin_stride`] is 1 (the cone's); else every
+/// stride-th sample and the last, and every sample within a stride of the two least local
+/// minima of each margin among those.
+fn film_margins(
+    films: &impl Films,
+    drive: &Drive,
+    time: &[f64],
+    position: &[f64],
+) -> Result<Vec<Option<[f64; 2]>>, AnalysisError> {
+    let n = time.len();
+    let stride = films.margin_stride().max(1);
+    let mut out: Vec<Option<[f64; 2]>> = vec![None; n];
+    let at = |i: usize, out: &mut Vec<Option<[f64; 2]>>| -> Result<(), AnalysisError> {
+        if out[i].is_none() {
+            let phi = drive.voltage(time[i]);
+            let c = films.critical_voltages(position[i], phi)?;
+            out[i] = Some([c.loss_of_tension - phi.abs(), c.breakdown - phi.abs()]);
+        }
+        Ok(())
+    };
+    let coarse: Vec<usize> = (0..n).filter(|&i| i % stride == 0 || i + 1 == n).collect();
+    for &i in &coarse {
+        at(i, &mut out)?;
+    }
+    if stride == 1 {
+        return Ok(out);
+    }
+    for mode in 0..2 {
+        let value = |k: usize| out[coarse[k]].map_or(f64::INFINITY, |v| v[mode]);
+        // The coarse local minima, least first; the samples are of one period, so the ends
+        // are neighbours.
+        let m = coarse.len();
+        let mut minima: Vec<usize> = (0..m)
+            .filter(|&k| {
+                let (prev, next) = ((k + m - 1) % m, (k + 1) % m);
+                value(k) <= value(prev) && value(k) <= value(next)
+            })
+            .collect();
+        minima.sort_by(|&a, &b| value(a).total_cmp(&value(b)));
+        for &k in minima.iter().take(2) {
+            let c = coarse[k];
+            for i in c.saturating_sub(stride)..(c + stride + 1).min(n) {
+                at(i, &mut out)?;
+            }
+        }
+    }
+    Ok(out)
 }

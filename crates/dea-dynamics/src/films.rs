@@ -39,6 +39,13 @@ pub trait Films {
         position: f64,
         voltage: f64,
     ) -> Result<CriticalVoltages, DynamicsError>;
+    /// Samples of an orbit between evaluations of [`Films::critical_voltages`] when its least
+    /// margin is sought: 1 (the default) evaluates every sample; a film whose critical voltages
+    /// are costly (a membrane's direct solve) evaluates every stride-th and then every sample
+    /// near the least.
+    fn margin_stride(&self) -> usize {
+        1
+    }
     /// The active film's margins to loss of tension and to breakdown at (D, Φ), each positive
     /// while it holds and zero where it fails (the cone's (Φ_LT² − Φ²)/Φ_EB² and
     /// (Φ_EB² − Φ²)/Φ_EB²); `None` where they cannot be evaluated. With `screen`, a film

@@ -102,6 +102,12 @@ impl<F: Films + Clone> Model<F> {
     pub fn with_damping(&self, damping: Damping) -> Result<Self, DynamicsError> {
         self.oscillator.with_damping(damping)
     }
+
+    /// The films and the mass without the damping law.
+    #[must_use]
+    pub fn oscillator(&self) -> Oscillator<F> {
+        self.oscillator.clone()
+    }
 }
 
 impl Model {
@@ -119,11 +125,5 @@ impl Model {
     #[must_use]
     pub fn actuator(&self) -> &Actuator {
         self.oscillator.actuator()
-    }
-
-    /// The actuator and the mass without the damping law.
-    #[must_use]
-    pub fn oscillator(&self) -> Oscillator {
-        self.oscillator
     }
 }

@@ -9,6 +9,7 @@ use faer::Mat;
 use super::shooting::{DriveFamily, DriveParameter};
 use super::{BranchProblem, Evaluation};
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::floquet::Multiplier;
 use crate::forcing::SineForcing;
 use crate::harmonic::problem::residual_and_jacobian;
@@ -133,7 +134,7 @@ impl<'m, M: HarmonicModel> HarmonicBranch<'m, M> {
     }
 }
 
-impl HarmonicBranch<'_, Model> {
+impl<F: SteadyFilms> HarmonicBranch<'_, Model<F>> {
     /// The harmonic-balance orbit under `forcing` from the coefficients `guess` (m; by default
     /// the equilibrium at the drive's root-mean-square voltage), solved in this branch's
     /// workspace, with its extremes and error estimate.

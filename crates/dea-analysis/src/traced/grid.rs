@@ -14,6 +14,7 @@ use super::TraceOptions;
 use super::tracer::BranchTracer;
 use crate::continuation::shooting::{DriveFamily, DriveParameter};
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::forcing::SineDrive;
 use crate::reasons::SteadyFailure;
 use crate::response::frequency_response_observed;
@@ -51,8 +52,8 @@ fn jump(grid: &[ResponsePoint], i: usize) -> bool {
 /// branch cannot be traced (from the grid's first frequency) the grid response is kept. The
 /// tracing uses the response's method: harmonic balance with its harmonics, or shooting (for
 /// shooting and a tolerance). The statistics are the grid's.
-pub fn response_through_folds(
-    model: &Model,
+pub fn response_through_folds<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::continuation::shooting::{DriveFamily, DriveParameter};
 use crate::continuation::{ContinuationOptions, SpecialKind};
 use crate::error::AnalysisError;
-use crate::failure::{FailureOptions, failure};
+use crate::films::SteadyFilms;
 use crate::floquet::Multiplier;
 use crate::forcing::SineDrive;
 use crate::harmonic::Harmonics;
@@ -173,8 +173,8 @@ pub struct TracedResponse {
 /// assert!(r.branch.points.iter().all(|(p, _)| p.forward));
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn traced_response(
-    model: &Model,
+pub fn traced_response<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequencies: (f64, f64),
     options: &TraceOptions,
@@ -225,8 +225,8 @@ fn ordered((a, b): (f64, f64)) -> Result<(f64, f64), AnalysisError> {
 /// assert_eq!(b.points.last().unwrap().0.parameter, 3e3);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn traced_branch(
-    model: &Model,
+pub fn traced_branch<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequency: f64,
     parameter: DriveParameter,
@@ -240,7 +240,7 @@ pub fn traced_branch(
         DriveParameter::Frequency => range.0.max(frequency),
         // The static failure voltage: Φac and Φdc of order one near failure.
         DriveParameter::Amplitude | DriveParameter::Bias => {
-            let f = failure(model.actuator(), &FailureOptions::default())?;
+            let f = model.films().static_failure()?;
             if f.voltage > 0.0 { f.voltage } else { 1e3 }
         }
     };

@@ -1,7 +1,7 @@
 //! Tracing one branch: the problem (harmonic balance or shooting), the continuation, and the
 //! branch points turned into orbits with their margins, in physical units.
 
-use dea_dynamics::Model;
+use dea_dynamics::{Actuator, Model};
 use dea_numerics::roots::golden_section_max;
 
 use super::{TraceEnd, TraceOptions, TracedBranch, TracedPoint, TracedSpecial};
@@ -9,6 +9,7 @@ use crate::continuation::harmonic::HarmonicBranch;
 use crate::continuation::shooting::{DriveFamily, DriveParameter, ShootingBranch};
 use crate::continuation::{Branch, BranchEnd, BranchPoint, Start, continue_branch, point_along};
 use crate::error::AnalysisError;
+use crate::films::SteadyFilms;
 use crate::forcing::SineForcing;
 use crate::harmonic::HarmonicOptions;
 use crate::reasons::SteadyFailure;
@@ -16,9 +17,9 @@ use crate::response::{Resonance, ResponsePoint, SteadyMethod, harmonic_margins};
 use crate::shooting::{periodic_orbit, sample_orbit};
 
 /// The problem of a branch: harmonic balance or shooting.
-enum Problem<'m> {
-    Harmonic(HarmonicBranch<'m>, HarmonicOptions),
-    Shooting(ShootingBranch<'m>),
+enum Problem<'m, F: SteadyFilms> {
+    Harmonic(HarmonicBranch<'m, Model<F>>, HarmonicOptions),
+    Shooting(ShootingBranch<'m, Model<F>>),
 }
 
 /// A traced branch with the scaled branch it came from.
@@ -28,16 +29,16 @@ pub(super) struct Traced {
 }
 
 /// What tracing a branch keeps: the model, its drive family, the problem and the options.
-pub(super) struct BranchTracer<'m> {
-    model: &'m Model,
+pub(super) struct BranchTracer<'m, F: SteadyFilms = Actuator> {
+    model: &'m Model<F>,
     family: DriveFamily,
-    problem: Problem<'m>,
+    problem: Problem<'m, F>,
     options: TraceOptions,
 }
 
-impl<'m> BranchTracer<'m> {
+impl<'m, F: SteadyFilms> BranchTracer<'m, F> {
     pub(super) fn new(
-        model: &'m Model,
+        model: &'m Model<F>,
         family: DriveFamily,
         options: &TraceOptions,
     ) -> Result<Self, AnalysisError> {

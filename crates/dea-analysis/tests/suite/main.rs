@@ -8,6 +8,7 @@ mod continuation;
 mod extremes;
 mod failure;
 mod large_drives;
+mod membrane_steady;
 mod options;
 mod reference_models;
 mod steady_accuracy;

@@ -132,11 +132,20 @@ impl Films for MembraneFilms {
         })
     }
 
+    /// A direct solve each: every 16th sample of an orbit, and every sample near the least.
+    fn margin_stride(&self) -> usize {
+        16
+    }
+
     fn failure_margins(&self, position: f64, voltage: f64, screen: bool) -> Option<[f64; 2]> {
         if screen && voltage.abs() < self.safe_voltage {
             return Some([UNSEEN, UNSEEN]);
         }
         let c = self.critical_voltages(position, voltage).ok()?;
-        Some(crate::films::margins(c.loss_of_tension, c.breakdown, voltage))
+        Some(crate::films::margins(
+            c.loss_of_tension,
+            c.breakdown,
+            voltage,
+        ))
     }
 }

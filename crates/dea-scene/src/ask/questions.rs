@@ -6,6 +6,7 @@ use dea_analysis::accuracy::simulate_to_tolerance;
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
 use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{ActuatorPath, FailureOptions, MembranePath, failure_report};
+use dea_analysis::films::{FilmRuns, SteadyFilms};
 use dea_analysis::forcing::Sine;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency as natural_frequency_of;
@@ -17,12 +18,13 @@ use dea_analysis::statics::{EquilibriumOptions, equilibrium as equilibrium_of};
 use dea_analysis::traced::response_through_folds;
 use dea_dynamics::SineVoltages;
 use dea_dynamics::membrane::MembraneOptions;
-use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate as simulate_of};
+use dea_dynamics::{Drive, Model, Sampling, SimulationOptions};
 
 use super::output::{Csv, EQUILIBRIUM_HEADER, EquilibriumOut, csv_table, equilibrium_row, to_json};
 use super::{AskError, Output};
 use crate::Scene;
 use crate::scene::FilmShape;
+use crate::study::membrane::MembraneMotion;
 use crate::summary::{failure_fields, mode_voltages};
 
 /// `dea equilibrium`: the static equilibrium at `voltage` (V).
@@ -131,14 +133,31 @@ pub fn response_with_progress(
     method: SteadyMethod,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Output, AskError> {
-    let s = scene;
-    let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
-    if s.is_viscous() {
-        return super::viscous::response(s, voltages, frequencies, method);
+    if scene.is_viscous() {
+        return super::viscous::response(scene, voltages, frequencies, method);
     }
+    let asked = (voltages, frequencies, method);
+    match scene.shape() {
+        FilmShape::Cone => response_of(scene, &scene.model()?, asked, progress),
+        FilmShape::Membrane => {
+            let peak = voltages.bias.abs() + voltages.amplitude.abs();
+            let (model, used) = MembraneMotion::of(scene)?.steady_model(peak)?;
+            let mut out = response_of(scene, &model, asked, progress)?;
+            used.add_to(&mut out.json);
+            Ok(out)
+        }
+    }
+}
+
+/// [`response_with_progress`] on an elastic model of either shape.
+fn response_of<F: SteadyFilms>(
+    s: &Scene,
+    model: &Model<F>,
+    (voltages, f, method): (SineVoltages, &[f64], SteadyMethod),
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Output, AskError> {
+    let to_tolerance = matches!(method, SteadyMethod::Tolerance(_));
     let SineVoltages { bias, amplitude } = voltages;
-    let model = s.model()?;
-    let f = frequencies;
     let options = ResponseOptions {
         method,
         shooting: ShootingOptions {
@@ -150,7 +169,7 @@ pub fn response_with_progress(
     let drive = SineDrive::new(SineVoltages { bias, amplitude })?;
     // A curve whose every point fails is still a curve: each point says why.
     let (points, failures, resonance, stats) =
-        match response_through_folds(&model, &drive, f, &options, progress) {
+        match response_through_folds(model, &drive, f, &options, progress) {
             Ok(r) => (r.points, r.failures, Some(r.resonance), r.stats),
             Err(dea_analysis::AnalysisError::NoSteadyState { failures }) => (
                 Vec::new(),
@@ -352,6 +371,10 @@ pub fn sweep(
 /// `dea simulate`: a transient from rest at D0, sampled at `sample_rate` (Hz) for `duration` (s),
 /// with the scene's solver settings or to a `tolerance` in D (m; without one, the scene's
 /// `solver.tolerance` times L0) with its `accuracy`.
+///
+/// On a membrane scene the force comes from the films' surrogate, built to
+/// `solver.surrogate_tolerance` on the drive's voltages; the answer names it (`"shape"`,
+/// `"force"`).
 pub fn simulate(
     scene: &Scene,
     sine: Sine,
@@ -359,8 +382,25 @@ pub fn simulate(
     sample_rate: f64,
     tolerance: Option<f64>,
 ) -> Result<Output, AskError> {
-    let s = scene;
-    let model = s.model()?;
+    let asked = (sine, duration, sample_rate, tolerance);
+    match scene.shape() {
+        FilmShape::Cone => run_of(scene, &scene.model()?, asked),
+        FilmShape::Membrane => {
+            let peak = sine.bias.abs() + sine.amplitude.abs();
+            let (model, used) = MembraneMotion::of(scene)?.model(peak)?;
+            let mut out = run_of(scene, &model, asked)?;
+            used.add_to(&mut out.json);
+            Ok(out)
+        }
+    }
+}
+
+/// [`simulate`] on the scene's model of either shape.
+fn run_of<F: FilmRuns>(
+    s: &Scene,
+    model: &Model<F>,
+    (sine, duration, sample_rate, tolerance): (Sine, f64, f64, Option<f64>),
+) -> Result<Output, AskError> {
     let Sine {
         bias,
         amplitude,
@@ -380,22 +420,22 @@ pub fn simulate(
         duration,
     };
     // Without --tolerance, the scene's solver.tolerance, a fraction of L0.
-    let l0 = model.actuator().geometry().support_length();
+    let l0 = model.films().support_length();
     let tolerance = match tolerance {
         Some(t) => Some(t),
         None => s.tolerance()?.map(|t| t * l0),
     };
     let (run, accuracy) = match tolerance {
-        None => (simulate_of(&model, &drive, &sampling, &options)?, None),
+        None => (F::simulate(model, &drive, &sampling, &options)?, None),
         Some(t) => {
-            let (run, acc) = simulate_to_tolerance(&model, &drive, &sampling, t, &options)?;
+            let (run, acc) = simulate_to_tolerance(model, &drive, &sampling, t, &options)?;
             (run, Some(acc))
         }
     };
     if let Some(ev) = run.event {
         return Err(AskError::RunStopped(ev));
     }
-    let d0 = model.actuator().reference_position();
+    let d0 = model.films().reference_position();
     let disp: Vec<f64> = run.position.iter().map(|d| d - d0).collect();
     let mut json = serde_json::json!({
         "time": &run.time,

@@ -7,8 +7,9 @@ use dea_analysis::response::SteadyMethod;
 use dea_dynamics::SimulationOptions;
 
 use super::SteadyChoice;
+use super::membrane::MembraneMotion;
 use crate::SceneError;
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 
 /// The scene with the study's own drive fields written into `[drive]`, so that a sweep of
 /// `drive.bias` starts from them.
@@ -92,7 +93,10 @@ pub(crate) fn steady_scene(
             ("frequency", None),
         ],
     )?;
-    s.model()?;
+    match s.shape() {
+        FilmShape::Cone => drop(s.model()?),
+        FilmShape::Membrane => drop(MembraneMotion::of(&s)?),
+    }
     amplitude(&s, why)?;
     Ok(s)
 }

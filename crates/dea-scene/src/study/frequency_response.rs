@@ -20,7 +20,7 @@ use crate::SceneError;
 use crate::answer::{Answer, PointError};
 use crate::charts::{ChartError, Charts, MM, ok_points};
 use crate::plot::{Mark, Series};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed};
 use crate::tables::{Table, cells, number, status};
 
@@ -108,6 +108,7 @@ impl FrequencyResponse {
 impl Kind for FrequencyResponse {
     type Plan = Plan;
     type Outcome = FrequencyResponseOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
         if scene.is_viscous() {

@@ -49,6 +49,7 @@ mod frequencies;
 mod kind;
 mod limits;
 mod map;
+pub(crate) mod membrane;
 mod registry;
 mod response;
 

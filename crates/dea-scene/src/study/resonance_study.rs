@@ -15,7 +15,7 @@ use crate::SceneError;
 use crate::answer::Answer;
 use crate::charts::{ChartError, Charts, MM, axis_of, ok_points};
 use crate::plot::Series;
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::tables::{Table, number};
 use crate::values::Values;
 
@@ -54,6 +54,7 @@ pub(crate) struct Plan {
 impl Kind for ResonanceStudy {
     type Plan = Plan;
     type Outcome = ResonanceStudyOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
         let s = steady_scene(

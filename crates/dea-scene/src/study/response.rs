@@ -3,6 +3,7 @@
 //! columns where the points were found to a tolerance), its chart series and its summary.
 
 use dea_analysis::AnalysisError;
+use dea_analysis::films::SteadyFilms;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::linear::natural_frequency;
 use dea_analysis::response::{Resonance, ResponseOptions, ResponsePoint};
@@ -13,10 +14,11 @@ use serde_json::{Value, json};
 use super::Tick;
 use super::drive::{amplitude, bias};
 use super::frequencies::FrequencyPlan;
+use super::membrane::{MembraneMotion, SurrogateUsed};
 use crate::answer::{Answer, PointError};
 use crate::charts::MM;
 use crate::plot::{Mark, Series};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed};
 use crate::tables::{Table, cells, number, status};
 
@@ -34,12 +36,14 @@ pub struct ResponseCurve {
     pub resonance: Option<Resonance>,
     /// The cost.
     pub stats: RunStats,
+    /// On a membrane scene, the surrogate the force came from.
+    pub surrogate: Option<SurrogateUsed>,
 }
 
 /// The frequency response of `model` under `drive` at `frequencies`, point by point: the
 /// library reports each frequency without a steady state (and why) instead of aborting.
-pub(crate) fn curve(
-    model: &Model,
+pub(crate) fn curve<F: SteadyFilms>(
+    model: &Model<F>,
     drive: &SineDrive,
     frequencies: &[f64],
     options: &ResponseOptions,
@@ -70,12 +74,17 @@ pub(crate) fn curve(
         points: all,
         resonance,
         stats,
+        surrogate: None,
     })
 }
 
 /// The grid of a frequency plan for `model` at `bias`: relative frequencies are multiples of
 /// its small-signal natural frequency there.
-pub(crate) fn grid(plan: &FrequencyPlan, model: &Model, bias: f64) -> Answer<Vec<f64>> {
+pub(crate) fn grid<F: SteadyFilms>(
+    plan: &FrequencyPlan,
+    model: &Model<F>,
+    bias: f64,
+) -> Answer<Vec<f64>> {
     plan.grid(|| Ok(natural_frequency(&model.oscillator(), bias)?.frequency))
 }
 
@@ -86,14 +95,25 @@ pub(crate) fn curve_of(
     options: &ResponseOptions,
     tick: Tick<'_>,
 ) -> Answer<ResponseCurve> {
-    let model = scene.model()?;
     let b = bias(scene);
     let drive = SineDrive::new(SineVoltages {
         bias: b,
         amplitude: amplitude(scene, "")?,
     })?;
-    let f = grid(plan, &model, b)?;
-    curve(&model, &drive, &f, options, tick)
+    match scene.shape() {
+        FilmShape::Cone => {
+            let model = scene.model()?;
+            let f = grid(plan, &model, b)?;
+            curve(&model, &drive, &f, options, tick)
+        }
+        FilmShape::Membrane => {
+            let (model, used) = MembraneMotion::of(scene)?.steady_model(drive.peak_voltage())?;
+            let f = grid(plan, &model, b)?;
+            let mut c = curve(&model, &drive, &f, options, tick)?;
+            c.surrogate = Some(used);
+            Ok(c)
+        }
+    }
 }
 
 /// Whether any point of the curves was found to a tolerance (the table then has the columns).
@@ -227,11 +247,15 @@ pub(crate) fn response_series(c: &ResponseCurve) -> Vec<Series> {
 /// A response's resonance and how many points had no answer, for a summary.
 pub(crate) fn resonance_json(c: &ResponseCurve) -> Value {
     let (bad, n) = count_err(c.points.iter().map(|p| &p.1));
-    json!({
+    let mut v = json!({
         "bias": c.bias,
         "amplitude": c.amplitude,
         "resonance": c.resonance.map(|r| json!({
             "frequency": r.frequency, "amplitude": r.amplitude, "bracketed": r.bracketed })),
         "points": failed(bad, n),
-    })
+    });
+    if let Some(s) = c.surrogate {
+        s.add_to(&mut v);
+    }
+    v
 }

@@ -653,6 +653,128 @@ fn the_solver_tolerance_reaches_the_studies() {
     assert_eq!(a.transient.position, b.transient.position);
 }
 
+/// A membrane scene's frequency response is the library's response through folds on the
+/// membrane's films (their surrogate on the drive's voltages, their static failure), point for
+/// point, and its summary names the surrogate.
+#[test]
+fn a_membrane_frequency_response_is_the_librarys() {
+    use dea_analysis::failure::FailureOptions;
+    use dea_analysis::films::SteadyMembrane;
+    use dea_analysis::forcing::{SineDrive, SineVoltages};
+    use dea_analysis::response::ResponseOptions;
+    use dea_analysis::traced::response_through_folds;
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+    use dea_scene::study::frequency_response::FrequencyResponseOutcome;
+    let membrane = DESIGN.replace("[actuator]", "[actuator]\nshape = \"membrane\"");
+    let s = Scene::from_toml(&format!(
+        "{membrane}\n[[study]]\nname = \"s\"\nkind = \"frequency-response\"\nfrequencies = \"27:31:5\""
+    ))
+    .unwrap();
+    let result = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
+    let summary = result.summary();
+    let Outcome::FrequencyResponse(FrequencyResponseOutcome::Elastic(c)) = result.outcome else {
+        panic!("kind")
+    };
+    let direct = MembraneActuator::new(&Geometry::paper(), &Material::oppo_band_8003()).unwrap();
+    let films = MembraneFilms::new(direct, 2000.0, 1e-8, MembraneOptions::default()).unwrap();
+    let films = SteadyMembrane::new(films, &FailureOptions::default()).unwrap();
+    let model = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2000.0,
+    })
+    .unwrap();
+    let grid = [27.0, 28.0, 29.0, 30.0, 31.0];
+    let r = response_through_folds(
+        &model,
+        &drive,
+        &grid,
+        &ResponseOptions::default(),
+        &mut |_, _| {},
+    )
+    .unwrap();
+    assert_eq!(c.points.len(), r.points.len());
+    for ((f, p), q) in c.points.iter().zip(&r.points) {
+        assert_eq!(*f, q.frequency);
+        assert_eq!(p.as_ref().unwrap(), q);
+    }
+    assert_eq!(c.resonance, Some(r.resonance));
+    // 2f resonance of the membrane (59.3 Hz), not the cone's 47.3 Hz.
+    assert!(r.resonance.bracketed && r.resonance.frequency > 28.0 && r.resonance.frequency < 31.0);
+    assert_eq!(summary["shape"], "membrane");
+    assert_eq!(summary["force"]["method"], "surrogate");
+}
+
+/// `dea simulate` and `dea response` on a membrane scene: the library's run on the membrane's
+/// films and its response through folds, number for number, each naming its force's surrogate.
+#[test]
+fn the_membrane_point_questions_are_the_librarys() {
+    use dea_analysis::failure::FailureOptions;
+    use dea_analysis::films::SteadyMembrane;
+    use dea_analysis::forcing::{SineDrive, SineVoltages};
+    use dea_analysis::response::ResponseOptions;
+    use dea_analysis::shooting::ShootingOptions;
+    use dea_analysis::traced::response_through_folds;
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+    use dea_scene::ask::questions::{response, simulate};
+    let scene = Scene::from_toml(&DESIGN.replace("[actuator]", "[actuator]\nshape = \"membrane\""))
+        .unwrap();
+    let direct = MembraneActuator::new(&Geometry::paper(), &Material::oppo_band_8003()).unwrap();
+    let films = MembraneFilms::new(direct, 2000.0, 1e-8, MembraneOptions::default()).unwrap();
+    let sine = Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    };
+    let out = simulate(&scene, sine, 0.2, 200.0, None).unwrap();
+    let model = Model::new(films.clone(), 0.01516, Damping::Constant(0.181)).unwrap();
+    let run = dea_dynamics::simulate_films(
+        &model,
+        &SineForcing::new(sine).unwrap().to_drive(),
+        &dea_dynamics::Sampling::Rate {
+            rate: 200.0,
+            duration: 0.2,
+        },
+        &SimulationOptions::default(),
+    )
+    .unwrap();
+    let d0 = dea_dynamics::Films::reference_position(model.films());
+    let expected: Vec<f64> = run.position.iter().map(|d| d - d0).collect();
+    assert_eq!(out.json["displacement"], serde_json::json!(expected));
+    assert_eq!(out.json["shape"], "membrane");
+    assert_eq!(out.json["force"]["error"], films.surrogate().error());
+    let grid = [28.0, 29.0, 30.0, 31.0];
+    let voltages = SineVoltages {
+        bias: 0.0,
+        amplitude: 2000.0,
+    };
+    let options = ResponseOptions {
+        shooting: ShootingOptions {
+            solver: scene.solver().unwrap(),
+            ..ShootingOptions::default()
+        },
+        ..ResponseOptions::default()
+    };
+    let out = response(&scene, voltages, &grid, options.method).unwrap();
+    let films = SteadyMembrane::new(films, &FailureOptions::default()).unwrap();
+    let model = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let r = response_through_folds(
+        &model,
+        &SineDrive::new(voltages).unwrap(),
+        &grid,
+        &options,
+        &mut |_, _| {},
+    )
+    .unwrap();
+    let points = out.json["points"].as_array().unwrap();
+    assert_eq!(points.len(), grid.len());
+    for (p, q) in points.iter().zip(&r.points) {
+        assert_eq!(p["amplitude"], q.amplitude);
+    }
+    assert_eq!(out.json["resonance"]["frequency"], r.resonance.frequency);
+    assert_eq!(out.json["force"]["method"], "surrogate");
+}
+
 /// `actuator.shape = "membrane"`: the static curve and the natural frequency are the membrane
 /// actuator's own calls; other kinds, a viscoelastic film and an unknown shape are refused
 /// naming `actuator.shape`; a cone scene writes no shape.

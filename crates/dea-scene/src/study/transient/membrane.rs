@@ -2,30 +2,19 @@
 //! surrogate.
 
 use dea_analysis::forcing::{Sine, SineForcing};
-use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
-use dea_dynamics::{Damping, Drive, Films, Model, Sampling, simulate_films};
+use dea_dynamics::{Drive, Films, Sampling, simulate_films};
 
 use super::{Plan, SurrogateUsed, Timing, TransientRun};
 use crate::answer::Answer;
+use crate::study::membrane::MembraneMotion;
 
 /// The membrane's run alone, under the plan's drive, sampled as its timing asks.
 pub(super) fn membrane_run(
     plan: &Plan,
-    actuator: &MembraneActuator,
-    (mass, damping): (f64, &Damping),
-    tolerance: f64,
+    motion: &MembraneMotion,
 ) -> Answer<(TransientRun, SurrogateUsed, f64)> {
-    let max_voltage = (plan.bias.abs() + plan.amplitude.abs()).max(1.0);
-    let films = MembraneFilms::new(*actuator, max_voltage, tolerance, MembraneOptions::default())
-    .map_err(dea_dynamics::DynamicsError::from)
-    .map_err(dea_analysis::AnalysisError::from)?;
-    let used = SurrogateUsed {
-        tolerance,
-        error: films.surrogate().error(),
-        orders: films.surrogate().orders(),
-    };
-    let d0 = films.reference_position();
-    let model = Model::new(films, mass, damping.clone()).map_err(dea_analysis::AnalysisError::from)?;
+    let (model, used) = motion.model(plan.bias.abs() + plan.amplitude.abs())?;
+    let d0 = model.films().reference_position();
     let (drive, sampling) = match plan.timing {
         Timing::Periodic {
             frequency,

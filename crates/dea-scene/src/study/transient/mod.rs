@@ -8,13 +8,14 @@
 
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::poincare::PoincareSection;
-use dea_dynamics::membrane::MembraneActuator;
-use dea_dynamics::{Damping, Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use super::drive::{bias, invalid, simulation, with_drive};
 use super::limits::{MAX_SAMPLES, samples};
+use super::membrane::MembraneMotion;
+pub use super::membrane::SurrogateUsed;
 use super::{Kind, Tick};
 use crate::SceneError;
 use crate::answer::Answer;
@@ -86,17 +87,6 @@ pub struct TransientOutcome {
     pub surrogate: Option<SurrogateUsed>,
 }
 
-/// The membrane surrogate a run's force came from.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SurrogateUsed {
-    /// The tolerance asked for.
-    pub tolerance: f64,
-    /// Its error at points it was not built from, relative to the largest pull.
-    pub error: f64,
-    /// Its orders: the active film's in D and Φ², the passive film's in D.
-    pub orders: (usize, usize, usize),
-}
-
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Timing {
     Periodic {
@@ -114,14 +104,8 @@ pub(crate) enum Timing {
 #[derive(Debug, Clone)]
 pub(crate) enum Motion {
     Cone(Box<Model>),
-    /// The membrane actuator with its block's mass and damping; its surrogate is built in the
-    /// run, on the drive's voltages.
-    Membrane {
-        actuator: Box<MembraneActuator>,
-        mass: f64,
-        damping: Damping,
-        tolerance: f64,
-    },
+    /// The membrane's; its surrogate is built in the run, on the drive's voltages.
+    Membrane(MembraneMotion),
 }
 
 /// A transient, checked.
@@ -242,12 +226,7 @@ impl Kind for Transient {
         )?;
         let motion = match s.shape() {
             FilmShape::Cone => Motion::Cone(Box::new(s.model()?)),
-            FilmShape::Membrane => Motion::Membrane {
-                actuator: Box::new(s.membrane_actuator()?),
-                mass: s.mass("a dynamic analysis needs the block mass")?,
-                damping: s.damping()?,
-                tolerance: s.surrogate_tolerance()?,
-            },
+            FilmShape::Membrane => Motion::Membrane(MembraneMotion::of(&s)?),
         };
         let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
         let timing = if amplitude == 0.0 {
@@ -270,13 +249,8 @@ impl Kind for Transient {
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<TransientOutcome> {
         let (run, surrogate, reference_position) = match &plan.motion {
-            Motion::Membrane {
-                actuator,
-                mass,
-                damping,
-                tolerance,
-            } => {
-                let (run, used, d0) = membrane_run(plan, actuator, (*mass, damping), *tolerance)?;
+            Motion::Membrane(motion) => {
+                let (run, used, d0) = membrane_run(plan, motion)?;
                 (run, Some(used), d0)
             }
             Motion::Cone(model) => {
@@ -433,13 +407,7 @@ impl Kind for Transient {
         let mut v = json!({ "bias": outcome.bias, "amplitude": outcome.amplitude,
                 "frequency": outcome.frequency, "orbit": orbit });
         if let Some(s) = outcome.surrogate {
-            v["shape"] = json!("membrane");
-            v["force"] = json!({
-                "method": "surrogate",
-                "tolerance": s.tolerance,
-                "error": s.error,
-                "orders": [s.orders.0, s.orders.1, s.orders.2],
-            });
+            s.add_to(&mut v);
         }
         v
     }
