@@ -39,6 +39,16 @@ class Scene:
         """The static curve at ``voltages`` (V); each field also as an array."""
     def failure(self) -> Result:
         """The first failure on the static path: mode, voltage (V), displacement (m)."""
+    def characterise(
+        self,
+        voltages: Sequence[float],
+        amplitude: Optional[float] = None,
+        frequency: Optional[float] = None,
+        bias: float = 0.0,
+        capacitance_noise: Optional[float] = None,
+    ) -> Result:
+        """The standard characterisation, as ``dea characterise``: ``static.points`` at
+        `voltages` (V) and, with `amplitude` and `frequency`, the ``cycle``."""
     def creep(self, voltage: float, duration: float, sample_rate: float) -> Result:
         """A viscoelastic film's creep under a step to `voltage` (V), as ``dea creep``."""
     def modes(self, bias: float = 0.0) -> Result:

@@ -1,5 +1,7 @@
-//! The JSON documents of the questions as Python objects.
+//! Conversions across the boundary: the JSON documents of the questions as Python objects,
+//! and a dict of scene keys as the library's settings.
 
+use dea_scene::study::Setting;
 use numpy::IntoPyArray;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -72,4 +74,25 @@ fn columns(points: &[Value]) -> Vec<(String, Vec<f64>)> {
             (k, column)
         })
         .collect()
+}
+
+/// The key paths and values of a dict (numbers; a list of numbers for `damping.polynomial`).
+pub(crate) fn settings(values: &Bound<'_, PyDict>) -> PyResult<Vec<(String, Setting)>> {
+    let mut out = Vec::with_capacity(values.len());
+    for (k, v) in values.iter() {
+        let key: String = k
+            .extract()
+            .map_err(|_| crate::SceneError::new_err(format!("a key must be a string, not {k}")))?;
+        let setting = if let Ok(x) = v.extract::<f64>() {
+            Setting::Number(x)
+        } else if let Ok(list) = v.extract::<Vec<f64>>() {
+            Setting::List(list)
+        } else {
+            return Err(crate::SceneError::new_err(format!(
+                "invalid value of {key}: {v} (must be a number, or a list of numbers)"
+            )));
+        };
+        out.push((key, setting));
+    }
+    Ok(out)
 }

@@ -22,7 +22,7 @@ use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use rayon::prelude::*;
 
-use convert::to_python;
+use convert::{settings, to_python};
 use questions::method_arg;
 
 create_exception!(
@@ -53,27 +53,6 @@ fn ask_error(e: &AskError) -> PyErr {
 enum Failed {
     Scene(dea_scene::SceneError),
     Question(AskError),
-}
-
-/// The key paths and values of a dict (numbers; a list of numbers for `damping.polynomial`).
-fn settings(values: &Bound<'_, PyDict>) -> PyResult<Vec<(String, Setting)>> {
-    let mut out = Vec::with_capacity(values.len());
-    for (k, v) in values.iter() {
-        let key: String = k
-            .extract()
-            .map_err(|_| SceneError::new_err(format!("a key must be a string, not {k}")))?;
-        let setting = if let Ok(x) = v.extract::<f64>() {
-            Setting::Number(x)
-        } else if let Ok(list) = v.extract::<Vec<f64>>() {
-            Setting::List(list)
-        } else {
-            return Err(SceneError::new_err(format!(
-                "invalid value of {key}: {v} (must be a number, or a list of numbers)"
-            )));
-        };
-        out.push((key, setting));
-    }
-    Ok(out)
 }
 
 /// A scene: the actuator, its film, damping and drive, as a scene file describes them.
@@ -207,6 +186,25 @@ impl PyScene {
     /// The first failure on the static path: mode, voltage (V), displacement and position (m).
     fn failure<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         self.ask(py, questions::failure())
+    }
+
+    /// The standard characterisation, as `dea characterise`: `static.points` at `voltages`
+    /// (V) and, with `amplitude` and `frequency` (V, Hz; and `bias`), the `cycle`.
+    #[pyo3(signature = (voltages, amplitude = None, frequency = None, bias = 0.0, capacitance_noise = None))]
+    fn characterise<'py>(
+        &self,
+        py: Python<'py>,
+        voltages: Vec<f64>,
+        amplitude: Option<f64>,
+        frequency: Option<f64>,
+        bias: f64,
+        capacitance_noise: Option<f64>,
+    ) -> PyResult<Bound<'py, PyAny>> {
+        let sine = questions::cycle_sine(amplitude, frequency, bias)?;
+        self.ask(
+            py,
+            questions::characterise(voltages, sine, capacitance_noise),
+        )
     }
 
     /// A viscoelastic film's creep, as `dea creep`: the step response to `voltage` (V) for

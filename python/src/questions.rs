@@ -25,6 +25,35 @@ pub(crate) fn failure() -> Question {
     Box::new(questions::failure)
 }
 
+pub(crate) fn characterise(
+    voltages: Vec<f64>,
+    sine: Option<Sine>,
+    capacitance_noise: Option<f64>,
+) -> Question {
+    Box::new(move |s| {
+        dea_scene::ask::characterise::characterise(s, &voltages, sine, capacitance_noise)
+    })
+}
+
+/// The cycle's drive of a characterisation: both `amplitude` and `frequency`, or neither.
+pub(crate) fn cycle_sine(
+    amplitude: Option<f64>,
+    frequency: Option<f64>,
+    bias: f64,
+) -> PyResult<Option<Sine>> {
+    match (amplitude, frequency) {
+        (Some(amplitude), Some(frequency)) => Ok(Some(Sine {
+            bias,
+            amplitude,
+            frequency,
+        })),
+        (None, None) => Ok(None),
+        _ => Err(AnalysisError::new_err(
+            "missing argument: characterise's cycle needs both amplitude and frequency",
+        )),
+    }
+}
+
 pub(crate) fn creep(voltage: f64, duration: f64, sample_rate: f64) -> Question {
     Box::new(move |s| viscous::creep(s, voltage, duration, sample_rate))
 }
@@ -76,10 +105,11 @@ pub(crate) fn method_arg(method: &str) -> PyResult<SteadyChoice> {
 }
 
 /// The questions `Scene.batch` asks, by the names of their methods.
-pub(crate) const BATCH_QUESTIONS: [&str; 9] = [
+pub(crate) const BATCH_QUESTIONS: [&str; 10] = [
     "equilibrium",
     "static_curve",
     "failure",
+    "characterise",
     "creep",
     "modes",
     "natural_frequency",
@@ -101,6 +131,13 @@ pub(crate) fn by_name(name: &str, arguments: Option<&Bound<'_, PyDict>>) -> PyRe
         "equilibrium" => equilibrium(a.required("voltage")?),
         "static_curve" => static_curve(a.required("voltages")?),
         "failure" => failure(),
+        "characterise" => {
+            let voltages = a.required("voltages")?;
+            let (amplitude, frequency): (Option<f64>, Option<f64>) =
+                (a.optional("amplitude")?, a.optional("frequency")?);
+            let sine = cycle_sine(amplitude, frequency, a.optional("bias")?.unwrap_or(0.0))?;
+            characterise(voltages, sine, a.optional("capacitance_noise")?)
+        }
         "creep" => creep(
             a.required("voltage")?,
             a.required("duration")?,

@@ -36,6 +36,19 @@ def test_equilibrium_static_failure_and_natural_frequency(paper, cli):
     same(paper.natural_frequency(1000.0), cli("natural-frequency", p, "--bias", "1000"))
 
 
+def test_characterise(paper, cli):
+    p = str(PAPER)
+    c = paper.characterise([0.0, 3000.0, 6000.0], amplitude=2000.0, frequency=24.1)
+    same(c, cli("characterise", p, "--voltages", "0:6000:3", "--amplitude", "2000", "--frequency", "24.1"))
+    points = c["static"]["points"]
+    assert [q["voltage"] for q in points] == [0.0, 3000.0, 6000.0]
+    assert points[1]["charge"] == points[1]["capacitance"] * 3000.0
+    # What the source delivers over a period, the damping dissipates.
+    cycle = c["cycle"]
+    assert abs(cycle["electrical_energy"] / cycle["damping_loss"] - 1.0) < 1e-6
+    assert cycle["thd_fundamental"] == 2 * 24.1
+
+
 def test_response_simulate_envelope_and_branch(paper, cli):
     p = str(PAPER)
     f = [20.0, 22.0, 24.0, 26.0, 28.0]

@@ -46,6 +46,7 @@
 
 pub mod accuracy;
 pub mod bifurcation;
+pub mod characterise;
 pub mod continuation;
 pub mod envelope;
 mod error;

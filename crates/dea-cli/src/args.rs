@@ -66,6 +66,31 @@ pub enum Command {
         /// The scene file (TOML).
         scene: PathBuf,
     },
+    /// The standard characterisation: along the static curve at --voltages the capacitance
+    /// (F), charge (C), blocked force at the rest position (N), force–stroke line, dC/dD
+    /// (F/m) and the position a capacitance noise resolves (m); with --amplitude and
+    /// --frequency (and --bias) the cycle on the settled orbit: electrical energy (J), average
+    /// power (W), peak and rms current (A), power factor and the motion's total harmonic
+    /// distortion. The cycle needs actuator.mass and `[damping]`.
+    Characterise {
+        /// The scene file (TOML).
+        scene: PathBuf,
+        /// Voltages, as START:STOP:N in V.
+        #[arg(long, allow_hyphen_values = true)]
+        voltages: String,
+        /// Φac of the cycle, in V.
+        #[arg(long, allow_negative_numbers = true, requires = "frequency")]
+        amplitude: Option<f64>,
+        /// f of the cycle, in Hz.
+        #[arg(long, requires = "amplitude")]
+        frequency: Option<f64>,
+        /// Φdc of the cycle, in V [default: 0].
+        #[arg(long, allow_negative_numbers = true, requires = "amplitude")]
+        bias: Option<f64>,
+        /// The capacitance noise the position resolution is for, in F [default: 1e-12].
+        #[arg(long)]
+        capacitance_noise: Option<f64>,
+    },
     /// A viscoelastic film's creep (`[[material.branch]]` or a viscoelastic preset): the step
     /// response to --voltage from rest at D0 with the branches relaxed there, with the
     /// instantaneous (branches frozen) and relaxed equilibria it runs between; --csv gives

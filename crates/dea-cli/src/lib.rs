@@ -61,6 +61,30 @@ pub fn run(command: &Command) -> Result<Output, CliError> {
             Ok(ask::questions::static_curve(&read_scene(scene)?, &v)?)
         }
         Command::Failure { scene } => Ok(ask::questions::failure(&read_scene(scene)?)?),
+        Command::Characterise {
+            scene,
+            voltages,
+            amplitude,
+            frequency,
+            bias,
+            capacitance_noise,
+        } => {
+            let v = parse_range("voltages", voltages)?;
+            let sine = match (amplitude, frequency) {
+                (Some(a), Some(f)) => Some(dea_analysis::forcing::Sine {
+                    bias: finite_arg("bias", bias.unwrap_or(0.0))?,
+                    amplitude: finite_arg("amplitude", *a)?,
+                    frequency: finite_arg("frequency", *f)?,
+                }),
+                _ => None,
+            };
+            Ok(ask::characterise::characterise(
+                &read_scene(scene)?,
+                &v,
+                sine,
+                *capacitance_noise,
+            )?)
+        }
         Command::Creep {
             scene,
             voltage,

@@ -341,6 +341,34 @@ impl Actuator {
         )
     }
 
+    /// The active film's capacitance C(D) and its slope dC/dD with the block at D (`position`,
+    /// m): the capacitance whose ½ C Φ² is the electrostatic energy of the force balance's
+    /// potential ([`Actuator::potential`]), so that the electrostatic part of the restoring
+    /// force is exactly −½ Φ² dC/dD. With the film's reference volume Va (the cone model's
+    /// annulus of width w at radius A) and its true thickness H0/(λ1 λ2),
+    /// C = ε Va (λ1 λ2 / H0)², dC/dD = 2 ε Va λ1 λ2² (dλ1/dD) / H0².
+    ///
+    /// # Example
+    /// ```
+    /// use dea_dynamics::Actuator;
+    /// let a = Actuator::paper();
+    /// let c = a.capacitance(a.reference_position())?;
+    /// // Under a nanofarad at rest, growing as the block moves away from the active frame.
+    /// assert!(c.capacitance > 0.5e-9 && c.capacitance < 1.0e-9 && c.slope > 0.0);
+    /// # Ok::<(), dea_dynamics::DynamicsError>(())
+    /// ```
+    pub fn capacitance(&self, position: f64) -> Result<Capacitance, DynamicsError> {
+        let g = &self.geometry;
+        let active = g.active_cone(position)?;
+        let (l1, l2) = (active.radial_stretch, active.hoop_stretch);
+        let h0 = g.thickness();
+        let per_volume = self.material.permittivity() * g.reference_volume(l2) / (h0 * h0);
+        Ok(Capacitance {
+            capacitance: per_volume * (l1 * l2) * (l1 * l2),
+            slope: 2.0 * per_volume * l1 * l2 * l2 * active.d_radial_stretch,
+        })
+    }
+
     /// The critical voltages of the active film with the block at D (`position`, m): loss of
     /// tension (Eq. 9) and electrical breakdown (Eq. 10). The one place that evaluates them
     /// along a path, for the failure walk, the ODE's failure events and the failure check of a
@@ -376,6 +404,15 @@ impl Actuator {
             )
         })
     }
+}
+
+/// The active film's capacitance at one block position.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Capacitance {
+    /// C, in F.
+    pub capacitance: f64,
+    /// dC/dD, in F/m.
+    pub slope: f64,
 }
 
 /// The active film's critical voltages at one block position, in V.

@@ -63,7 +63,7 @@ mod system;
 pub mod trajectory;
 pub mod viscous;
 
-pub use actuator::{Actuator, CriticalVoltages, ForceSplit};
+pub use actuator::{Actuator, Capacitance, CriticalVoltages, ForceSplit};
 pub use drive::{Damping, Drive, SineVoltages};
 pub use error::DynamicsError;
 pub use events::{Event, EventKind};

@@ -189,6 +189,17 @@ impl HarmonicOrbit {
             time,
         )[0]
     }
+
+    /// (D, Ḋ) at time `time` (s) of the orbit, from its Fourier series, in m and m/s.
+    #[must_use]
+    pub fn state_at(&self, time: f64) -> [f64; 2] {
+        let [d, v, _] = series_at(
+            &self.coefficients,
+            std::f64::consts::TAU / self.period,
+            time,
+        );
+        [d, v]
+    }
 }
 
 /// The harmonic-balance orbit of `model` under a sine `forcing`, starting from `guess`

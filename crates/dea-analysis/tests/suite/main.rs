@@ -4,6 +4,7 @@
 
 mod accuracy;
 mod analysis;
+mod characterise;
 mod continuation;
 mod extremes;
 mod failure;

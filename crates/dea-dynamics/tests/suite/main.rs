@@ -2,6 +2,7 @@
 //! was a binary of its own, and every one of them linked the whole dependency tree again (the
 //! largest part of CI's test stage; docs/architecture.md, CI).
 
+mod capacitance;
 mod common;
 mod fit;
 mod force_balance;

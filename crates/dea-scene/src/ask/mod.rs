@@ -6,12 +6,14 @@
 //! - [`questions`]: the elastic film's point questions (equilibrium, static curve, failure,
 //!   natural frequency, response, envelope, bifurcation, sweep, transient);
 //! - [`viscous`]: a viscoelastic film's creep, modes and response;
+//! - [`characterise`]: the standard characterisation (static figures, and a cycle's);
 //! - [`design`]: calibration (`fit`) and optimisation (`optimise`);
 //! - [`branch`]: a branch traced by continuation;
 //! - [`run`]: every study of a scene, written as one directory;
 //! - [`output`]: the answer ([`Output`]: JSON and a deferred CSV) and its helpers.
 
 pub mod branch;
+pub mod characterise;
 pub mod design;
 mod error;
 pub mod output;

@@ -8,9 +8,9 @@
 //! | `design-map` | `x`, `y` (each `{ key, values }`), `voltage` | 4 |
 //! | `failure-map` | `x`, `y` | 5 |
 //! | `parameter-study` | `parameter`, `values`, `report` (of `reference-position`, `displacement`, `failure`, `natural-frequency`), `voltage` (for `displacement`) | – |
-//! | `transient` | `bias`, `amplitude`, `frequency`; `duration` or `periods`; `sample_rate` or `samples_per_period` | 6 |
-//! | `frequency-response` | `bias`, `amplitude`, `frequencies`, `method`, `harmonics` | 7b |
-//! | `resonance-study` | `parameter`, `values`, `bias`, `amplitude`, `frequencies` | 8 |
+//! | `transient` | `bias`, `amplitude`, `frequency`; `duration` or `periods`; `sample_rate` or `samples_per_period` (either `actuator.shape`) | 6 |
+//! | `frequency-response` | `bias`, `amplitude`, `frequencies`, `method`, `harmonics` (either `actuator.shape`) | 7b |
+//! | `resonance-study` | `parameter`, `values`, `bias`, `amplitude`, `frequencies` (either `actuator.shape`) | 8 |
 //! | `swept-sine` | `bias`, `amplitude`, `start`, `rate`, `duration`, `sample_rate` | 7c–d |
 //! | `identify-damping` | `data` (a CSV `frequency,amplitude`, or a list of pairs), `bias`, `amplitude`, `degree` | 7a |
 //! | `natural-frequency` | `biases` (either `actuator.shape`) | – |
@@ -23,6 +23,7 @@
 //! | `modes` | `biases` (a viscoelastic film) | – |
 //! | `dynamic-stiffness` | `bias`, `frequencies` (of the motion; a viscoelastic film) | – |
 //! | `pareto-front` | `objective` (a stroke or `resonant-amplitude`), `vary`, `voltage`, `amplitude`, `bias`, `points` (11) or `floors` (V), `starts` (4) | – |
+//! | `characterisation` | `voltages`, `capacitance_noise` (F, 1e-12), and for the cycle `amplitude`, `frequency`, `bias` | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
 //! the small-signal natural frequency at the study's bias, `{ natural = 0.5, factors =
@@ -81,6 +82,7 @@ registry::registry! {
     Creep "creep" creep CreepOutcome;
     Modes "modes" modes ModesOutcome;
     DynamicStiffness "dynamic-stiffness" dynamic_stiffness DynamicStiffnessOutcome;
+    Characterisation "characterisation" characterisation CharacterisationOutcome;
 }
 
 /// One `[[study]]` table.

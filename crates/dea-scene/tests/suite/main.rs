@@ -3,6 +3,7 @@
 //! largest part of CI's test stage; docs/architecture.md, CI).
 
 mod branch;
+mod characterisation;
 mod design_studies;
 mod engine;
 mod fit;
