@@ -24,6 +24,7 @@
 //! | `dynamic-stiffness` | `bias`, `frequencies` (of the motion; a viscoelastic film) | – |
 //! | `pareto-front` | `objective` (a stroke or `resonant-amplitude`), `vary`, `voltage`, `amplitude`, `bias`, `points` (11) or `floors` (V), `starts` (4) | – |
 //! | `characterisation` | `voltages`, `capacitance_noise` (F, 1e-12), and for the cycle `amplitude`, `frequency`, `bias` | – |
+//! | `shape-comparison` | `voltage` (of the stroke), `parameter` and `values` (optional), `frequencies`, `bias`, `amplitude` (optional, for the resonance), `meridians` (voltages, optional: both shapes' films drawn); both shapes whatever `actuator.shape` says | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
 //! the small-signal natural frequency at the study's bias, `{ natural = 0.5, factors =
@@ -51,6 +52,7 @@ mod kind;
 mod limits;
 mod map;
 pub(crate) mod membrane;
+pub mod meridian;
 mod registry;
 mod response;
 
@@ -83,6 +85,7 @@ registry::registry! {
     Modes "modes" modes ModesOutcome;
     DynamicStiffness "dynamic-stiffness" dynamic_stiffness DynamicStiffnessOutcome;
     Characterisation "characterisation" characterisation CharacterisationOutcome;
+    ShapeComparison "shape-comparison" shape_comparison ShapeComparisonOutcome;
 }
 
 /// One `[[study]]` table.

@@ -11,20 +11,7 @@ use dea_dynamics::{Actuator, Model};
 use dea_scene::Scene;
 use dea_scene::engine::{Outcome, prepare};
 
-const PAPER: &str = r#"
-[actuator]
-block_radius = 0.015
-frame_radius = 0.035
-support_length = 0.028
-thickness = 0.224e-3
-active_prestretch = 1.5
-passive_prestretch = 1.5
-mass = 0.01516
-[material]
-preset = "oppo-band-8003"
-[damping]
-coefficient = 0.181
-"#;
+use super::engine::DESIGN as PAPER;
 
 fn scene(study: &str) -> Result<Scene, dea_scene::SceneError> {
     Scene::from_toml(&format!(

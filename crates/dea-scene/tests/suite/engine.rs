@@ -33,7 +33,7 @@ use dea_scene::study::{
 };
 use dea_scene::{Scene, SceneError};
 
-const DESIGN: &str = r#"
+pub(crate) const DESIGN: &str = r#"
 [actuator]
 block_radius = 0.015
 frame_radius = 0.035

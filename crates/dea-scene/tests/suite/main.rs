@@ -10,4 +10,5 @@ mod fit;
 mod fit_viscous;
 mod optimise;
 mod pareto;
+mod shape_comparison;
 mod viscous_studies;
