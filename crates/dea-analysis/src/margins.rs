@@ -68,7 +68,7 @@ impl OrbitMargins {
 /// # Example
 /// ```
 /// use dea_analysis::margins::orbit_margins;
-/// use dea_dynamics::{Drive, Films};
+/// use dea_dynamics::{Actuator, Drive};
 /// let a = Actuator::paper();
 /// let d0 = a.reference_position();
 /// // At rest at D0 under 1 kV: the frames are D0 and L0 − D0 away.
