@@ -1,11 +1,12 @@
 //! `dea branch`: a branch of periodic orbits traced by continuation, as JSON or CSV (the
 //! `branch` study's table, [`crate::study::branch::branch_table`]).
 
-use crate::study::branch::branch_table;
+use crate::study::branch::{branch_table, trace};
+use crate::study::membrane::Motion;
 use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::shooting::ShootingOptions;
-use dea_analysis::traced::{TraceOptions, traced_branch, traced_response};
+use dea_analysis::traced::TraceOptions;
 use dea_dynamics::SineVoltages;
 
 use dea_analysis::response::SteadyMethod;
@@ -53,7 +54,6 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, AskError> {
             "not for a branch, which keeps one method: harmonic balance or shooting",
         ));
     }
-    let model = s.model()?;
     let options = TraceOptions {
         method,
         shooting: ShootingOptions {
@@ -66,17 +66,16 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, AskError> {
         bias: finite("bias", a.bias)?,
         amplitude: finite("amplitude", a.amplitude)?,
     })?;
-    let (branch, resonance) = match a.parameter {
+    let frequency = match a.parameter {
         DriveParameter::Frequency => {
             for (name, v) in [("from", from), ("to", to)] {
                 if v <= 0.0 {
                     return Err(AskError::invalid(name, v, "a frequency must be above 0 Hz"));
                 }
             }
-            let r = traced_response(&model, &drive, (from, to), &options)?;
-            (r.branch, r.resonance)
+            from
         }
-        parameter @ (DriveParameter::Amplitude | DriveParameter::Bias) => {
+        DriveParameter::Amplitude | DriveParameter::Bias => {
             let Some(f) = a.frequency else {
                 return Err(AskError::MissingArgument {
                     name: "frequency".into(),
@@ -90,10 +89,17 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, AskError> {
                     "must be finite and above 0 Hz",
                 ));
             }
-            let b = traced_branch(&model, &drive, f, parameter, (from, to), &options)?;
-            (b, None)
+            f
         }
     };
+    let ((branch, resonance), surrogate) = trace(
+        &Motion::of(s)?,
+        &drive,
+        frequency,
+        a.parameter,
+        (from, to),
+        &options,
+    )?;
     let json = serde_json::json!({
         "parameter": to_json(&branch.parameter)?,
         "points": branch.points.iter().map(|(p, failure)| {
@@ -106,6 +112,10 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, AskError> {
         "end": to_json(&branch.end)?,
         "evaluations": branch.evaluations,
     });
+    let mut json = json;
+    if let Some(used) = surrogate {
+        used.add_to(&mut json);
+    }
     Ok(Output {
         json,
         csv: Some(branch_table("branch", &branch).csv().into()),

@@ -67,7 +67,7 @@ mod tables;
 pub use tables::{ActuatorTable, DampingTable, DriveTable, FilmShape, MaterialTable};
 
 /// What a membrane scene answers so far, as the refusals of everything else say it.
-pub(crate) const MEMBRANE_ANSWERS: &str = "the membrane shape answers dea failure and the static-curve, natural-frequency, transient, frequency-response, resonance-study and shape-comparison studies, dea response and dea simulate so far (issue 33)";
+pub(crate) const MEMBRANE_ANSWERS: &str = "the membrane shape answers dea failure and the static-curve, natural-frequency, transient, frequency-response, resonance-study, branch and shape-comparison studies, dea response, dea simulate and dea branch so far (issue 33)";
 
 /// A scene file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -7,17 +7,20 @@ use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::Resonance;
 use dea_analysis::shooting::ShootingOptions;
 use dea_analysis::traced::{TraceOptions, TracedBranch, traced_branch, traced_response};
+use dea_analysis::AnalysisError;
+use dea_analysis::films::SteadyFilms;
 use dea_dynamics::{Model, SineVoltages};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use super::drive::{bias, steady_method, with_drive};
+use super::membrane::{Motion, SurrogateUsed};
 use super::{Kind, SteadyChoice, Tick};
 use crate::SceneError;
 use crate::answer::Answer;
 use crate::charts::{ChartError, Charts, KV, MM};
 use crate::plot::{Mark, Series};
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::tables::{Table, number};
 
 /// The keys of a `branch` study: the parameter that varies (`frequency` by default), its ends
@@ -61,12 +64,66 @@ pub struct BranchOutcome {
     pub branch: TracedBranch,
     /// The resonance of a branch in f.
     pub resonance: Option<Resonance>,
+    /// On a membrane scene, the surrogate the force came from.
+    pub surrogate: Option<SurrogateUsed>,
+}
+
+/// A branch and, for one in f, its resonance.
+type Traced = (TracedBranch, Option<Resonance>);
+
+/// The branch of `model` under `drive` in `parameter` over `range` (f fixed at `frequency`
+/// for a branch in Φac or Φdc), for any film model.
+fn trace_model<F: SteadyFilms>(
+    model: &Model<F>,
+    drive: &SineDrive,
+    frequency: f64,
+    parameter: DriveParameter,
+    range: (f64, f64),
+    options: &TraceOptions,
+) -> Result<Traced, AnalysisError> {
+    Ok(match parameter {
+        DriveParameter::Frequency => {
+            let r = traced_response(model, drive, range, options)?;
+            (r.branch, r.resonance)
+        }
+        p => (traced_branch(model, drive, frequency, p, range, options)?, None),
+    })
+}
+
+/// [`trace_model`] on a scene's films of either shape: a membrane's surrogate is built on the
+/// largest voltage the branch drives them to.
+pub(crate) fn trace(
+    motion: &Motion,
+    drive: &SineDrive,
+    frequency: f64,
+    parameter: DriveParameter,
+    range: (f64, f64),
+    options: &TraceOptions,
+) -> Result<(Traced, Option<SurrogateUsed>), AnalysisError> {
+    Ok(match motion {
+        Motion::Cone(model) => (
+            trace_model(model, drive, frequency, parameter, range, options)?,
+            None,
+        ),
+        Motion::Membrane(m) => {
+            let far = range.0.abs().max(range.1.abs());
+            let (b, a) = (drive.bias().abs(), drive.amplitude().abs());
+            let peak = match parameter {
+                DriveParameter::Frequency => b + a,
+                DriveParameter::Amplitude => b + far,
+                DriveParameter::Bias => far + a,
+            };
+            let (model, used) = m.steady_model(peak)?;
+            let traced = trace_model(&model, drive, frequency, parameter, range, options)?;
+            (traced, Some(used))
+        }
+    })
 }
 
 /// A branch study, checked.
 #[derive(Debug, Clone)]
 pub(crate) struct Plan {
-    model: Box<Model>,
+    motion: Motion,
     drive: SineDrive,
     /// f where it does not vary, in Hz.
     frequency: f64,
@@ -79,6 +136,7 @@ pub(crate) struct Plan {
 impl Kind for Branch {
     type Plan = Plan;
     type Outcome = BranchOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     /// Every key checked: distinct finite ends, positive frequencies, the drive values the
     /// parameter leaves fixed (Φac for a branch in f or Φdc, f for one in Φac or Φdc; Φdc
@@ -94,7 +152,7 @@ impl Kind for Branch {
             return Err(SceneError::invalid("to", self.to, "different from `from`"));
         }
         let s = with_drive(scene, [("bias", self.bias), ("amplitude", self.amplitude), ("frequency", self.frequency)])?;
-        let model = s.model()?;
+        let motion = Motion::of(&s)?;
         let drive = s.drive.unwrap_or_default();
         let amplitude = match (self.parameter, drive.amplitude) {
             (DriveParameter::Amplitude, _) => 0.0,
@@ -138,7 +196,7 @@ impl Kind for Branch {
         })
         .map_err(SceneError::Analysis)?;
         Ok(Plan {
-            model: Box::new(model),
+            motion,
             drive,
             frequency,
             parameter: self.parameter,
@@ -154,23 +212,14 @@ impl Kind for Branch {
 
     /// Traces the branch; a start without an orbit is the study's error.
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<BranchOutcome> {
-        let (branch, resonance) = match plan.parameter {
-            DriveParameter::Frequency => {
-                let r = traced_response(&plan.model, &plan.drive, (plan.from, plan.to), &plan.options)?;
-                (r.branch, r.resonance)
-            }
-            p => (
-                traced_branch(
-                    &plan.model,
-                    &plan.drive,
-                    plan.frequency,
-                    p,
-                    (plan.from, plan.to),
-                    &plan.options,
-                )?,
-                None,
-            ),
-        };
+        let ((branch, resonance), surrogate) = trace(
+            &plan.motion,
+            &plan.drive,
+            plan.frequency,
+            plan.parameter,
+            (plan.from, plan.to),
+            &plan.options,
+        )?;
         tick(1);
         Ok(BranchOutcome {
             bias: plan.drive.bias(),
@@ -178,6 +227,7 @@ impl Kind for Branch {
             frequency: plan.frequency,
             branch,
             resonance,
+            surrogate,
         })
     }
 
@@ -245,7 +295,7 @@ impl Kind for Branch {
             .filter(|(p, _)| !p.orbit.stable)
             .count();
         let crossing = branch.points.iter().filter(|(_, f)| f.is_some()).count();
-        json!({
+        let mut v = json!({
             "parameter": branch.parameter,
             "bias": outcome.bias,
             "amplitude": outcome.amplitude,
@@ -257,7 +307,11 @@ impl Kind for Branch {
                 "kind": s.kind.name(), "parameter": s.parameter, "amplitude": s.amplitude })).collect::<Vec<_>>(),
             "resonance": outcome.resonance,
             "end": branch.end,
-        })
+        });
+        if let Some(s) = outcome.surrogate {
+            s.add_to(&mut v);
+        }
+        v
     }
 }
 

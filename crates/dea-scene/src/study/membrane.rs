@@ -10,7 +10,7 @@ use dea_dynamics::{Damping, DynamicsError, Model};
 use serde_json::{Value, json};
 
 use crate::SceneError;
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 
 /// The membrane surrogate an answer's force came from.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -33,6 +33,26 @@ impl SurrogateUsed {
             "error": self.error,
             "orders": [self.orders.0, self.orders.1, self.orders.2],
         });
+    }
+}
+
+/// A scene's films in motion, of either shape: the cone's model, or the membrane's actuator
+/// with its block (its surrogate built where a study knows its voltages).
+#[derive(Debug, Clone)]
+pub(crate) enum Motion {
+    /// The paper's cones.
+    Cone(Box<Model>),
+    /// The membranes.
+    Membrane(MembraneMotion),
+}
+
+impl Motion {
+    /// The scene's, each refused by its key.
+    pub(crate) fn of(scene: &Scene) -> Result<Self, SceneError> {
+        Ok(match scene.shape() {
+            FilmShape::Cone => Motion::Cone(Box::new(scene.model()?)),
+            FilmShape::Membrane => Motion::Membrane(MembraneMotion::of(scene)?),
+        })
     }
 }
 

@@ -705,6 +705,63 @@ fn a_membrane_frequency_response_is_the_librarys() {
     assert_eq!(summary["force"]["method"], "surrogate");
 }
 
+/// The `branch` study and `dea branch` on a membrane scene: the library's traced branch on the
+/// membrane's films (their surrogate on the branch's largest voltage), naming the surrogate.
+#[test]
+fn a_membrane_branch_is_the_librarys() {
+    use dea_analysis::continuation::shooting::DriveParameter;
+    use dea_analysis::failure::FailureOptions;
+    use dea_analysis::films::SteadyMembrane;
+    use dea_analysis::forcing::{SineDrive, SineVoltages};
+    use dea_analysis::traced::{TraceOptions, traced_branch};
+    use dea_dynamics::membrane::{MembraneActuator, MembraneFilms, MembraneOptions};
+    use dea_scene::study::branch::BranchOutcome;
+    let membrane = DESIGN.replace("[actuator]", "[actuator]\nshape = \"membrane\"");
+    let s = Scene::from_toml(&format!(
+        "{membrane}\n[[study]]\nname = \"b\"\nkind = \"branch\"\nparameter = \"amplitude\"\nfrom = 500.0\nto = 2500.0\nfrequency = 29.0"
+    ))
+    .unwrap();
+    let r = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
+    let summary = r.summary();
+    let Outcome::Branch(BranchOutcome {
+        branch, surrogate, ..
+    }) = r.outcome
+    else {
+        panic!("kind")
+    };
+    let direct = MembraneActuator::new(&Geometry::paper(), &Material::oppo_band_8003()).unwrap();
+    let films = MembraneFilms::new(direct, 2500.0, 1e-8, MembraneOptions::default()).unwrap();
+    assert_eq!(surrogate.unwrap().error, films.surrogate().error());
+    let films = SteadyMembrane::new(films, &FailureOptions::default()).unwrap();
+    let model = Model::new(films, 0.01516, Damping::Constant(0.181)).unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 0.0,
+    })
+    .unwrap();
+    let expected = traced_branch(
+        &model,
+        &drive,
+        29.0,
+        DriveParameter::Amplitude,
+        (500.0, 2500.0),
+        &TraceOptions {
+            shooting: dea_analysis::shooting::ShootingOptions {
+                solver: s.solver().unwrap(),
+                ..dea_analysis::shooting::ShootingOptions::default()
+            },
+            ..TraceOptions::default()
+        },
+    )
+    .unwrap();
+    assert!(!branch.points.is_empty());
+    assert_eq!(branch.points.len(), expected.points.len());
+    for ((p, _), (q, _)) in branch.points.iter().zip(&expected.points) {
+        assert_eq!(p.orbit.amplitude, q.orbit.amplitude);
+    }
+    assert_eq!(summary["shape"], "membrane");
+}
+
 /// `dea simulate` and `dea response` on a membrane scene: the library's run on the membrane's
 /// films and its response through folds, number for number, each naming its force's surrogate.
 #[test]

@@ -8,13 +8,13 @@
 
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::poincare::PoincareSection;
-use dea_dynamics::{Drive, Model, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::{Drive, Sampling, SimulationOptions, Trajectory, simulate};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use super::drive::{bias, invalid, simulation, with_drive};
 use super::limits::{MAX_SAMPLES, samples};
-use super::membrane::MembraneMotion;
+use super::membrane::Motion;
 pub use super::membrane::SurrogateUsed;
 use super::{Kind, Tick};
 use crate::SceneError;
@@ -98,14 +98,6 @@ pub(crate) enum Timing {
         duration: f64,
         sample_rate: f64,
     },
-}
-
-/// The films of a transient's plan.
-#[derive(Debug, Clone)]
-pub(crate) enum Motion {
-    Cone(Box<Model>),
-    /// The membrane's; its surrogate is built in the run, on the drive's voltages.
-    Membrane(MembraneMotion),
 }
 
 /// A transient, checked.
@@ -224,10 +216,7 @@ impl Kind for Transient {
                 ("frequency", self.frequency),
             ],
         )?;
-        let motion = match s.shape() {
-            FilmShape::Cone => Motion::Cone(Box::new(s.model()?)),
-            FilmShape::Membrane => Motion::Membrane(MembraneMotion::of(&s)?),
-        };
+        let motion = Motion::of(&s)?;
         let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
         let timing = if amplitude == 0.0 {
             self.plain()?
