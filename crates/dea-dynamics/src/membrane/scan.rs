@@ -1,4 +1,5 @@
-//! The meridian of an equilibrium sampled, and its local margins to failure.
+//! The meridian of an equilibrium sampled: its profile, its local margins to failure and its
+//! capacitance.
 
 use super::meridian::{STATES, nominal};
 use super::{
@@ -51,6 +52,55 @@ impl MembraneFilm {
                 voltage: v,
                 reason: Slack::Material(e),
             })
+    }
+
+    /// The film's capacitance at `equilibrium`, in F: ∫ ε (λ1 λ2 / H0)² dV over the film,
+    /// (2π ε / H0) ∫ (λ1 λ2)² R dR over its reference radii, whose ½ C Φ² is the Maxwell
+    /// energy of its free energy. Simpson's rule on the meridian at 257 reference radii, each
+    /// from the shot integrated to `tolerance` (the rule's error about 1e-10 relative on the
+    /// paper's film, against 1025 radii).
+    ///
+    /// # Errors
+    /// As [`MembraneFilm::profile`].
+    pub fn capacitance(
+        &self,
+        equilibrium: &MembraneEquilibrium,
+        tolerance: f64,
+    ) -> Result<f64, MembraneError> {
+        self.capacitance_with(equilibrium, tolerance, 257)
+    }
+
+    /// [`MembraneFilm::capacitance`] by Simpson's rule on `points` radii (made odd, at least
+    /// 3).
+    ///
+    /// # Errors
+    /// As [`MembraneFilm::profile`].
+    pub fn capacitance_with(
+        &self,
+        equilibrium: &MembraneEquilibrium,
+        tolerance: f64,
+        points: usize,
+    ) -> Result<f64, MembraneError> {
+        let n = (points.max(3) / 2) * 2 + 1;
+        let p = self.profile(equilibrium, n, tolerance)?;
+        #[allow(clippy::cast_precision_loss)]
+        let h = (p[n - 1].reference_radius - p[0].reference_radius) / (n - 1) as f64;
+        let sum: f64 = p
+            .iter()
+            .enumerate()
+            .map(|(k, q)| {
+                let w = if k == 0 || k == n - 1 {
+                    1.0
+                } else if k % 2 == 1 {
+                    4.0
+                } else {
+                    2.0
+                };
+                let s = q.stretch_1 * q.stretch_2;
+                w * s * s * q.reference_radius
+            })
+            .sum();
+        Ok(std::f64::consts::TAU * self.permittivity / self.thickness * sum * h / 3.0)
     }
 
     /// The least stress and the largest breakdown ratio along the meridian of `equilibrium`:
