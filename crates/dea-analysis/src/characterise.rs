@@ -6,22 +6,115 @@
 //!
 //! The capacitance is the one consistent with the force balance's energy
 //! ([`dea_dynamics::Actuator::capacitance`]): the electrostatic part of the restoring force is
-//! −½ Φ² dC/dD. The charge is Q = C Φ and the current i = dQ/dt = C dΦ/dt + Φ C′(D) Ḋ.
+//! −½ Φ² dC/dD. The charge is Q = C Φ and the current i = dQ/dt = C dΦ/dt + Φ C′(D) Ḋ (a
+//! membrane's C also changes with Φ at a fixed D, which adds 2Φ² ∂C/∂(Φ²) dΦ/dt).
 //! Without a circuit the film's voltage is the drive's, so over a period the energy the
 //! source delivers, ∮ Φ i dt, is what the damping dissipates, ∮ ζ Ḋ² dt: each cycle reports
 //! both and their difference.
 
 use std::f64::consts::TAU;
 
-use dea_dynamics::{Actuator, Model};
+use dea_dynamics::membrane::{MembraneActuator, MembraneOptions};
+use dea_dynamics::{Actuator, Capacitance, Model};
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::error::AnalysisError;
-use crate::failure::{FailureOptions, failure};
+use crate::failure::{Failure, FailureOptions, MembranePath, failure, first_failure};
+use crate::films::{SteadyFilms, SteadyMembrane};
 use crate::forcing::SineForcing;
 use crate::harmonic::{HarmonicOptions, HarmonicOrbit, harmonic_balance};
 use crate::statics::{EquilibriumOptions, equilibrium};
+
+/// What the characterisation needs of a film model: its static balance, its capacitance and
+/// its first failure, by direct evaluation (the cone's closed forms, a membrane's solves).
+pub trait CharacterisedFilms {
+    /// D0, the rest position without a voltage, in m.
+    ///
+    /// # Errors
+    /// Where there is none.
+    fn rest_position(&self) -> Result<f64, AnalysisError>;
+    /// The static equilibrium's D under Φ (`voltage`, V), in m.
+    ///
+    /// # Errors
+    /// Where there is none.
+    fn equilibrium_at(&self, voltage: f64) -> Result<f64, AnalysisError>;
+    /// R(D, Φ), in N.
+    ///
+    /// # Errors
+    /// Where the films cannot be evaluated.
+    fn restoring_force_at(&self, position: f64, voltage: f64) -> Result<f64, AnalysisError>;
+    /// C and dC/dD at (D, Φ).
+    ///
+    /// # Errors
+    /// Where the active film cannot be evaluated.
+    fn capacitance_at(&self, position: f64, voltage: f64) -> Result<Capacitance, AnalysisError>;
+    /// The first failure on the static path.
+    ///
+    /// # Errors
+    /// As the failure walk.
+    fn first_static_failure(&self) -> Result<Failure, AnalysisError>;
+}
+
+impl CharacterisedFilms for Actuator {
+    fn rest_position(&self) -> Result<f64, AnalysisError> {
+        Ok(self.reference_position())
+    }
+    fn equilibrium_at(&self, voltage: f64) -> Result<f64, AnalysisError> {
+        Ok(equilibrium(self, voltage, &EquilibriumOptions::default())?.position)
+    }
+    fn restoring_force_at(&self, position: f64, voltage: f64) -> Result<f64, AnalysisError> {
+        Ok(self.restoring_force(position, voltage)?)
+    }
+    fn capacitance_at(&self, position: f64, _voltage: f64) -> Result<Capacitance, AnalysisError> {
+        Ok(self.capacitance(position)?)
+    }
+    fn first_static_failure(&self) -> Result<Failure, AnalysisError> {
+        failure(self, &FailureOptions::default())
+    }
+}
+
+impl CharacterisedFilms for MembraneActuator {
+    fn rest_position(&self) -> Result<f64, AnalysisError> {
+        self.equilibrium_at(0.0)
+    }
+    fn equilibrium_at(&self, voltage: f64) -> Result<f64, AnalysisError> {
+        Ok(self
+            .equilibrium(voltage, &MembraneOptions::default())?
+            .position)
+    }
+    fn restoring_force_at(&self, position: f64, voltage: f64) -> Result<f64, AnalysisError> {
+        let b = self.balance(position, voltage, &MembraneOptions::default(), None)?;
+        Ok(b.restoring_force)
+    }
+    fn capacitance_at(&self, position: f64, voltage: f64) -> Result<Capacitance, AnalysisError> {
+        Ok(self.capacitance(position, voltage, &MembraneOptions::default())?)
+    }
+    fn first_static_failure(&self) -> Result<Failure, AnalysisError> {
+        let path = MembranePath::new(self, MembraneOptions::default())?;
+        first_failure(&path, &FailureOptions::default())
+    }
+}
+
+/// The membrane's films in motion answer by their actuator's direct solves, with their static
+/// failure walked once.
+impl CharacterisedFilms for SteadyMembrane {
+    fn rest_position(&self) -> Result<f64, AnalysisError> {
+        self.actuator().rest_position()
+    }
+    fn equilibrium_at(&self, voltage: f64) -> Result<f64, AnalysisError> {
+        self.actuator().equilibrium_at(voltage)
+    }
+    fn restoring_force_at(&self, position: f64, voltage: f64) -> Result<f64, AnalysisError> {
+        self.actuator().restoring_force_at(position, voltage)
+    }
+    fn capacitance_at(&self, position: f64, voltage: f64) -> Result<Capacitance, AnalysisError> {
+        self.actuator().capacitance_at(position, voltage)
+    }
+    fn first_static_failure(&self) -> Result<Failure, AnalysisError> {
+        self.static_failure()
+    }
+}
 
 /// One point of the static characterisation.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -99,7 +192,7 @@ impl StaticOptions {
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
 pub fn static_characterisation(
-    actuator: &Actuator,
+    films: &impl CharacterisedFilms,
     voltages: &[f64],
     options: &StaticOptions,
 ) -> Result<Vec<Result<StaticPoint, AnalysisError>>, AnalysisError> {
@@ -107,27 +200,27 @@ pub fn static_characterisation(
     for &v in voltages {
         check::finite("voltages", v)?;
     }
-    let f = failure(actuator, &FailureOptions::default())?;
-    let d0 = actuator.reference_position();
+    let f = films.first_static_failure()?;
+    let d0 = films.rest_position()?;
     Ok(voltages
         .iter()
         .map(|&phi| {
             f.admit(phi)?;
-            static_point(actuator, d0, phi, options)
+            static_point(films, d0, phi, options)
         })
         .collect())
 }
 
 fn static_point(
-    actuator: &Actuator,
+    films: &impl CharacterisedFilms,
     d0: f64,
     phi: f64,
     options: &StaticOptions,
 ) -> Result<StaticPoint, AnalysisError> {
-    let position = equilibrium(actuator, phi, &EquilibriumOptions::default())?.position;
-    let c = actuator.capacitance(position)?;
+    let position = films.equilibrium_at(phi)?;
+    let c = films.capacitance_at(position, phi)?;
     let force_at =
-        |d: f64| -> Result<f64, AnalysisError> { Ok(-actuator.restoring_force(d, phi)?) };
+        |d: f64| -> Result<f64, AnalysisError> { Ok(-films.restoring_force_at(d, phi)?) };
     let n = options.line_points;
     let force_stroke = (0..n)
         .map(|i| {
@@ -198,8 +291,8 @@ const CYCLE_SAMPLES: usize = 1024;
 /// assert_eq!(c.distortion_fundamental, 2.0 * 24.1);
 /// # Ok::<(), dea_analysis::AnalysisError>(())
 /// ```
-pub fn cycle(
-    model: &Model,
+pub fn cycle<F: SteadyFilms + CharacterisedFilms>(
+    model: &Model<F>,
     forcing: &SineForcing,
     options: &HarmonicOptions,
 ) -> Result<Cycle, AnalysisError> {
@@ -207,7 +300,7 @@ pub fn cycle(
     let f = forcing.frequency();
     let (bias, amplitude) = (forcing.bias(), forcing.amplitude());
     let zeta = model.damping().at_frequency(f);
-    let a = model.actuator();
+    let a = model.films();
     let n = CYCLE_SAMPLES;
     #[allow(clippy::cast_precision_loss)]
     let dt = 1.0 / (f * n as f64);
@@ -218,8 +311,10 @@ pub fn cycle(
         let (s, c) = (TAU * f * t).sin_cos();
         let (phi, dphi) = (bias + amplitude * s, TAU * f * amplitude * c);
         let [d, v] = orbit.state_at(t);
-        let cap = a.capacitance(d)?;
-        let current = cap.capacitance * dphi + phi * cap.slope * v;
+        let cap = a.capacitance_at(d, phi)?;
+        // Q = C(D, Φ) Φ: dQ/dt = (C + 2Φ² ∂C/∂Φ²) dΦ/dt + Φ ∂C/∂D Ḋ.
+        let current =
+            (cap.capacitance + 2.0 * phi * phi * cap.voltage_slope) * dphi + phi * cap.slope * v;
         energy += phi * current * dt;
         loss += zeta * v * v * dt;
         i2 += current * current * dt;

@@ -366,6 +366,7 @@ impl Actuator {
         Ok(Capacitance {
             capacitance: per_volume * (l1 * l2) * (l1 * l2),
             slope: 2.0 * per_volume * l1 * l2 * l2 * active.d_radial_stretch,
+            voltage_slope: 0.0,
         })
     }
 
@@ -411,8 +412,11 @@ impl Actuator {
 pub struct Capacitance {
     /// C, in F.
     pub capacitance: f64,
-    /// dC/dD, in F/m.
+    /// ∂C/∂D, in F/m.
     pub slope: f64,
+    /// ∂C/∂(Φ²), in F/V²: zero for the cone, whose stretches depend on D alone; a membrane's
+    /// profile, and so its capacitance, changes with the voltage at a fixed D.
+    pub voltage_slope: f64,
 }
 
 /// The active film's critical voltages at one block position, in V.

@@ -116,6 +116,44 @@ impl MembraneActuator {
         })
     }
 
+    /// The active film's capacitance C and its slopes ∂C/∂D and ∂C/∂(Φ²) with the block at D
+    /// (`position`, m) under Φ (`voltage`, V) ([`MembraneFilm::capacitance`]): the first by a
+    /// central difference over 1e-5 L0, the second over 1 % of Φ² (or of (100 V)² near
+    /// zero; forward where Φ² is smaller than that), each to about 1e-5 relative.
+    ///
+    /// # Errors
+    /// As [`MembraneFilm::solve`] at the neighbouring positions and voltages.
+    pub fn capacitance(
+        &self,
+        position: f64,
+        voltage: f64,
+        options: &MembraneOptions,
+    ) -> Result<crate::Capacitance, MembraneError> {
+        let film = &self.active;
+        let at = |d: f64, phi: f64, start| -> Result<(f64, super::Start), MembraneError> {
+            let e = film.solve(d, phi, options, start)?;
+            Ok((film.capacitance(&e, options.tolerance)?, e.start))
+        };
+        let (c, start) = at(position, voltage, None)?;
+        let h = 1e-5 * self.support_length;
+        let (above, _) = at(position + h, voltage, Some(start))?;
+        let (below, _) = at(position - h, voltage, Some(start))?;
+        let u = voltage * voltage;
+        let du = 0.01 * u.max(1e4);
+        let (hi, _) = at(position, (u + du).sqrt(), Some(start))?;
+        let voltage_slope = if u >= du {
+            let (lo, _) = at(position, (u - du).sqrt(), Some(start))?;
+            (hi - lo) / (2.0 * du)
+        } else {
+            (hi - c) / du
+        };
+        Ok(crate::Capacitance {
+            capacitance: c,
+            slope: (above - below) / (2.0 * h),
+            voltage_slope,
+        })
+    }
+
     /// The equilibrium under Φ (`voltage`, V): the root of R in D inside the travel, by
     /// Newton's method safeguarded by the travel, each balance started from the last.
     ///

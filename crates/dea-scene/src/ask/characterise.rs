@@ -3,16 +3,12 @@
 //! self-sensing sensitivity and force–stroke line; under a sine drive the cycle's energy,
 //! power, current and harmonic distortion.
 
-use dea_analysis::characterise::cycle as cycle_of;
 use dea_analysis::forcing::{Sine, SineForcing};
-use dea_analysis::harmonic::HarmonicOptions;
 
 use super::output::csv_table;
 use super::{AskError, Output};
 use crate::Scene;
-use crate::study::characterisation::{
-    characterise as characterise_of, cycle_json, point_json, static_options,
-};
+use crate::study::characterisation::{Characterised, cycle_json, point_json, static_options};
 
 /// The static figures at `voltages` (V), with the position resolution for a capacitance noise
 /// `capacitance_noise` (F, 1 pF by default), and with `sine` the cycle's figures. A voltage
@@ -25,17 +21,13 @@ pub fn characterise(
 ) -> Result<Output, AskError> {
     let options = static_options(capacitance_noise)?;
     let forcing = sine.map(SineForcing::new).transpose()?;
-    let actuator = scene.actuator()?;
-    let model = match forcing {
-        Some(_) => Some(scene.model()?),
-        None => None,
-    };
-    let out = characterise_of(&actuator, None, voltages, &options, None)?;
+    let out = Characterised::of(scene, forcing.is_some())?.characterise(
+        voltages,
+        &options,
+        forcing.as_ref(),
+    )?;
     // The cycle asked for is the answer's: where it has none, the question fails.
-    let cycle = match (&model, &forcing) {
-        (Some(m), Some(f)) => Some(cycle_of(m, f, &HarmonicOptions::default())?),
-        _ => None,
-    };
+    let cycle = out.cycle.clone().transpose()?;
     let header = "voltage,position,displacement,capacitance,charge,blocked_force,capacitance_slope,position_resolution,failure";
     let rows = out.points.iter().map(|(v, p)| match p {
         Ok(p) => vec![

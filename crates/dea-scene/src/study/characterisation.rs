@@ -1,26 +1,29 @@
 //! `characterisation`: the actuator's standard figures (issue 34). Along the static curve at
 //! `voltages`: the capacitance, charge, blocked force, self-sensing sensitivity and the
 //! force–stroke line at each voltage; with an `amplitude` and a `frequency` (and a `bias`),
-//! the cycle's energy, power, current and the motion's harmonic distortion. The cone's films
-//! for now.
+//! the cycle's energy, power, current and the motion's harmonic distortion. Either film
+//! shape: a membrane's capacitance from its meridian, its cycle on its surrogate's orbit.
 
 use dea_analysis::characterise::{
     Cycle, StaticOptions, StaticPoint, cycle as cycle_of, static_characterisation,
 };
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::harmonic::HarmonicOptions;
+use dea_analysis::AnalysisError;
+use dea_dynamics::membrane::MembraneActuator;
 use dea_dynamics::{Actuator, Model};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
 use super::drive::invalid;
 use super::limits::values;
+use super::membrane::MembraneMotion;
 use super::{Kind, Tick};
 use crate::SceneError;
 use crate::answer::{Answer, PointError};
 use crate::charts::{ChartError, Charts, KV, MM, ok_points};
 use crate::plot::Series;
-use crate::scene::Scene;
+use crate::scene::{FilmShape, Scene};
 use crate::summary::{count_err, failed};
 use crate::tables::{Table, number, point_rows};
 use crate::values::Values;
@@ -53,14 +56,13 @@ pub struct CharacterisationOutcome {
     /// The capacitance noise the resolution is for, in F.
     pub capacitance_noise: f64,
     /// The cycle under the drive, if one was asked for.
-    pub cycle: Option<Answer<Cycle>>,
+    pub cycle: Option<Result<Cycle, AnalysisError>>,
 }
 
 /// A characterisation, checked.
 #[derive(Debug, Clone)]
 pub(crate) struct Plan {
-    actuator: Box<Actuator>,
-    model: Option<Box<Model>>,
+    films: Characterised,
     voltages: Vec<f64>,
     options: StaticOptions,
     forcing: Option<SineForcing>,
@@ -79,28 +81,64 @@ pub(crate) fn static_options(
     Ok(options)
 }
 
-/// The static figures at each voltage, and the cycle if one is asked for.
-pub(crate) fn characterise(
-    actuator: &Actuator,
-    model: Option<&Model>,
-    voltages: &[f64],
-    options: &StaticOptions,
-    forcing: Option<&SineForcing>,
-) -> Result<CharacterisationOutcome, dea_analysis::AnalysisError> {
-    let points = static_characterisation(actuator, voltages, options)?
-        .into_iter()
-        .zip(voltages)
-        .map(|(p, &v)| (v, p.map_err(PointError::from)))
-        .collect();
-    let cycle = match (model, forcing) {
-        (Some(m), Some(f)) => Some(cycle_of(m, f, &HarmonicOptions::default()).map_err(PointError::from)),
-        _ => None,
-    };
-    Ok(CharacterisationOutcome {
-        points,
-        capacitance_noise: options.capacitance_noise,
-        cycle,
-    })
+/// A scene's films as the characterisation asks them, of either shape: the static films
+/// (the cone's closed forms, the membrane's solves) and, for a cycle, the model of the motion
+/// (a membrane's with its surrogate, built when the cycle is run).
+#[derive(Debug, Clone)]
+pub(crate) enum Characterised {
+    /// The paper's cones.
+    Cone(Box<Actuator>, Option<Box<Model>>),
+    /// The membranes.
+    Membrane(Box<MembraneActuator>, Option<MembraneMotion>),
+}
+
+impl Characterised {
+    /// The scene's, with the model of its motion where a cycle is asked for (`cycle`), each
+    /// refused by its key.
+    pub(crate) fn of(scene: &Scene, cycle: bool) -> Result<Self, SceneError> {
+        Ok(match scene.shape() {
+            FilmShape::Cone => Characterised::Cone(
+                Box::new(scene.actuator()?),
+                cycle.then(|| scene.model().map(Box::new)).transpose()?,
+            ),
+            FilmShape::Membrane => Characterised::Membrane(
+                Box::new(scene.membrane_actuator()?),
+                cycle.then(|| MembraneMotion::of(scene)).transpose()?,
+            ),
+        })
+    }
+
+    /// The static figures at each voltage, and the cycle under `forcing` if one is asked for.
+    pub(crate) fn characterise(
+        &self,
+        voltages: &[f64],
+        options: &StaticOptions,
+        forcing: Option<&SineForcing>,
+    ) -> Result<CharacterisationOutcome, AnalysisError> {
+        let hb = HarmonicOptions::default();
+        let (points, cycle) = match self {
+            Characterised::Cone(a, model) => (
+                static_characterisation(a.as_ref(), voltages, options)?,
+                model.as_ref().zip(forcing).map(|(m, f)| cycle_of(m.as_ref(), f, &hb)),
+            ),
+            Characterised::Membrane(a, motion) => (
+                static_characterisation(a.as_ref(), voltages, options)?,
+                motion.as_ref().zip(forcing).map(|(m, f)| {
+                    let (model, _) = m.steady_model(f.bias().abs() + f.amplitude().abs())?;
+                    cycle_of(&model, f, &hb)
+                }),
+            ),
+        };
+        Ok(CharacterisationOutcome {
+            points: points
+                .into_iter()
+                .zip(voltages)
+                .map(|(p, &v)| (v, p.map_err(PointError::from)))
+                .collect(),
+            capacitance_noise: options.capacitance_noise,
+            cycle,
+        })
+    }
 }
 
 /// A static point's JSON: the contract's fields and the self-sensing ones.
@@ -138,6 +176,7 @@ pub(crate) fn cycle_json(c: &Cycle) -> Value {
 impl Kind for Characterisation {
     type Plan = Plan;
     type Outcome = CharacterisationOutcome;
+    const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
         let voltages = values(&self.voltages, "voltages")?;
@@ -156,13 +195,8 @@ impl Kind for Characterisation {
             (Some(_), None) => return Err(SceneError::missing("frequency", why)),
             (None, _) => return Err(SceneError::missing("amplitude", why)),
         };
-        let model = match forcing {
-            Some(_) => Some(Box::new(scene.model()?)),
-            None => None,
-        };
         Ok(Plan {
-            actuator: Box::new(scene.actuator()?),
-            model,
+            films: Characterised::of(scene, forcing.is_some())?,
             voltages,
             options,
             forcing,
@@ -174,13 +208,9 @@ impl Kind for Characterisation {
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<CharacterisationOutcome> {
-        let out = characterise(
-            &plan.actuator,
-            plan.model.as_deref(),
-            &plan.voltages,
-            &plan.options,
-            plan.forcing.as_ref(),
-        )?;
+        let out = plan
+            .films
+            .characterise(&plan.voltages, &plan.options, plan.forcing.as_ref())?;
         tick(Self::size(plan));
         Ok(out)
     }

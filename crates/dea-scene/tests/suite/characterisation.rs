@@ -95,13 +95,37 @@ fn bad_keys_are_refused_by_name() {
         "voltages = [1000.0]\namplitude = 2000.0\nfrequency = -1.0",
         "frequency",
     );
-    let membrane = Scene::from_toml(&format!(
-        "{}\n[[study]]\nname = \"c\"\nkind = \"characterisation\"\nvoltages = [1000.0]",
+}
+
+/// On a membrane scene the static figures are the membrane actuator's (its capacitance from
+/// its meridian) and the cycle's delivered energy is what its damping dissipates.
+#[test]
+fn a_membrane_scene_is_characterised_by_its_membranes() {
+    use dea_dynamics::membrane::MembraneActuator;
+    use dea_geometry::Geometry;
+    use dea_material::Material;
+    let s = Scene::from_toml(&format!(
+        "{}\n[[study]]\nname = \"c\"\nkind = \"characterisation\"\nvoltages = [0.0, 4000.0]\namplitude = 2000.0\nfrequency = 29.0",
         PAPER.replace("[actuator]", "[actuator]\nshape = \"membrane\"")
     ))
     .unwrap();
-    let e = prepare(&membrane, &membrane.studies[0])
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("actuator.shape"), "{e}");
+    let result = prepare(&s, &s.studies[0]).unwrap().run(&|_| {}).unwrap();
+    let Outcome::Characterisation(c) = result.outcome else {
+        panic!("kind")
+    };
+    let a = MembraneActuator::new(&Geometry::paper(), &Material::oppo_band_8003()).unwrap();
+    let expected = static_characterisation(&a, &[0.0, 4000.0], &StaticOptions::default()).unwrap();
+    for ((_, p), q) in c.points.iter().zip(&expected) {
+        assert_eq!(p.as_ref().unwrap(), q.as_ref().unwrap());
+    }
+    // The membrane's whole annulus holds charge: more capacitance than the cone model's.
+    let cone = Actuator::paper().capacitance(0.014).unwrap().capacitance;
+    assert!(c.points[0].1.as_ref().unwrap().capacitance > 1.5 * cone);
+    let cycle = c.cycle.unwrap().unwrap();
+    assert!(
+        (cycle.electrical_energy / cycle.damping_loss - 1.0).abs() < 1e-5,
+        "{} J delivered, {} J dissipated",
+        cycle.electrical_energy,
+        cycle.damping_loss
+    );
 }
