@@ -446,6 +446,7 @@ fn example_scenes_reproduce_their_committed_runs() {
         "vhb-4910-viscoelastic",
         "paper-viscoelastic",
         "paper-membrane",
+        "paper-electrical",
     ] {
         let out = tmp.path().join(name);
         let r = Command::new(env!("CARGO_BIN_EXE_dea"))
