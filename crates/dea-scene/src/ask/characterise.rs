@@ -27,7 +27,7 @@ pub fn characterise(
         forcing.as_ref(),
     )?;
     // The cycle asked for is the answer's: where it has none, the question fails.
-    let cycle = out.cycle.clone().transpose()?;
+    let cycle = out.cycle.transpose()?;
     let header = "voltage,position,displacement,capacitance,charge,blocked_force,capacitance_slope,position_resolution,failure";
     let rows = out.points.iter().map(|(v, p)| match p {
         Ok(p) => vec![

@@ -148,9 +148,10 @@ impl ShapeComparisonOutcome {
     }
 }
 
-/// The membrane's difference from the cone in percent.
-fn percent(cone: f64, membrane: f64) -> f64 {
-    100.0 * (membrane - cone) / cone.abs()
+/// The membrane's difference from the cone in percent; none where the cone's value is zero
+/// (a stroke at 0 V), which has no relative difference.
+fn percent(cone: f64, membrane: f64) -> Option<f64> {
+    (cone != 0.0).then(|| 100.0 * (membrane - cone) / cone.abs())
 }
 
 /// The resonance at the scene's drive over the plan, for either shape's model.
@@ -345,7 +346,7 @@ impl Kind for ShapeComparison {
                     (*q).to_string(),
                     cell(a),
                     cell(b),
-                    cell(a.zip(b).map(|(a, b)| percent(a, b))),
+                    cell(a.zip(b).and_then(|(a, b)| percent(a, b))),
                     status.clone(),
                 ]);
                 t.rows.push(row);
@@ -386,7 +387,7 @@ impl Kind for ShapeComparison {
                     .iter()
                     .filter_map(|(v, c)| {
                         let (a, b) = (c.cone.as_ref().ok()?, c.membrane.as_ref().ok()?);
-                        Some((v.unwrap_or(0.0), percent(a.values()[i]?, b.values()[i]?)))
+                        Some((v.unwrap_or(0.0), percent(a.values()[i]?, b.values()[i]?)?))
                     })
                     .collect();
                 Series::line(*q, points)
@@ -419,7 +420,7 @@ impl Kind for ShapeComparison {
                     let (x, y) = (a.values()[i], b.values()[i]);
                     p[*q] = json!({
                         "cone": x, "membrane": y,
-                        "difference_percent": x.zip(y).map(|(x, y)| percent(x, y)),
+                        "difference_percent": x.zip(y).and_then(|(x, y)| percent(x, y)),
                     });
                 }
             }

@@ -98,6 +98,17 @@ fn along_a_key_each_value_is_its_design() {
     assert!(ratio(1) > ratio(0));
 }
 
+/// A stroke at 0 V is zero in both shapes: it has no relative difference, and says so
+/// (empty, null), not NaN.
+#[test]
+fn a_zero_stroke_has_no_percentage() {
+    let (o, summary) = run("voltage = 0.0");
+    let c = &o.points[0].1;
+    assert_eq!(c.cone.as_ref().unwrap().stroke, 0.0);
+    assert!(summary["points"][0]["stroke"]["difference_percent"].is_null());
+    assert!(summary["points"][0]["stiffness"]["difference_percent"].is_f64());
+}
+
 #[test]
 fn bad_keys_are_refused_by_name() {
     let refused = |design: &str, study: &str, key: &str| {
