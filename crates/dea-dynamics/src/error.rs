@@ -27,6 +27,29 @@ pub enum DynamicsError {
     /// The block's mass (`mass`), not finite and positive.
     #[error("the block: {0}")]
     Mass(ParameterError),
+    /// A circuit's value out of range.
+    #[error("the circuit: {0}")]
+    Circuit(ParameterError),
+    /// A circuit's run by a method that cannot locate its current limit's switching.
+    #[error(
+        "a run with a circuit is integrated by dop853, bdf or auto (which locate the current \
+         limit's switching as an event), not by {method}"
+    )]
+    CircuitMethod {
+        /// The method asked for.
+        method: &'static str,
+    },
+    /// A current limit that switched without end.
+    #[error(
+        "the circuit's current limit switched more than {switches} times by t = {time} s (it \
+         chatters: the source's current hovers at its limit)"
+    )]
+    CircuitChatter {
+        /// The switches made.
+        switches: usize,
+        /// When the run gave up, in s.
+        time: f64,
+    },
     /// A viscoelastic film with no Maxwell branch, or more than [`crate::viscous::MAX_BRANCHES`].
     #[error("a viscoelastic film has from 1 to {max} Maxwell branches, not {count}")]
     BranchCount {

@@ -20,6 +20,8 @@
 //! - [`membrane`]: one film as an axisymmetric membrane, the shape the paper's cone
 //!   approximates: its equilibrium at a deflection and voltage by shooting with dea-ode's
 //!   DOP853, its force, stiffness, energy and meridian.
+//! - [`circuit`]: the driving circuit (series and leakage resistance, a current limit), with
+//!   the film's voltage as a state ([`simulate_circuit`]) and the run's energy balance.
 //! - [`viscous`]: viscoelastic films, the [`ViscousModel`] with Maxwell branches and its ODE
 //!   with the branches' internal stretches ([`simulate_viscous`]); elastic models never meet it.
 //!
@@ -48,6 +50,7 @@
 //!   actuators (and extreme ones); enables the same feature of dea-material and dea-geometry.
 
 pub mod actuator;
+pub mod circuit;
 pub mod drive;
 mod error;
 pub mod events;
@@ -64,6 +67,9 @@ pub mod trajectory;
 pub mod viscous;
 
 pub use actuator::{Actuator, Capacitance, CriticalVoltages, ForceSplit};
+pub use circuit::{
+    Circuit, CircuitTrajectory, CurrentMode, ElectricalFilms, EnergyBalance, simulate_circuit,
+};
 pub use drive::{Damping, Drive, SineVoltages};
 pub use error::DynamicsError;
 pub use events::{Event, EventKind};

@@ -29,7 +29,7 @@ use diffsol::{
 };
 use serde::{Deserialize, Serialize};
 
-mod own;
+pub(crate) mod own;
 
 use crate::events::ROOTS;
 use crate::films::Films;

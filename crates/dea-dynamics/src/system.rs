@@ -72,6 +72,18 @@ impl<'a, F: Films + ?Sized> ForceField<'a, F> {
         phi
     }
 
+    /// A run's statistics: the integrator's counts with this field's evaluations.
+    pub(crate) fn stats(&self, c: dea_ode::Counts) -> crate::RunStats {
+        crate::RunStats {
+            steps: c.accepted,
+            rejected_steps: c.rejected,
+            force_evaluations: self.evaluations.get(),
+            jacobian_evaluations: self.jacobians.get(),
+            newton_iterations: c.newton_iterations,
+            factorisations: c.factorisations,
+        }
+    }
+
     pub(crate) fn fail(&self, e: DynamicsError) {
         // Keep the first failure: it is the cause.
         let first = self.failure.take().unwrap_or(e);
@@ -88,7 +100,12 @@ impl<'a, F: Films + ?Sized> ForceField<'a, F> {
 
     /// (R, ∂R/∂D) at (D, t), in N and N/m.
     pub(crate) fn force(&self, position: f64, time: f64) -> (f64, f64) {
-        let phi = self.voltage(time);
+        self.force_at_voltage(position, self.voltage(time))
+    }
+
+    /// (R, ∂R/∂D) at D under the film voltage Φ (`voltage`, V), in N and N/m: the drive's in
+    /// [`ForceField::force`], a state where a circuit feeds the film (`crate::circuit`).
+    pub(crate) fn force_at_voltage(&self, position: f64, phi: f64) -> (f64, f64) {
         if !phi.is_finite() {
             self.fail(ParameterError::new("drive voltage", phi, "finite at every time").into());
             return (0.0, 0.0);
@@ -169,8 +186,21 @@ impl<'a, F: Films + ?Sized> ForceField<'a, F> {
     }
 
     fn root_functions(&self, x: &[f64], t: f64, events: Events, screen: bool, g: &mut [f64]) {
-        let d = self.origin + x[0];
         let phi = if events.failure { self.voltage(t) } else { 0.0 };
+        self.roots_at_voltage(x, phi, events, screen, g);
+    }
+
+    /// The event functions of `crate::events::ROOTS` at the state x with the film at Φ
+    /// (`phi`, V).
+    pub(crate) fn roots_at_voltage(
+        &self,
+        x: &[f64],
+        phi: f64,
+        events: Events,
+        screen: bool,
+        g: &mut [f64],
+    ) {
+        let d = self.origin + x[0];
         let evaluable = d.clamp(self.inner.0, self.inner.1);
         root_values(self.films, events, (d, evaluable), phi, screen, g);
     }
@@ -187,6 +217,10 @@ pub(crate) trait System {
     /// variational extension, whose Jacobian is block triangular with the base Jacobian on its
     /// diagonal.
     const SPECTRAL_STATES: usize = Self::N;
+    /// Root functions after those of `crate::events::ROOTS` at which the run stops to switch
+    /// the system's mode rather than to end (a circuit's current limit, `crate::circuit`):
+    /// watched in every run of the system, whether or not its events are.
+    const SWITCHES: usize = 0;
     fn field(&self) -> &ForceField<'_, Self::Films>;
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]);
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]);

@@ -26,13 +26,13 @@ impl<S: System, const N: usize> Ode<N> for Own<'_, S> {
     /// whole or empty and is filled in place (a buffer copied into it by a length known only
     /// at run time was a memcpy, 2 % of the T3 sweep).
     fn roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
-        debug_assert!(g.is_empty() || g.len() == ROOTS.len());
+        debug_assert!(g.is_empty() || g.len() == ROOTS.len() + S::SWITCHES);
         if !g.is_empty() {
             self.sys.roots(x, t, self.events, g);
         }
     }
     fn screened_roots(&self, t: f64, x: &[f64; N], g: &mut [f64]) {
-        debug_assert!(g.is_empty() || g.len() == ROOTS.len());
+        debug_assert!(g.is_empty() || g.len() == ROOTS.len() + S::SWITCHES);
         if !g.is_empty() {
             self.sys.screened_roots(x, t, self.events, g);
         }
@@ -77,29 +77,49 @@ pub(super) fn run_own<S: System, const N: usize>(
     sampler: &mut Sampler<'_, N>,
 ) -> Result<(Option<Event>, RunStats), DynamicsError> {
     let field = sys.field();
+    sampler(t0, &mut |_| x0);
+    if t_end > t0
+        && let Some(ev) = event_at_start(sys, options.events, t0, &x0)
+    {
+        return Ok((Some(ev), field.stats(Counts::default())));
+    }
+    let (end, stats) = integrate_own(sys, options, x0, t0, t_end, sampler)?;
+    match end {
+        End::Root { time, index, state } if index < ROOTS.len() => {
+            Ok((Some(event(field, index, time, state[0], state[1])), stats))
+        }
+        End::Reached | End::Root { .. } => Ok((None, stats)),
+        End::Failed { .. } | End::Paused { .. } => {
+            unreachable!("integrate_own returns neither a failure nor a pause")
+        }
+    }
+}
+
+/// A run of `sys` from (t0, x0) to t_end by dea-ode's integrators, each step handed to
+/// `sampler` (but not the start: the caller's), that ends where it reached t_end or where a
+/// root function of `crate::events::ROOTS` or one of the system's switches
+/// ([`System::SWITCHES`]) reached zero. A failure of the right-hand side is returned as the
+/// error it kept.
+pub(crate) fn integrate_own<S: System, const N: usize>(
+    sys: &S,
+    options: &SimulationOptions,
+    x0: [f64; N],
+    t0: f64,
+    t_end: f64,
+    sampler: &mut Sampler<'_, N>,
+) -> Result<(End<N>, RunStats), DynamicsError> {
+    let field = sys.field();
     let events = options.events;
     let so = options.solver;
-    let stats = |c: Counts| RunStats {
-        steps: c.accepted,
-        rejected_steps: c.rejected,
-        force_evaluations: field.evaluations.get(),
-        jacobian_evaluations: field.jacobians.get(),
-        newton_iterations: c.newton_iterations,
-        factorisations: c.factorisations,
-    };
-    sampler(t0, &mut |_| x0);
     if t_end <= t0 {
-        return Ok((None, stats(Counts::default())));
-    }
-    if let Some(ev) = event_at_start(sys, events, t0, &x0) {
-        return Ok((Some(ev), stats(Counts::default())));
+        return Ok((End::Reached, field.stats(Counts::default())));
     }
     let settings = Settings {
         rtol: so.rtol,
         atol: so.atol,
         max_steps: so.max_steps,
-        roots: if events.frames || events.failure {
-            ROOTS.len()
+        roots: if events.frames || events.failure || S::SWITCHES > 0 {
+            ROOTS.len() + S::SWITCHES
         } else {
             0
         },
@@ -120,16 +140,12 @@ pub(super) fn run_own<S: System, const N: usize>(
         return Err(e);
     }
     match end {
-        End::Reached => Ok((None, stats(counts))),
-        End::Root { time, index, state } => Ok((
-            Some(event(field, index, time, state[0], state[1])),
-            stats(counts),
-        )),
         End::Failed { time } => Err(DynamicsError::Solver {
             solver: so.method.name(),
             time,
             message: "the right-hand side failed".into(),
         }),
-        End::Paused { .. } => unreachable!("run_own's runs do not pause (pause_after MAX)"),
+        End::Paused { .. } => unreachable!("these runs do not pause (pause_after MAX)"),
+        end => Ok((end, field.stats(counts))),
     }
 }

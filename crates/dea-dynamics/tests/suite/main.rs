@@ -3,6 +3,7 @@
 //! largest part of CI's test stage; docs/architecture.md, CI).
 
 mod capacitance;
+mod circuit;
 mod common;
 mod fit;
 mod force_balance;

@@ -200,7 +200,13 @@ pub fn integrate<const N: usize>(
         let sk: [f64; N] = std::array::from_fn(|i| {
             settings.atol + settings.rtol * step.y[i].abs().max(y_new[i].abs())
         });
-        let err = h.abs() * blended_error(&err5, &err3, &sk);
+        // A state that overflowed scales its own error away (its scale is infinite): it is
+        // rejected as a NaN error is.
+        let err = if y_new.iter().all(|v| v.is_finite()) {
+            h.abs() * blended_error(&err5, &err3, &sk)
+        } else {
+            f64::NAN
+        };
         if ode.failed() {
             return Ok((End::Failed { time: t + h }, counts));
         }
