@@ -207,6 +207,7 @@ pub(crate) fn dynamics_error(e: DynamicsError) -> SceneError {
         DynamicsError::Geometry(g) => geometry_error(g),
         DynamicsError::Mass(p) => parameter("actuator", p),
         DynamicsError::Damping(p) => parameter("damping", p),
+        DynamicsError::Circuit(p) => parameter("circuit", p),
         DynamicsError::BranchCount { count, max } => SceneError::invalid(
             "material.branch",
             count,

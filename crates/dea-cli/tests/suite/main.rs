@@ -3,6 +3,7 @@
 //! largest part of CI's test stage; docs/architecture.md, CI).
 
 mod branch;
+mod circuit;
 mod cli;
 mod common;
 mod files;

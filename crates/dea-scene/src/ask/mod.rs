@@ -14,6 +14,7 @@
 
 pub mod branch;
 pub mod characterise;
+mod circuit;
 pub mod design;
 mod error;
 pub mod output;

@@ -383,6 +383,9 @@ pub fn simulate(
     tolerance: Option<f64>,
 ) -> Result<Output, AskError> {
     let asked = (sine, duration, sample_rate, tolerance);
+    if scene.circuit()?.is_some() {
+        return super::circuit::simulate_with_circuit(scene, asked);
+    }
     match scene.shape() {
         FilmShape::Cone => run_of(scene, &scene.model()?, asked),
         FilmShape::Membrane => {

@@ -62,9 +62,12 @@ use crate::error::{
 pub use crate::solver::SolverTable;
 use crate::study::Study;
 
+mod circuit;
 mod tables;
 
-pub use tables::{ActuatorTable, DampingTable, DriveTable, FilmShape, MaterialTable};
+pub(crate) use circuit::CIRCUIT_ANSWERS;
+
+pub use tables::{ActuatorTable, CircuitTable, DampingTable, DriveTable, FilmShape, MaterialTable};
 
 /// What a membrane scene answers so far, as the refusals of everything else say it.
 pub(crate) const MEMBRANE_ANSWERS: &str = "the membrane shape answers dea failure and the static-curve, natural-frequency, transient, frequency-response, resonance-study, branch and shape-comparison studies, dea response, dea simulate and dea branch so far (issue 33)";
@@ -87,6 +90,9 @@ pub struct Scene {
     /// The default drive of the studies.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub drive: Option<DriveTable>,
+    /// The driving circuit, where the film's voltage is a state rather than the drive's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub circuit: Option<CircuitTable>,
     /// The studies, as `[[study]]` tables.
     #[serde(
         rename = "study",
@@ -113,6 +119,8 @@ struct RawScene {
     solver: Option<SolverTable>,
     #[serde(default)]
     drive: Option<DriveTable>,
+    #[serde(default)]
+    circuit: Option<toml::Table>,
     #[serde(default)]
     study: Vec<toml::Table>,
 }
@@ -173,6 +181,7 @@ impl Scene {
             damping: raw.damping,
             solver: raw.solver,
             drive: raw.drive,
+            circuit: raw.circuit.map(CircuitTable::from_table).transpose()?,
             studies,
             directory: None,
         };
@@ -195,6 +204,7 @@ impl Scene {
             self.damping()?;
         }
         self.solver()?;
+        self.circuit()?;
         if let Some(d) = self.drive {
             for (key, v) in [("bias", d.bias), ("amplitude", d.amplitude)] {
                 if let Some(v) = v {
@@ -242,6 +252,7 @@ impl Scene {
             }),
             solver: None,
             drive: None,
+            circuit: None,
             studies: Vec::new(),
             directory: None,
         }
@@ -395,8 +406,21 @@ impl Scene {
         Oscillator::new(self.actuator()?, self.mass(why)?).map_err(dynamics_error)
     }
 
-    /// The model for dynamic analyses: actuator, `actuator.mass` and `[damping]`.
+    /// The model for dynamic analyses: actuator, `actuator.mass` and `[damping]`, the film's
+    /// voltage the drive's. A scene with a `[circuit]` is refused here: its dynamics are
+    /// [`Scene::circuit_model`]'s.
     pub fn model(&self) -> Result<Model, SceneError> {
+        if self.circuit.is_some() {
+            return Err(SceneError::invalid(
+                "circuit",
+                "(a driving circuit)",
+                CIRCUIT_ANSWERS,
+            ));
+        }
+        self.motion_model()
+    }
+
+    pub(crate) fn motion_model(&self) -> Result<Model, SceneError> {
         self.elastic_only("the elastic dynamics")?;
         let mass = self.mass("a dynamic analysis needs the block mass")?;
         Model::new(self.actuator()?, mass, self.damping()?).map_err(dynamics_error)

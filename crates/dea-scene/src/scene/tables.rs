@@ -1,5 +1,5 @@
 //! The tables of a scene file that describe the design: `[actuator]` (with the films'
-//! shape), `[material]`, `[damping]` and `[drive]`, as read and written.
+//! shape), `[material]`, `[damping]`, `[drive]` and `[circuit]`, as read and written.
 
 use dea_geometry::GeometryParameters;
 use serde::{Deserialize, Serialize};
@@ -135,4 +135,60 @@ pub struct DriveTable {
     /// f, in Hz.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub frequency: Option<f64>,
+}
+
+/// The `[circuit]` table: the driving circuit, whose presence makes the film's voltage a state
+/// (`dea_dynamics::circuit`).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CircuitTable {
+    /// Rs, in Ω: the electrodes' and the amplifier's output resistance (required).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub series_resistance: Option<f64>,
+    /// Rl, in Ω, across the film.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub leakage_resistance: Option<f64>,
+    /// I_max, in A: the amplifier's current limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub current_limit: Option<f64>,
+}
+
+impl CircuitTable {
+    /// The keys of `[circuit]`.
+    pub const KEYS: [&'static str; 3] =
+        ["series_resistance", "leakage_resistance", "current_limit"];
+
+    /// The table read from TOML, each key a number and none unknown, an error naming
+    /// `circuit.KEY` where one is not.
+    pub(crate) fn from_table(table: toml::Table) -> Result<Self, crate::SceneError> {
+        let mut out = Self::default();
+        for (key, value) in table {
+            let slot = match key.as_str() {
+                "series_resistance" => &mut out.series_resistance,
+                "leakage_resistance" => &mut out.leakage_resistance,
+                "current_limit" => &mut out.current_limit,
+                _ => {
+                    return Err(crate::SceneError::invalid(
+                        format!("circuit.{key}"),
+                        value.to_string(),
+                        format!("absent: [circuit] has the keys {}", Self::KEYS.join(", ")),
+                    ));
+                }
+            };
+            let number = match value {
+                toml::Value::Float(x) => x,
+                #[allow(clippy::cast_precision_loss)]
+                toml::Value::Integer(n) => n as f64,
+                other => {
+                    return Err(crate::SceneError::invalid(
+                        format!("circuit.{key}"),
+                        other.to_string(),
+                        "a number (ohm or ampere)",
+                    ));
+                }
+            };
+            *slot = Some(number);
+        }
+        Ok(out)
+    }
 }

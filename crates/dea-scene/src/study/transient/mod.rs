@@ -8,7 +8,9 @@
 
 use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::poincare::PoincareSection;
-use dea_dynamics::{Drive, Sampling, SimulationOptions, Trajectory, simulate};
+use dea_dynamics::{
+    Circuit, CircuitTrajectory, Drive, Sampling, SimulationOptions, Trajectory, simulate,
+};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
@@ -24,9 +26,13 @@ use crate::plot::{Mark, Series};
 use crate::scene::{FilmShape, Scene};
 use crate::tables::{Table, number};
 
+mod circuit;
 mod membrane;
 mod periodic;
 
+pub(crate) use circuit::{CIRCUIT_COLUMNS, circuit_summary, circuit_table};
+
+use circuit::circuit_run;
 use membrane::membrane_run;
 use periodic::periodic_run;
 
@@ -68,6 +74,9 @@ pub enum TransientRun {
     },
     /// A constant drive: the transient.
     Plain(Trajectory),
+    /// Either drive through a driving circuit: the transient with the film's voltage, the
+    /// source's current and the energy balance.
+    Circuit(Box<CircuitTrajectory>),
 }
 
 /// A transient from rest at D0.
@@ -104,6 +113,8 @@ pub(crate) enum Timing {
 #[derive(Debug, Clone)]
 pub(crate) struct Plan {
     motion: Motion,
+    /// The scene's driving circuit: the run alone, with the film's voltage as a state.
+    circuit: Option<Circuit>,
     bias: f64,
     amplitude: f64,
     timing: Timing,
@@ -172,6 +183,45 @@ impl Transient {
     }
 }
 
+impl Plan {
+    /// The plan's drive (a sine, or its bias alone under a constant voltage) and its samples.
+    fn drive_and_sampling(&self) -> Result<(Drive, Sampling), dea_analysis::AnalysisError> {
+        Ok(match self.timing {
+            Timing::Periodic {
+                frequency,
+                periods,
+                samples_per_period,
+            } => {
+                let forcing = SineForcing::new(Sine {
+                    bias: self.bias,
+                    amplitude: self.amplitude,
+                    frequency,
+                })?;
+                #[allow(clippy::cast_precision_loss)]
+                let (n, per) = ((periods * samples_per_period) as f64, samples_per_period as f64);
+                let period = forcing.period();
+                (
+                    forcing.to_drive(),
+                    Sampling::Rate {
+                        rate: per / period,
+                        duration: period * n / per,
+                    },
+                )
+            }
+            Timing::Plain {
+                duration,
+                sample_rate,
+            } => (
+                Drive::Constant { voltage: self.bias },
+                Sampling::Rate {
+                    rate: sample_rate,
+                    duration,
+                },
+            ),
+        })
+    }
+}
+
 /// Exactly one of two keys (`keys`, the first named in the error) is given.
 fn one_of(a: bool, b: bool, keys: &str) -> Result<(), SceneError> {
     if a == b {
@@ -216,7 +266,11 @@ impl Kind for Transient {
                 ("frequency", self.frequency),
             ],
         )?;
-        let motion = Motion::of(&s)?;
+        let circuit = s.circuit()?;
+        let motion = match circuit {
+            Some(_) => Motion::Cone(Box::new(s.circuit_model()?.0)),
+            None => Motion::of(&s)?,
+        };
         let amplitude = s.drive.and_then(|d| d.amplitude).unwrap_or(0.0);
         let timing = if amplitude == 0.0 {
             self.plain()?
@@ -227,6 +281,7 @@ impl Kind for Transient {
             bias: bias(&s),
             amplitude,
             motion,
+            circuit,
             timing,
             simulation: simulation(&s)?,
         })
@@ -237,12 +292,17 @@ impl Kind for Transient {
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<TransientOutcome> {
-        let (run, surrogate, reference_position) = match &plan.motion {
-            Motion::Membrane(motion) => {
+        let (run, surrogate, reference_position) = match (&plan.motion, plan.circuit) {
+            (Motion::Cone(model), Some(circuit)) => (
+                circuit_run(plan, model, &circuit)?,
+                None,
+                model.actuator().reference_position(),
+            ),
+            (Motion::Membrane(motion), _) => {
                 let (run, used, d0) = membrane_run(plan, motion)?;
                 (run, Some(used), d0)
             }
-            Motion::Cone(model) => {
+            (Motion::Cone(model), None) => {
                 let run = match plan.timing {
                     Timing::Periodic {
                         frequency,
@@ -299,6 +359,7 @@ impl Kind for Transient {
         };
         match &outcome.run {
             TransientRun::Plain(t) => vec![trajectory(name.to_string(), t)],
+            TransientRun::Circuit(run) => vec![circuit_table(name, run, d0)],
             TransientRun::Periodic { section, cycle } => {
                 let mut s = Table::new(
                     format!("{name}_section"),
@@ -321,6 +382,7 @@ impl Kind for Transient {
         let d0 = outcome.reference_position;
         let (transient, cycle, section) = match &outcome.run {
             TransientRun::Plain(t) => (t, None, None),
+            TransientRun::Circuit(run) => (&run.motion, None, None),
             TransientRun::Periodic { section, cycle } => {
                 (&section.transient, Some(cycle), Some(section))
             }
@@ -356,6 +418,9 @@ impl Kind for Transient {
             "velocity (mm/s)",
             s,
         )?;
+        if let TransientRun::Circuit(run) = &outcome.run {
+            circuit::circuit_charts(run, charts)?;
+        }
         if let Some(p) = section {
             let pts = p
                 .section
@@ -392,11 +457,17 @@ impl Kind for Transient {
             TransientRun::Plain(t) => json!({
                 "final_displacement": t.position.last().map(|d| d - d0),
             }),
+            TransientRun::Circuit(run) => json!({
+                "final_displacement": run.motion.position.last().map(|d| d - d0),
+            }),
         };
         let mut v = json!({ "bias": outcome.bias, "amplitude": outcome.amplitude,
                 "frequency": outcome.frequency, "orbit": orbit });
         if let Some(s) = outcome.surrogate {
             s.add_to(&mut v);
+        }
+        if let TransientRun::Circuit(run) = &outcome.run {
+            v["circuit"] = circuit_summary(run);
         }
         v
     }

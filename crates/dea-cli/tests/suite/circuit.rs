@@ -1,0 +1,193 @@
+//! A scene's `[circuit]` from the command line: bad values exit 2 naming `circuit.KEY`, the
+//! analyses that do not take a circuit yet refuse it by name rather than ignore it, and
+//! `dea simulate` through a circuit is the library's `simulate_circuit`, number for number.
+
+#![allow(
+    clippy::unwrap_used,
+    clippy::expect_used,
+    clippy::panic,
+    clippy::float_cmp
+)]
+
+use std::path::PathBuf;
+
+use dea_dynamics::{Circuit, Drive, Sampling, SimulationOptions, simulate_circuit};
+use dea_scene::Scene;
+
+use crate::common::{PAPER, dea};
+
+fn scene_file(dir: &tempfile::TempDir, name: &str, text: &str) -> PathBuf {
+    let p = dir.path().join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn with_circuit(table: &str) -> String {
+    format!("{PAPER}\n[circuit]\n{table}\n")
+}
+
+/// Exit 2, one line on stderr that holds `needle`, nothing on stdout.
+fn refused(out: &std::process::Output, needle: &str) {
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "stderr: {err}");
+    assert!(out.stdout.is_empty());
+    assert_eq!(err.trim_end().lines().count(), 1, "stderr: {err}");
+    assert!(err.contains(needle), "{needle:?} not in: {err}");
+}
+
+#[test]
+fn bad_circuit_values_exit_2_naming_the_key() {
+    let dir = tempfile::tempdir().unwrap();
+    for (table, key) in [
+        ("series_resistance = 0.0", "circuit.series_resistance"),
+        ("series_resistance = -1e6", "circuit.series_resistance"),
+        ("series_resistance = nan", "circuit.series_resistance"),
+        ("series_resistance = inf", "circuit.series_resistance"),
+        ("leakage_resistance = 1e9", "circuit.series_resistance"),
+        (
+            "series_resistance = 1e6\nleakage_resistance = 0.0",
+            "circuit.leakage_resistance",
+        ),
+        (
+            "series_resistance = 1e6\nleakage_resistance = -inf",
+            "circuit.leakage_resistance",
+        ),
+        (
+            "series_resistance = 1e6\ncurrent_limit = -1e-3",
+            "circuit.current_limit",
+        ),
+        (
+            "series_resistance = 1e6\ncurrent_limit = nan",
+            "circuit.current_limit",
+        ),
+        (
+            "series_resistance = 1e6\ninductance = 1.0",
+            "circuit.inductance",
+        ),
+        (
+            "series_resistance = \"10 MOhm\"",
+            "circuit.series_resistance",
+        ),
+    ] {
+        let p = scene_file(&dir, "bad.toml", &with_circuit(table));
+        // Every command reads the whole scene, a static one too.
+        for args in [
+            vec!["failure", p.to_str().unwrap()],
+            vec![
+                "simulate",
+                p.to_str().unwrap(),
+                "--amplitude",
+                "1000",
+                "--frequency",
+                "20",
+                "--duration",
+                "0.1",
+                "--sample-rate",
+                "100",
+            ],
+        ] {
+            let out = dea(&args);
+            refused(&out, key);
+        }
+    }
+}
+
+#[test]
+fn analyses_without_a_circuit_yet_refuse_one_by_name() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = scene_file(&dir, "rc.toml", &with_circuit("series_resistance = 1e7"));
+    let p = p.to_str().unwrap();
+    let out = dea(&[
+        "response",
+        p,
+        "--amplitude",
+        "2000",
+        "--frequencies",
+        "20:30:3",
+    ]);
+    refused(&out, "circuit");
+    let out = dea(&[
+        "characterise",
+        p,
+        "--voltages",
+        "0:2000:3",
+        "--amplitude",
+        "2000",
+        "--frequency",
+        "24.1",
+    ]);
+    refused(&out, "circuit");
+    // A membrane's films have no capacitance in motion yet.
+    let membrane = with_circuit("series_resistance = 1e7")
+        .replace("[actuator]\n", "[actuator]\nshape = \"membrane\"\n");
+    let m = scene_file(&dir, "rc-membrane.toml", &membrane);
+    refused(&dea(&["failure", m.to_str().unwrap()]), "actuator.shape");
+}
+
+#[test]
+fn simulate_through_a_circuit_is_the_librarys_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let text =
+        with_circuit("series_resistance = 1e7\nleakage_resistance = 1e9\ncurrent_limit = 1.2e-4");
+    let p = scene_file(&dir, "rc.toml", &text);
+    let out = dea(&[
+        "simulate",
+        p.to_str().unwrap(),
+        "--amplitude",
+        "2000",
+        "--frequency",
+        "24.1",
+        "--duration",
+        "0.2",
+        "--sample-rate",
+        "500",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let scene = Scene::from_toml(&text).unwrap();
+    let model = scene.circuit_model().unwrap().0;
+    let circuit = Circuit::new(1e7, Some(1e9), Some(1.2e-4)).unwrap();
+    let run = simulate_circuit(
+        &model,
+        &circuit,
+        &Drive::Sine {
+            bias: 0.0,
+            amplitude: 2000.0,
+            frequency: 24.1,
+        },
+        &Sampling::Rate {
+            rate: 500.0,
+            duration: 0.2,
+        },
+        &SimulationOptions {
+            solver: scene.solver().unwrap(),
+            ..SimulationOptions::default()
+        },
+    )
+    .unwrap();
+    let numbers = |key: &str| -> Vec<f64> {
+        json[key]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap())
+            .collect()
+    };
+    assert_eq!(numbers("time"), run.motion.time);
+    assert_eq!(numbers("film_voltage"), run.film_voltage);
+    assert_eq!(numbers("current"), run.current);
+    assert_eq!(numbers("charge"), run.charge);
+    // The limit holds the current: the drive's free current would reach 2000 V / 10 MOhm.
+    assert!(!run.switches.is_empty());
+    assert_eq!(
+        json["circuit"]["switches"].as_array().unwrap().len(),
+        run.switches.len()
+    );
+    let e = &json["circuit"]["energy"];
+    assert_eq!(e["residual"].as_f64().unwrap(), run.energy.residual);
+    assert!(run.energy.residual.abs() < 1e-7 * run.energy.delivered);
+}
