@@ -47,6 +47,7 @@
 pub mod accuracy;
 pub mod bifurcation;
 pub mod characterise;
+pub mod circuit;
 pub mod continuation;
 pub mod envelope;
 mod error;

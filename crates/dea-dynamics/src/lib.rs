@@ -68,7 +68,8 @@ pub mod viscous;
 
 pub use actuator::{Actuator, Capacitance, CriticalVoltages, ForceSplit};
 pub use circuit::{
-    Circuit, CircuitTrajectory, CurrentMode, ElectricalFilms, EnergyBalance, simulate_circuit,
+    Circuit, CircuitFlowMap, CircuitTrajectory, CurrentMode, ElectricalFilms, EnergyBalance,
+    circuit_flow_map, simulate_circuit, simulate_circuit_from,
 };
 pub use drive::{Damping, Drive, SineVoltages};
 pub use error::DynamicsError;

@@ -5,6 +5,7 @@
 mod accuracy;
 mod analysis;
 mod characterise;
+mod circuit;
 mod continuation;
 mod extremes;
 mod failure;

@@ -17,10 +17,14 @@
 //! **Model only what a scene requires**: a model without a circuit never meets this module,
 //! and its ODE keeps its two states.
 
+mod flow;
 mod run;
 mod system;
 
-pub use run::{CircuitTrajectory, EnergyBalance, Switch, simulate_circuit};
+pub use flow::{CircuitFlowMap, circuit_flow_map};
+pub use run::{
+    CircuitTrajectory, EnergyBalance, MAX_SWITCHES, Switch, simulate_circuit, simulate_circuit_from,
+};
 
 use dea_numerics::check;
 use serde::{Deserialize, Serialize};
@@ -127,6 +131,20 @@ pub trait ElectricalFilms: Films {
     /// # Errors
     /// Where the films cannot be evaluated.
     fn stored_energy(&self, position: f64, voltage: f64) -> Result<f64, DynamicsError>;
+
+    /// ∂²C/∂D² at D (`position`, m) under Φ (`voltage`, V), in F/m², for the exact Jacobian
+    /// of shooting: by default a central difference of ∂C/∂D over 10⁻⁶ of the support length
+    /// (one-sided at the ends of the evaluable travel).
+    ///
+    /// # Errors
+    /// Where the active film cannot be evaluated.
+    fn capacitance_curvature(&self, position: f64, voltage: f64) -> Result<f64, DynamicsError> {
+        let h = 1e-6 * self.support_length();
+        let (lo, hi) = self.evaluable_travel();
+        let (a, b) = ((position - h).max(lo), (position + h).min(hi));
+        let slope = |d| Ok::<f64, DynamicsError>(self.capacitance_at(d, voltage)?.slope);
+        Ok((slope(b)? - slope(a)?) / (b - a))
+    }
 }
 
 impl ElectricalFilms for Actuator {

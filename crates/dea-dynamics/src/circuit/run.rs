@@ -86,11 +86,29 @@ pub fn simulate_circuit<F: ElectricalFilms + Clone>(
     sampling: &Sampling,
     options: &SimulationOptions,
 ) -> Result<CircuitTrajectory, DynamicsError> {
+    let [d, v] = initial_state(model, options.initial)?;
+    simulate_circuit_from(model, circuit, drive, [d, v, 0.0], sampling, options)
+}
+
+/// [`simulate_circuit`] from the state `start` = (D, Ḋ, v) at t = 0 (in m, m/s and V; a
+/// periodic orbit's start, for one), whatever `options.initial` says.
+///
+/// # Errors
+/// As [`simulate_circuit`]; a start that is not finite or where the films cannot be evaluated.
+pub fn simulate_circuit_from<F: ElectricalFilms + Clone>(
+    model: &Model<F>,
+    circuit: &Circuit,
+    drive: &crate::Drive,
+    start: [f64; 3],
+    sampling: &Sampling,
+    options: &SimulationOptions,
+) -> Result<CircuitTrajectory, DynamicsError> {
     circuit.validate()?;
     check_solver(options.solver.method)?;
     let times = sampling.times()?;
     let t_end = times.last().copied().unwrap_or(0.0);
-    let [d_start, v_start] = initial_state(model, options.initial)?;
+    let [d_start, v_start] = initial_state(model, Some([start[0], start[1]]))?;
+    dea_numerics::check::finite("initial film voltage", start[2])?;
     check_run(model, drive, &options.solver, 0.0, t_end)?;
     let films = model.films();
     let field = ForceField::new(model, drive);
@@ -100,10 +118,12 @@ pub fn simulate_circuit<F: ElectricalFilms + Clone>(
         let mut x = [0.0; STATES];
         x[0] = d_start - origin;
         x[1] = v_start;
+        x[2] = start[2] / VOLTAGE_UNIT;
         x
     };
     let limit = circuit.current_limit;
-    let mut mode = CurrentMode::at(drive.voltage(0.0) / circuit.series_resistance, limit);
+    let free = (drive.voltage(0.0) - start[2]) / circuit.series_resistance;
+    let mut mode = CurrentMode::at(free, limit);
     let mut out = Recorder::new(times.len());
     let mut next = 0;
     let mut x = x0;

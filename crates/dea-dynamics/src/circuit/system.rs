@@ -80,29 +80,71 @@ impl<F: ElectricalFilms + ?Sized> CircuitField<'_, '_, F> {
         film / (c.capacitance + 2.0 * v * v * c.voltage_slope)
     }
 
-    /// J v (`dir` the direction), with the stiffness k, the damping z, the speed Ḋ and the
-    /// circuit `e`
-    /// where J is taken. The derivative of the voltage's rate in D through ∂C/∂D is left out
-    /// (an inexact Jacobian, which the integrators accept: it is of the motional current's
-    /// order), and the energies, which feed nothing back, have rows of zero.
-    fn product(&self, e: &Electrical, (k, z, speed): (f64, f64, f64), dir: &[f64], y: &mut [f64]) {
+    /// The Jacobian of the motion and the voltage (the leading three states) at (x, t), rows,
+    /// with the films' curvature of C in D; `None` (the failure kept) where the films cannot
+    /// be evaluated. It takes C as independent of v (∂C/∂(v²) = 0, the cone's).
+    pub(crate) fn jacobian3(&self, x: &[f64], t: f64) -> Option<[[f64; 3]; 3]> {
         let f = self.field;
+        let e = self.electrical(x, t)?;
+        let d = (f.origin + x[0]).clamp(f.inner.0, f.inner.1);
+        let curvature = match f.films.capacitance_curvature(d, e.voltage) {
+            Ok(c) => c,
+            Err(err) => {
+                f.fail(err);
+                return None;
+            }
+        };
+        let (_, k) = f.force_at_voltage(f.origin + x[0], e.voltage);
+        let z = f.damping(t);
         let c = &e.capacitance;
-        let v = e.voltage;
-        // ∂R/∂v = −v ∂C/∂D, from R's Φ² term −½ Φ² ∂C/∂D.
-        let force_per_volt = -v * c.slope;
+        let (v, w) = (e.voltage, x[1]);
+        let per_c = 1.0 / c.capacitance;
         let di_dv = match self.mode {
             CurrentMode::Free => -1.0 / self.circuit.series_resistance,
             _ => 0.0,
         };
-        let per_c = 1.0 / c.capacitance;
         let g = self.circuit.leakage_conductance();
-        y[0] = dir[1];
-        y[1] = -(k * dir[0] + z * dir[1] + force_per_volt * VOLTAGE_UNIT * dir[2]) * f.per_mass;
-        y[2] =
-            ((di_dv - g - c.slope * speed) * dir[2] - v * c.slope * dir[1] / VOLTAGE_UNIT) * per_c;
-        y[3..].fill(0.0);
+        let rate = self.voltage_rate(&e, w);
+        // ∂R/∂v = −v ∂C/∂D, from R's Φ² term −½ Φ² ∂C/∂D.
+        let m = f.per_mass;
+        Some([
+            [0.0, 1.0, 0.0],
+            [-k * m, -z * m, v * c.slope * VOLTAGE_UNIT * m],
+            [
+                (-v * curvature * w - rate * c.slope) * per_c / VOLTAGE_UNIT,
+                -v * c.slope * per_c / VOLTAGE_UNIT,
+                (di_dv - g - c.slope * w) * per_c,
+            ],
+        ])
     }
+
+    /// The motion's and the voltage's rates (the leading three states) at (x, t) with the
+    /// circuit `e` there, and the force evaluated.
+    fn rates(&self, x: &[f64], t: f64, e: &Electrical) -> [f64; 3] {
+        let f = self.field;
+        let (r, _) = f.force_at_voltage(f.origin + x[0], e.voltage);
+        let speed = x[1];
+        [
+            speed,
+            -(r + f.damping(t) * speed) * f.per_mass,
+            self.voltage_rate(e, speed) / VOLTAGE_UNIT,
+        ]
+    }
+}
+
+/// J v for a Jacobian `j` of the leading three states (rows) and the energies' rows of zero.
+fn product(j: &[[f64; 3]; 3], dir: &[f64], y: &mut [f64]) {
+    for (yi, row) in y.iter_mut().zip(j) {
+        *yi = row[0] * dir[0] + row[1] * dir[1] + row[2] * dir[2];
+    }
+    y[3..].fill(0.0);
+}
+
+/// True where the leading three states are finite: a trial stage of a step too long for the
+/// circuit's time constant may overflow, and a derivative that is not finite then rejects the
+/// step (dea-ode shrinks it), where a kept failure would end the run.
+fn finite(x: &[f64]) -> bool {
+    x[..3].iter().all(|v| v.is_finite())
 }
 
 impl<F: ElectricalFilms + ?Sized> System for CircuitField<'_, '_, F> {
@@ -118,25 +160,15 @@ impl<F: ElectricalFilms + ?Sized> System for CircuitField<'_, '_, F> {
     fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
         let f = self.field;
         f.evaluations.set(f.evaluations.get() + 1);
-        if !x[..3].iter().all(|v| v.is_finite()) {
-            // A trial stage of a step too long for the circuit's time constant: a derivative
-            // that is not finite rejects the step (dea-ode shrinks it), where a kept failure
-            // would end the run.
+        let Some(e) = finite(x).then(|| self.electrical(x, t)).flatten() else {
             y.fill(f64::NAN);
             return;
-        }
-        let Some(e) = self.electrical(x, t) else {
-            y.fill(0.0);
-            return;
         };
-        let (r, _) = f.force_at_voltage(f.origin + x[0], e.voltage);
+        y[..3].copy_from_slice(&self.rates(x, t, &e));
         let zeta = f.damping(t);
         let speed = x[1];
         let i = e.current;
         let rs = self.circuit.series_resistance;
-        y[0] = speed;
-        y[1] = -(r + zeta * speed) * f.per_mass;
-        y[2] = self.voltage_rate(&e, speed) / VOLTAGE_UNIT;
         let per_unit = 1.0 / self.energy_unit;
         // The source's terminal voltage is v + i Rs: Φs while the current is free.
         y[3] = (e.voltage + i * rs) * i * per_unit;
@@ -148,27 +180,23 @@ impl<F: ElectricalFilms + ?Sized> System for CircuitField<'_, '_, F> {
     fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
         let f = self.field;
         f.jacobians.set(f.jacobians.get() + 1);
-        let Some(e) = self.electrical(x, t) else {
-            y.fill(0.0);
-            return;
-        };
-        let (_, k) = f.force_at_voltage(f.origin + x[0], e.voltage);
-        self.product(&e, (k, f.damping(t), x[1]), v, y);
+        match self.jacobian3(x, t) {
+            Some(j) => product(&j, v, y),
+            None => y.fill(0.0),
+        }
     }
 
     fn jacobian_columns(&self, x: &[f64], t: f64, columns: &mut [f64]) -> bool {
         let f = self.field;
         f.jacobians.set(f.jacobians.get() + 1);
-        let Some(e) = self.electrical(x, t) else {
+        let Some(j) = self.jacobian3(x, t) else {
             columns.fill(0.0);
             return true;
         };
-        let (_, k) = f.force_at_voltage(f.origin + x[0], e.voltage);
-        let z = f.damping(t);
         for (c, y) in columns.chunks_exact_mut(STATES).enumerate() {
             let mut dir = [0.0; STATES];
             dir[c] = 1.0;
-            self.product(&e, (k, z, x[1]), &dir, y);
+            product(&j, &dir, y);
         }
         true
     }
@@ -193,6 +221,64 @@ impl<F: ElectricalFilms + ?Sized> System for CircuitField<'_, '_, F> {
                     }
                 }
             };
+        }
+    }
+}
+
+/// The states of the variational system: the motion and the voltage, and the three columns of
+/// their Jacobian in the start.
+pub(crate) const VARIATIONAL_STATES: usize = 12;
+
+/// The circuit's motion and voltage with the columns of ∂x/∂x0, for the flow map of shooting:
+/// each column obeys dY/dt = J(t) Y with J the exact Jacobian of [`CircuitField::jacobian3`].
+/// No energies and no switch: a flow map is taken without a current limit.
+pub(crate) struct CircuitVariational<'c, 'f, 'a, F: ElectricalFilms + ?Sized>(
+    pub(crate) &'c CircuitField<'f, 'a, F>,
+);
+
+impl<F: ElectricalFilms + ?Sized> System for CircuitVariational<'_, '_, '_, F> {
+    type Films = F;
+    const N: usize = VARIATIONAL_STATES;
+    const SPECTRAL_STATES: usize = 3;
+
+    fn field(&self) -> &ForceField<'_, F> {
+        self.0.field
+    }
+
+    fn rhs(&self, x: &[f64], t: f64, y: &mut [f64]) {
+        let c = self.0;
+        c.field.evaluations.set(c.field.evaluations.get() + 1);
+        let Some((e, j)) = finite(x)
+            .then(|| Some((c.electrical(x, t)?, c.jacobian3(x, t)?)))
+            .flatten()
+        else {
+            y.fill(f64::NAN);
+            return;
+        };
+        y[..3].copy_from_slice(&c.rates(x, t, &e));
+        for col in 1..4 {
+            let (src, dst) = (&x[3 * col..3 * col + 3], 3 * col);
+            for (r, row) in j.iter().enumerate() {
+                y[dst + r] = row[0] * src[0] + row[1] * src[1] + row[2] * src[2];
+            }
+        }
+    }
+
+    /// Block diagonal with the Jacobian of the motion and the voltage on each block, without
+    /// the second derivatives that couple the columns back to the state (an inexact Newton
+    /// Jacobian, as for the elastic variational system).
+    fn jacobian(&self, x: &[f64], t: f64, v: &[f64], y: &mut [f64]) {
+        let c = self.0;
+        c.field.jacobians.set(c.field.jacobians.get() + 1);
+        let Some(j) = c.jacobian3(x, t) else {
+            y.fill(0.0);
+            return;
+        };
+        for col in 0..4 {
+            let (src, dst) = (&v[3 * col..3 * col + 3], 3 * col);
+            for (r, row) in j.iter().enumerate() {
+                y[dst + r] = row[0] * src[0] + row[1] * src[1] + row[2] * src[2];
+            }
         }
     }
 }

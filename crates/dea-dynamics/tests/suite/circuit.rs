@@ -281,3 +281,72 @@ proptest! {
         }
     }
 }
+
+/// The flow map's state is the run's, and its Jacobian (from the variational equations) is the
+/// flow's central difference in each start state.
+#[test]
+fn the_flow_maps_jacobian_is_its_central_difference() {
+    use dea_dynamics::{circuit_flow_map, simulate_circuit_from};
+    let m = model(0.01516);
+    let circuit = Circuit::new(8e6, Some(2e8), None).unwrap();
+    let drive = Drive::Sine {
+        bias: 1500.0,
+        amplitude: 800.0,
+        frequency: 30.0,
+    };
+    let solver = SolverOptions {
+        rtol: 1e-11,
+        atol: 1e-15,
+        ..SolverOptions::default()
+    };
+    let d0 = m.actuator().reference_position();
+    let start = [d0 + 2e-4, -3e-3, 900.0];
+    let duration = 1.0 / 30.0;
+    let map = circuit_flow_map(&m, &circuit, &drive, 0.0, start, duration, &solver).unwrap();
+    let run = simulate_circuit_from(
+        &m,
+        &circuit,
+        &drive,
+        start,
+        &Sampling::Times(vec![0.0, duration]),
+        &SimulationOptions {
+            solver,
+            ..SimulationOptions::default()
+        },
+    )
+    .unwrap();
+    let end = [
+        run.motion.position[1],
+        run.motion.velocity[1],
+        run.film_voltage[1],
+    ];
+    for k in 0..3 {
+        assert!(
+            (map.state[k] - end[k]).abs() <= 1e-8 * end[k].abs().max(1e-6),
+            "{k}: {map:?} {end:?}"
+        );
+    }
+    let steps = [1e-7, 1e-5, 1e-2];
+    for c in 0..3 {
+        let shifted = |s: f64| {
+            let mut x = start;
+            x[c] += s * steps[c];
+            circuit_flow_map(&m, &circuit, &drive, 0.0, x, duration, &solver)
+                .unwrap()
+                .state
+        };
+        let (plus, minus) = (shifted(1.0), shifted(-1.0));
+        for r in 0..3 {
+            let fd = (plus[r] - minus[r]) / (2.0 * steps[c]);
+            let j = map.jacobian[r][c];
+            let scale = map.jacobian[r].iter().map(|x| x.abs()).fold(0.0, f64::max);
+            assert!((j - fd).abs() <= 1e-5 * scale, "d{r}/d{c}: {j} vs {fd}");
+        }
+    }
+    // A current limit has no smooth flow.
+    let limited = Circuit::new(8e6, None, Some(1e-4)).unwrap();
+    assert!(matches!(
+        circuit_flow_map(&m, &limited, &drive, 0.0, start, duration, &solver),
+        Err(DynamicsError::Circuit(p)) if p.name == "current_limit"
+    ));
+}
