@@ -187,6 +187,8 @@ pub struct CircuitCycle {
     pub residual: f64,
     /// The largest |v| of the film, in V.
     pub peak_film_voltage: f64,
+    /// Half the peak-to-peak of v, in V: beside the drive's amplitude, the circuit's gain.
+    pub film_voltage_swing: f64,
     /// The total harmonic distortion of D over the harmonics of `distortion_fundamental`.
     pub thd: Option<f64>,
     /// f with a bias, 2f without, in Hz.
@@ -288,6 +290,13 @@ fn cycle_of(
         leakage_loss: e.leakage_loss,
         residual: e.residual,
         peak_film_voltage: peak(&run.film_voltage[..n]),
+        film_voltage_swing: {
+            let v = &run.film_voltage[..n];
+            let (hi, lo) = v
+                .iter()
+                .fold((f64::MIN, f64::MAX), |(a, b), x| (a.max(*x), b.min(*x)));
+            0.5 * (hi - lo)
+        },
         thd: distortion(&run.motion.position[..n], fundamental),
         #[allow(clippy::cast_precision_loss)]
         distortion_fundamental: f * fundamental as f64,
@@ -315,4 +324,55 @@ pub(crate) fn distortion(d: &[f64], fundamental: usize) -> Option<f64> {
         .map(|k| magnitude(k).powi(2))
         .sum();
     (first > 0.0).then(|| rest.sqrt() / first)
+}
+
+/// One frequency of a circuit's roll-off: the motion with and without the circuit, and the
+/// film voltage's swing beside the drive's amplitude.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RollOffPoint {
+    /// f, in Hz.
+    pub frequency: f64,
+    /// The steady amplitude of D through the circuit, in m.
+    pub amplitude: f64,
+    /// The steady amplitude of D with the film at the drive's voltage, in m.
+    pub direct_amplitude: f64,
+    /// `amplitude` / `direct_amplitude`.
+    pub ratio: f64,
+    /// The film voltage's swing over the drive's amplitude.
+    pub film_gain: f64,
+}
+
+/// The roll-off of `model`'s steady response through `circuit` under `forcing`'s bias and
+/// amplitude at each of `frequencies` (Hz): each point's orbit from the last's (the first from
+/// the static equilibrium), and the orbit without the circuit by [`crate::shooting::periodic_orbit`].
+/// A point without an orbit keeps its place with its reason.
+#[must_use]
+pub fn roll_off(
+    model: &Model,
+    circuit: &Circuit,
+    forcing: &SineForcing,
+    frequencies: &[f64],
+    options: &ShootingOptions,
+) -> Vec<Result<RollOffPoint, AnalysisError>> {
+    let mut guess = None;
+    frequencies
+        .iter()
+        .map(|&f| {
+            let at = SineForcing::new(crate::forcing::Sine {
+                bias: forcing.bias(),
+                amplitude: forcing.amplitude(),
+                frequency: f,
+            })?;
+            let with = circuit_orbit(model, circuit, &at, guess, options)?;
+            guess = Some(with.start);
+            let direct = crate::shooting::periodic_orbit(model, &at, None, options)?;
+            Ok(RollOffPoint {
+                frequency: f,
+                amplitude: with.amplitude,
+                direct_amplitude: direct.amplitude,
+                ratio: with.amplitude / direct.amplitude,
+                film_gain: with.cycle.film_voltage_swing / forcing.amplitude(),
+            })
+        })
+        .collect()
 }

@@ -7,7 +7,7 @@ use crate::scene::{DampingTable, DriveTable, Scene};
 /// Every numeric key path a study may name, apart from the elements of
 /// `damping.polynomial`, which are `damping.polynomial[0]`, `damping.polynomial[1]`, …, and
 /// the fields of the Maxwell branches, `material.branch[0].shear_modulus`, ….
-pub const NUMERIC_KEYS: [&str; 23] = [
+pub const NUMERIC_KEYS: [&str; 26] = [
     "actuator.block_radius",
     "actuator.frame_radius",
     "actuator.support_length",
@@ -27,6 +27,9 @@ pub const NUMERIC_KEYS: [&str; 23] = [
     "solver.rtol",
     "solver.atol",
     "solver.tolerance",
+    "circuit.series_resistance",
+    "circuit.leakage_resistance",
+    "circuit.current_limit",
     "damping.polynomial[i]",
     "material.branch[i].shear_modulus",
     "material.branch[i].limiting_stretch",
@@ -119,6 +122,9 @@ impl Scene {
             "solver.rtol" => Some(self.solver.unwrap_or_default().options().rtol),
             "solver.atol" => Some(self.solver.unwrap_or_default().options().atol),
             "solver.tolerance" => self.solver.unwrap_or_default().tolerance,
+            "circuit.series_resistance" => self.circuit.and_then(|c| c.series_resistance),
+            "circuit.leakage_resistance" => self.circuit.and_then(|c| c.leakage_resistance),
+            "circuit.current_limit" => self.circuit.and_then(|c| c.current_limit),
             _ if branch_key(key).is_some() => {
                 let (i, field) = branch_key(key).unwrap_or_default();
                 let tables = self.branch_tables();
@@ -176,6 +182,21 @@ impl Scene {
             "solver.atol" => self.solver.get_or_insert_with(Default::default).atol = Some(value),
             "solver.tolerance" => {
                 self.solver.get_or_insert_with(Default::default).tolerance = Some(value);
+            }
+            "circuit.series_resistance" => {
+                self.circuit
+                    .get_or_insert_with(Default::default)
+                    .series_resistance = Some(value);
+            }
+            "circuit.leakage_resistance" => {
+                self.circuit
+                    .get_or_insert_with(Default::default)
+                    .leakage_resistance = Some(value);
+            }
+            "circuit.current_limit" => {
+                self.circuit
+                    .get_or_insert_with(Default::default)
+                    .current_limit = Some(value);
             }
             _ if branch_key(key).is_some() => {
                 let (i, field) = branch_key(key).unwrap_or_default();

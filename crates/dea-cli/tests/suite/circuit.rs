@@ -106,17 +106,19 @@ fn analyses_without_a_circuit_yet_refuse_one_by_name() {
         "20:30:3",
     ]);
     refused(&out, "circuit");
-    let out = dea(&[
-        "characterise",
-        p,
-        "--voltages",
-        "0:2000:3",
-        "--amplitude",
-        "2000",
-        "--frequency",
-        "24.1",
-    ]);
-    refused(&out, "circuit");
+    refused(
+        &dea(&[
+            "branch",
+            p,
+            "--from",
+            "20",
+            "--to",
+            "30",
+            "--amplitude",
+            "2000",
+        ]),
+        "circuit",
+    );
     // A membrane's films have no capacitance in motion yet.
     let membrane = with_circuit("series_resistance = 1e7")
         .replace("[actuator]\n", "[actuator]\nshape = \"membrane\"\n");
@@ -190,4 +192,58 @@ fn simulate_through_a_circuit_is_the_librarys_run() {
     let e = &json["circuit"]["energy"];
     assert_eq!(e["residual"].as_f64().unwrap(), run.energy.residual);
     assert!(run.energy.residual.abs() < 1e-7 * run.energy.delivered);
+}
+
+/// `dea characterise` through a circuit: the corner frequency at rest, and the cycle of the
+/// library's orbit through the circuit, field for field.
+#[test]
+fn characterise_through_a_circuit_is_the_librarys_orbit() {
+    use dea_analysis::circuit::circuit_orbit;
+    use dea_analysis::forcing::{Sine, SineForcing};
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_circuit("series_resistance = 1e7");
+    let p = scene_file(&dir, "rc.toml", &text);
+    let out = dea(&[
+        "characterise",
+        p.to_str().unwrap(),
+        "--voltages",
+        "0:2000:3",
+        "--amplitude",
+        "2000",
+        "--frequency",
+        "24.1",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let scene = Scene::from_toml(&text).unwrap();
+    let (model, circuit) = scene.circuit_model().unwrap();
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2000.0,
+        frequency: 24.1,
+    })
+    .unwrap();
+    let orbit = circuit_orbit(&model, &circuit, &forcing, None, &Default::default()).unwrap();
+    let c = &json["cycle"];
+    for (key, value) in [
+        ("electrical_energy", orbit.cycle.electrical_energy),
+        ("average_power", orbit.cycle.average_power),
+        ("peak_current", orbit.cycle.peak_current),
+        ("rms_current", orbit.cycle.rms_current),
+        ("series_loss", orbit.cycle.series_loss),
+        ("amplitude", orbit.amplitude),
+    ] {
+        assert_eq!(c[key].as_f64().unwrap(), value, "{key}");
+    }
+    assert_eq!(c["thd"].as_f64(), orbit.cycle.thd);
+    let a = model.actuator();
+    let c0 = a.capacitance(a.reference_position()).unwrap().capacitance;
+    let corner = json["circuit"]["corner_frequency"].as_f64().unwrap();
+    assert_eq!(corner, circuit.corner_frequency(c0));
+    assert!((corner - 1.0 / (std::f64::consts::TAU * 1e7 * c0)).abs() < 1e-12 * corner);
+    assert_eq!(json["circuit"]["roll_off"].as_array().unwrap().len(), 5);
 }

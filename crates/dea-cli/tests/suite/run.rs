@@ -447,6 +447,7 @@ fn example_scenes_reproduce_their_committed_runs() {
         "paper-viscoelastic",
         "paper-membrane",
         "paper-electrical",
+        "paper-circuit",
     ] {
         let out = tmp.path().join(name);
         let r = Command::new(env!("CARGO_BIN_EXE_dea"))

@@ -8,7 +8,9 @@ use dea_analysis::forcing::{Sine, SineForcing};
 use super::output::csv_table;
 use super::{AskError, Output};
 use crate::Scene;
-use crate::study::characterisation::{Characterised, cycle_json, point_json, static_options};
+use crate::study::characterisation::{
+    Characterised, circuit_json, cycle_json, point_json, static_options,
+};
 
 /// The static figures at `voltages` (V), with the position resolution for a capacitance noise
 /// `capacitance_noise` (F, 1 pF by default), and with `sine` the cycle's figures. A voltage
@@ -58,6 +60,9 @@ pub fn characterise(
     });
     if let Some(c) = &cycle {
         json["cycle"] = cycle_json(c);
+    }
+    if let Some(c) = out.circuit {
+        json["circuit"] = circuit_json(&c?);
     }
     Ok(Output {
         json,

@@ -49,7 +49,7 @@ fn the_study_is_the_librarys_characterisation() {
     })
     .unwrap();
     let expected = cycle(&Model::paper(), &forcing, &HarmonicOptions::default()).unwrap();
-    assert_eq!(c.cycle.unwrap().unwrap(), expected);
+    assert_eq!(c.cycle.unwrap().unwrap().direct().unwrap(), &expected);
     assert_eq!(
         summary["cycle"]["electrical_energy"],
         expected.electrical_energy
@@ -121,7 +121,8 @@ fn a_membrane_scene_is_characterised_by_its_membranes() {
     // The membrane's whole annulus holds charge: more capacitance than the cone model's.
     let cone = Actuator::paper().capacitance(0.014).unwrap().capacitance;
     assert!(c.points[0].1.as_ref().unwrap().capacitance > 1.5 * cone);
-    let cycle = c.cycle.unwrap().unwrap();
+    let figures = c.cycle.unwrap().unwrap();
+    let cycle = figures.direct().unwrap();
     assert!(
         (cycle.electrical_energy / cycle.damping_loss - 1.0).abs() < 1e-5,
         "{} J delivered, {} J dissipated",

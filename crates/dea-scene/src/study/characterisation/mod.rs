@@ -3,6 +3,14 @@
 //! force–stroke line at each voltage; with an `amplitude` and a `frequency` (and a `bias`),
 //! the cycle's energy, power, current and the motion's harmonic distortion. Either film
 //! shape: a membrane's capacitance from its meridian, its cycle on its surrogate's orbit.
+//! With a `[circuit]` (the cone's films): the corner frequency, the cycle on the orbit through
+//! the circuit and the roll-off about the corner ([`circuit`]).
+
+mod circuit;
+
+pub use circuit::CircuitFigures;
+pub(crate) use circuit::circuit_json;
+use circuit::{circuit_cycle, circuit_cycle_json, circuit_figures, roll_off_table};
 
 use dea_analysis::characterise::{
     Cycle, StaticOptions, StaticPoint, cycle as cycle_of, static_characterisation,
@@ -11,7 +19,8 @@ use dea_analysis::forcing::{Sine, SineForcing};
 use dea_analysis::harmonic::HarmonicOptions;
 use dea_analysis::AnalysisError;
 use dea_dynamics::membrane::MembraneActuator;
-use dea_dynamics::{Actuator, Model};
+use dea_analysis::circuit::CircuitOrbit;
+use dea_dynamics::{Actuator, Circuit, Model};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
@@ -56,7 +65,30 @@ pub struct CharacterisationOutcome {
     /// The capacitance noise the resolution is for, in F.
     pub capacitance_noise: f64,
     /// The cycle under the drive, if one was asked for.
-    pub cycle: Option<Result<Cycle, AnalysisError>>,
+    pub cycle: Option<Result<CycleFigures, AnalysisError>>,
+    /// With a circuit: its corner frequency and the roll-off.
+    pub circuit: Option<Result<CircuitFigures, AnalysisError>>,
+}
+
+/// A cycle's figures: with the film at the drive's voltage (by harmonic balance), or through
+/// a circuit (by shooting).
+#[derive(Debug, Clone)]
+pub enum CycleFigures {
+    /// The film at the drive's voltage.
+    Direct(Box<Cycle>),
+    /// Through the scene's circuit.
+    Circuit(Box<CircuitOrbit>),
+}
+
+impl CycleFigures {
+    /// The cycle with the film at the drive's voltage, if it is one.
+    #[must_use]
+    pub fn direct(&self) -> Option<&Cycle> {
+        match self {
+            Self::Direct(c) => Some(c),
+            Self::Circuit(_) => None,
+        }
+    }
 }
 
 /// A characterisation, checked.
@@ -88,6 +120,8 @@ pub(crate) fn static_options(
 pub(crate) enum Characterised {
     /// The paper's cones.
     Cone(Box<Actuator>, Option<Box<Model>>),
+    /// The paper's cones through a circuit.
+    Circuit(Box<Actuator>, Option<Box<Model>>, Circuit),
     /// The membranes.
     Membrane(Box<MembraneActuator>, Option<MembraneMotion>),
 }
@@ -96,6 +130,15 @@ impl Characterised {
     /// The scene's, with the model of its motion where a cycle is asked for (`cycle`), each
     /// refused by its key.
     pub(crate) fn of(scene: &Scene, cycle: bool) -> Result<Self, SceneError> {
+        if let Some(circuit) = scene.circuit()? {
+            return Ok(Characterised::Circuit(
+                Box::new(scene.actuator()?),
+                cycle
+                    .then(|| scene.circuit_model().map(|(m, _)| Box::new(m)))
+                    .transpose()?,
+                circuit,
+            ));
+        }
         Ok(match scene.shape() {
             FilmShape::Cone => Characterised::Cone(
                 Box::new(scene.actuator()?),
@@ -116,16 +159,31 @@ impl Characterised {
         forcing: Option<&SineForcing>,
     ) -> Result<CharacterisationOutcome, AnalysisError> {
         let hb = HarmonicOptions::default();
+        let direct = |c: Cycle| CycleFigures::Direct(Box::new(c));
+        let mut circuit = None;
         let (points, cycle) = match self {
             Characterised::Cone(a, model) => (
                 static_characterisation(a.as_ref(), voltages, options)?,
-                model.as_ref().zip(forcing).map(|(m, f)| cycle_of(m.as_ref(), f, &hb)),
+                model
+                    .as_ref()
+                    .zip(forcing)
+                    .map(|(m, f)| cycle_of(m.as_ref(), f, &hb).map(direct)),
             ),
+            Characterised::Circuit(a, model, c) => {
+                let motion = model.as_deref().zip(forcing);
+                circuit = Some(circuit_figures(a, c, motion));
+                (
+                    static_characterisation(a.as_ref(), voltages, options)?,
+                    motion.map(|(m, f)| {
+                        circuit_cycle(m, c, f).map(|o| CycleFigures::Circuit(Box::new(o)))
+                    }),
+                )
+            }
             Characterised::Membrane(a, motion) => (
                 static_characterisation(a.as_ref(), voltages, options)?,
                 motion.as_ref().zip(forcing).map(|(m, f)| {
                     let (model, _) = m.steady_model(f.bias().abs() + f.amplitude().abs())?;
-                    cycle_of(&model, f, &hb)
+                    cycle_of(&model, f, &hb).map(direct)
                 }),
             ),
         };
@@ -137,6 +195,7 @@ impl Characterised {
                 .collect(),
             capacitance_noise: options.capacitance_noise,
             cycle,
+            circuit,
         })
     }
 }
@@ -152,7 +211,23 @@ pub(crate) fn point_json(p: &StaticPoint) -> Value {
 }
 
 /// A cycle's JSON: the contract's fields, with what the distortion is taken over.
-pub(crate) fn cycle_json(c: &Cycle) -> Value {
+pub(crate) fn cycle_json(c: &CycleFigures) -> Value {
+    match c {
+        CycleFigures::Direct(c) => direct_cycle_json(c),
+        CycleFigures::Circuit(o) => circuit_cycle_json(o),
+    }
+}
+
+/// What a cycle's distortion is taken over, for its drive frequency and the fundamental.
+pub(crate) fn thd_over(frequency: f64, fundamental: f64) -> &'static str {
+    if (fundamental - frequency).abs() <= 1e-12 * frequency {
+        "harmonics of f (a biased drive)"
+    } else {
+        "harmonics of 2f (no bias: the force goes with the voltage squared)"
+    }
+}
+
+fn direct_cycle_json(c: &Cycle) -> Value {
     json!({
         "frequency": c.frequency,
         "electrical_energy": c.electrical_energy,
@@ -163,11 +238,7 @@ pub(crate) fn cycle_json(c: &Cycle) -> Value {
         "damping_loss": c.damping_loss,
         "thd": c.thd,
         "thd_fundamental": c.distortion_fundamental,
-        "thd_over": if (c.distortion_fundamental - c.frequency).abs() <= 1e-12 * c.frequency {
-            "harmonics of f (a biased drive)"
-        } else {
-            "harmonics of 2f (no bias: the force goes with the voltage squared)"
-        },
+        "thd_over": thd_over(c.frequency, c.distortion_fundamental),
         "amplitude": c.orbit.amplitude,
         "mean": c.orbit.mean,
     })
@@ -252,7 +323,13 @@ impl Kind for Characterisation {
                 }
             }
         }
-        vec![t, lines]
+        let mut out = vec![t, lines];
+        if let Some(Ok(c)) = &outcome.circuit
+            && !c.roll_off.is_empty()
+        {
+            out.push(roll_off_table(&format!("{name}_roll_off"), c));
+        }
+        out
     }
 
     fn charts(
@@ -306,6 +383,12 @@ impl Kind for Characterisation {
         if let Some(c) = &outcome.cycle {
             v["cycle"] = match c {
                 Ok(c) => cycle_json(c),
+                Err(e) => json!({ "error": e.to_string() }),
+            };
+        }
+        if let Some(c) = &outcome.circuit {
+            v["circuit"] = match c {
+                Ok(c) => circuit_json(c),
                 Err(e) => json!({ "error": e.to_string() }),
             };
         }
