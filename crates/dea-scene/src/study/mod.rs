@@ -8,7 +8,7 @@
 //! | `design-map` | `x`, `y` (each `{ key, values }`), `voltage` | 4 |
 //! | `failure-map` | `x`, `y` | 5 |
 //! | `parameter-study` | `parameter`, `values`, `report` (of `reference-position`, `displacement`, `failure`, `natural-frequency`), `voltage` (for `displacement`) | – |
-//! | `transient` | `bias`, `amplitude`, `frequency`; `duration` or `periods`; `sample_rate` or `samples_per_period` (either `actuator.shape`) | 6 |
+//! | `transient` | `bias`, `amplitude`, `frequency`; `duration` or `periods`; `sample_rate` or `samples_per_period` (either `actuator.shape`; through a `[circuit]`, the film's voltage, the current and the energy balance too) | 6 |
 //! | `frequency-response` | `bias`, `amplitude`, `frequencies`, `method`, `harmonics` (either `actuator.shape`) | 7b |
 //! | `resonance-study` | `parameter`, `values`, `bias`, `amplitude`, `frequencies` (either `actuator.shape`) | 8 |
 //! | `swept-sine` | `bias`, `amplitude`, `start`, `rate`, `duration`, `sample_rate` | 7c–d |
@@ -23,7 +23,7 @@
 //! | `modes` | `biases` (a viscoelastic film) | – |
 //! | `dynamic-stiffness` | `bias`, `frequencies` (of the motion; a viscoelastic film) | – |
 //! | `pareto-front` | `objective` (a stroke or `resonant-amplitude`), `vary`, `voltage`, `amplitude`, `bias`, `points` (11) or `floors` (V), `starts` (4) | – |
-//! | `characterisation` | `voltages`, `capacitance_noise` (F, 1e-12), and for the cycle `amplitude`, `frequency`, `bias` | – |
+//! | `characterisation` | `voltages`, `capacitance_noise` (F, 1e-12), and for the cycle `amplitude`, `frequency`, `bias` (through a `[circuit]`: the corner frequency, the cycle through it and the roll-off) | – |
 //! | `shape-comparison` | `voltage` (of the stroke), `parameter` and `values` (optional), `frequencies`, `bias`, `amplitude` (optional, for the resonance), `meridians` (voltages, optional: both shapes' films drawn); both shapes whatever `actuator.shape` says | – |
 //!
 //! Values are `"START:STOP:N"` or a list ([`Values`]); frequencies may also be given relative to
