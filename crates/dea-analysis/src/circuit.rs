@@ -17,7 +17,7 @@ use dea_dynamics::{
 use serde::{Deserialize, Serialize};
 
 use crate::AnalysisError;
-use crate::forcing::SineForcing;
+use crate::forcing::{SineDrive, SineForcing};
 use crate::periodic::{PeriodMap, PeriodicModel, fixed_point};
 use crate::shooting::ShootingOptions;
 use crate::viscous::monodromy_moduli;
@@ -342,10 +342,42 @@ pub struct RollOffPoint {
     pub film_gain: f64,
 }
 
+/// The steady response of `model` through `circuit` under `drive` (a bias and an amplitude)
+/// at each of `frequencies` (Hz), in their order: each point's orbit from the last
+/// one's (the first from the static equilibrium). A frequency without an orbit keeps its place
+/// with its reason; `progress` is told (done, total) after each.
+pub fn circuit_response(
+    model: &Model,
+    circuit: &Circuit,
+    drive: &SineDrive,
+    frequencies: &[f64],
+    options: &ShootingOptions,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Vec<Result<CircuitOrbit, AnalysisError>> {
+    let mut guess = None;
+    let total = frequencies.len();
+    frequencies
+        .iter()
+        .enumerate()
+        .map(|(k, &f)| {
+            let orbit = drive
+                .at(f)
+                .and_then(|at| circuit_orbit(model, circuit, &at, guess, options));
+            match &orbit {
+                Ok(o) => guess = Some(o.start),
+                // A failed point does not seed the next.
+                Err(_) => guess = None,
+            }
+            progress(k + 1, total);
+            orbit
+        })
+        .collect()
+}
+
 /// The roll-off of `model`'s steady response through `circuit` under `forcing`'s bias and
-/// amplitude at each of `frequencies` (Hz): each point's orbit from the last's (the first from
-/// the static equilibrium), and the orbit without the circuit by [`crate::shooting::periodic_orbit`].
-/// A point without an orbit keeps its place with its reason.
+/// amplitude at each of `frequencies` (Hz) ([`circuit_response`]), beside the orbit without
+/// the circuit ([`crate::shooting::periodic_orbit`]). A point without an orbit keeps its place
+/// with its reason.
 #[must_use]
 pub fn roll_off(
     model: &Model,
@@ -354,17 +386,14 @@ pub fn roll_off(
     frequencies: &[f64],
     options: &ShootingOptions,
 ) -> Vec<Result<RollOffPoint, AnalysisError>> {
-    let mut guess = None;
-    frequencies
-        .iter()
-        .map(|&f| {
-            let at = SineForcing::new(crate::forcing::Sine {
-                bias: forcing.bias(),
-                amplitude: forcing.amplitude(),
-                frequency: f,
-            })?;
-            let with = circuit_orbit(model, circuit, &at, guess, options)?;
-            guess = Some(with.start);
+    let drive = forcing.drive();
+    let through = circuit_response(model, circuit, &drive, frequencies, options, &mut |_, _| {});
+    through
+        .into_iter()
+        .zip(frequencies)
+        .map(|(with, &f)| {
+            let with = with?;
+            let at = drive.at(f)?;
             let direct = crate::shooting::periodic_orbit(model, &at, None, options)?;
             Ok(RollOffPoint {
                 frequency: f,

@@ -97,14 +97,7 @@ fn analyses_without_a_circuit_yet_refuse_one_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let p = scene_file(&dir, "rc.toml", &with_circuit("series_resistance = 1e7"));
     let p = p.to_str().unwrap();
-    let out = dea(&[
-        "response",
-        p,
-        "--amplitude",
-        "2000",
-        "--frequencies",
-        "20:30:3",
-    ]);
+    let out = dea(&["envelope", p, "--frequencies", "20:30:3"]);
     refused(&out, "circuit");
     refused(
         &dea(&[
@@ -246,4 +239,78 @@ fn characterise_through_a_circuit_is_the_librarys_orbit() {
     assert_eq!(corner, circuit.corner_frequency(c0));
     assert!((corner - 1.0 / (std::f64::consts::TAU * 1e7 * c0)).abs() < 1e-12 * corner);
     assert_eq!(json["circuit"]["roll_off"].as_array().unwrap().len(), 5);
+}
+
+/// `dea response` through a circuit: by shooting only (harmonic balance refused by `method`),
+/// each point the library's orbit through the circuit with its cycle.
+#[test]
+fn response_through_a_circuit_is_the_librarys_orbits() {
+    use dea_analysis::circuit::circuit_response;
+    use dea_analysis::forcing::SineDrive;
+    use dea_dynamics::SineVoltages;
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_circuit("series_resistance = 1e7\nleakage_resistance = 5e8");
+    let p = scene_file(&dir, "rc.toml", &text);
+    let p = p.to_str().unwrap();
+    refused(
+        &dea(&[
+            "response",
+            p,
+            "--amplitude",
+            "2000",
+            "--frequencies",
+            "20:30:3",
+        ]),
+        "method",
+    );
+    let out = dea(&[
+        "response",
+        p,
+        "--amplitude",
+        "2000",
+        "--frequencies",
+        "20:30:3",
+        "--method",
+        "shooting",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (model, circuit) = Scene::from_toml(&text).unwrap().circuit_model().unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2000.0,
+    })
+    .unwrap();
+    let scene = Scene::from_toml(&text).unwrap();
+    let options = dea_analysis::shooting::ShootingOptions {
+        solver: scene.solver().unwrap(),
+        ..Default::default()
+    };
+    let orbits = circuit_response(
+        &model,
+        &circuit,
+        &drive,
+        &[20.0, 25.0, 30.0],
+        &options,
+        &mut |_, _| {},
+    );
+    let points = json["points"].as_array().unwrap();
+    assert_eq!(points.len(), 3);
+    for (p, o) in points.iter().zip(&orbits) {
+        let o = o.as_ref().unwrap();
+        assert_eq!(p["amplitude"].as_f64().unwrap(), o.amplitude);
+        assert_eq!(
+            p["cycle"]["average_power"].as_f64().unwrap(),
+            o.cycle.average_power
+        );
+        assert_eq!(
+            p["cycle"]["leakage_loss"].as_f64().unwrap(),
+            o.cycle.leakage_loss
+        );
+        assert!(o.cycle.leakage_loss > 0.0);
+    }
 }

@@ -1,14 +1,19 @@
 //! `dea simulate` on a scene with a `[circuit]`: the run with the film's voltage as a state,
 //! its samples with the film's voltage, the source's current and the charge, and its
-//! electrical figures (the energy balance, the current's peak and rms, the limit's switches).
+//! electrical figures (the energy balance, the current's peak and rms, the limit's switches);
+//! `dea response` on such a scene: each frequency's orbit through the circuit with its cycle.
 
-use dea_analysis::forcing::Sine;
-use dea_dynamics::{Drive, Sampling, SimulationOptions, simulate_circuit};
+use dea_analysis::circuit::circuit_response;
+use dea_analysis::forcing::{Sine, SineDrive};
+use dea_analysis::response::SteadyMethod;
+use dea_analysis::shooting::ShootingOptions;
+use dea_dynamics::{Drive, Sampling, SimulationOptions, SineVoltages, simulate_circuit};
 
 use super::output::{Csv, csv_table, to_json};
 use super::{AskError, Output};
 use crate::SceneError;
 use crate::scene::Scene;
+use crate::study::characterisation::circuit_cycle_json;
 use crate::study::transient::{CIRCUIT_COLUMNS, circuit_summary, circuit_table};
 
 /// [`super::questions::simulate`] through the scene's circuit. A tolerance on the motion
@@ -71,5 +76,87 @@ pub(super) fn simulate_with_circuit(
     Ok(Output {
         json,
         csv: Some(csv),
+    })
+}
+
+/// [`super::questions::response`] through the scene's circuit: each frequency's orbit by
+/// shooting with the film's voltage a state (from the last one's), with its cycle's figures.
+/// Harmonic balance and a tolerance are refused by `method`: they do not take the film's
+/// voltage as a state yet. The resonance is the grid's largest amplitude (not refined).
+pub(super) fn response_with_circuit(
+    scene: &Scene,
+    voltages: SineVoltages,
+    frequencies: &[f64],
+    method: SteadyMethod,
+    progress: &mut dyn FnMut(usize, usize),
+) -> Result<Output, AskError> {
+    if method != SteadyMethod::Shooting {
+        return Err(AskError::invalid(
+            "method",
+            method.label(),
+            "shooting with a [circuit]: harmonic balance does not take the film's voltage as a state yet",
+        ));
+    }
+    let (model, circuit) = scene.circuit_model()?;
+    let drive = SineDrive::new(voltages)?;
+    let options = ShootingOptions {
+        solver: scene.solver()?,
+        ..ShootingOptions::default()
+    };
+    let orbits = circuit_response(&model, &circuit, &drive, frequencies, &options, progress);
+    let mut points = Vec::new();
+    let mut rows = Vec::new();
+    let mut peak: Option<(f64, f64)> = None;
+    for (f, o) in frequencies.iter().zip(&orbits) {
+        match o {
+            Ok(o) => {
+                let c = &o.cycle;
+                if peak.is_none_or(|(_, a)| o.amplitude > a) {
+                    peak = Some((*f, o.amplitude));
+                }
+                points.push(serde_json::json!({
+                    "frequency": f, "amplitude": o.amplitude, "mean": o.mean,
+                    "stable": o.stable, "multipliers": o.multipliers,
+                    "cycle": circuit_cycle_json(o),
+                }));
+                rows.push(vec![
+                    f.to_string(),
+                    o.amplitude.to_string(),
+                    o.mean.to_string(),
+                    o.stable.to_string(),
+                    c.electrical_energy.to_string(),
+                    c.average_power.to_string(),
+                    c.peak_current.to_string(),
+                    c.rms_current.to_string(),
+                    c.series_loss.to_string(),
+                    c.film_voltage_swing.to_string(),
+                    String::new(),
+                ]);
+            }
+            Err(e) => {
+                let label = crate::answer::PointError::from(e.clone()).label();
+                points.push(serde_json::json!({
+                    "frequency": f, "failure": { "kind": label, "reason": e.to_string() },
+                }));
+                let mut r = vec![f.to_string()];
+                r.extend(std::iter::repeat_n(String::new(), 9));
+                r.push(label.to_string());
+                rows.push(r);
+            }
+        }
+    }
+    let header = "frequency,amplitude,mean,stable,electrical_energy,average_power,peak_current,rms_current,series_loss,film_voltage_swing,failure";
+    let csv = csv_table(header, rows.into_iter());
+    let json = serde_json::json!({
+        "points": points,
+        "resonance": peak.map(|(f, a)| serde_json::json!({
+            "frequency": f, "amplitude": a, "bracketed": false,
+            "refined": "no: the grid's largest amplitude through the circuit",
+        })),
+        "method": "shooting through the circuit, the film's voltage a state",
+    });
+    Ok(Output {
+        json,
+        csv: Some(csv.into()),
     })
 }

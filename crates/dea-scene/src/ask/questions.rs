@@ -133,6 +133,15 @@ pub fn response_with_progress(
     method: SteadyMethod,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Output, AskError> {
+    if scene.circuit()?.is_some() {
+        return super::circuit::response_with_circuit(
+            scene,
+            voltages,
+            frequencies,
+            method,
+            progress,
+        );
+    }
     if scene.is_viscous() {
         return super::viscous::response(scene, voltages, frequencies, method);
     }

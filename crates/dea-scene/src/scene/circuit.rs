@@ -7,7 +7,7 @@ use crate::SceneError;
 use crate::error::dynamics_error;
 
 /// What a scene with a `[circuit]` answers so far, as the refusal of everything else says it.
-pub(crate) const CIRCUIT_ANSWERS: &str = "absent for this analysis: a driving circuit (the film's voltage as a state) is served by dea simulate, dea characterise and the transient and characterisation studies so far (issue 34)";
+pub(crate) const CIRCUIT_ANSWERS: &str = "absent for this analysis: a driving circuit (the film's voltage as a state) is served by dea simulate, dea characterise, dea response (by shooting) and the transient and characterisation studies so far (issue 34)";
 
 impl Scene {
     /// The driving circuit of `[circuit]`, if any: `series_resistance` required, each value

@@ -9,8 +9,8 @@
 mod circuit;
 
 pub use circuit::CircuitFigures;
-pub(crate) use circuit::circuit_json;
-use circuit::{circuit_cycle, circuit_cycle_json, circuit_figures, roll_off_table};
+pub(crate) use circuit::{circuit_cycle_json, circuit_json};
+use circuit::{circuit_cycle, circuit_figures, roll_off_table};
 
 use dea_analysis::characterise::{
     Cycle, StaticOptions, StaticPoint, cycle as cycle_of, static_characterisation,
