@@ -78,7 +78,11 @@ class Scene:
         bias: float = 0.0,
         tolerance: Optional[float] = None,
     ) -> Result:
-        """A transient from rest: time (s), displacement (m), velocity (m/s); to ``tolerance`` (m) in D if given."""
+        """A transient from rest: time (s), displacement (m), velocity (m/s); to ``tolerance`` (m) in D if given.
+
+        A scene with ``[circuit]`` also gives film_voltage (V), current (A) and charge (C) at
+        each sample and ``circuit`` (the energy balance, the current's peak and rms, the
+        current limit's switches); it takes no ``tolerance``."""
     def envelope(self, frequencies: Sequence[float], bias: float = 0.0) -> Result:
         """The safe operating envelope at ``frequencies`` (Hz): amplitude_limit (V), limit, stroke (m)."""
     def branch(

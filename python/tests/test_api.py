@@ -164,3 +164,25 @@ def test_six_maxwell_branches_answer_from_python(cli, tmp_path):
     for method in ("harmonic-balance", "shooting"):
         r = scene.response(2000.0, [20.0, 30.0], 0.0, method)
         assert all(len(q["multipliers"]) == 26 for q in r["points"]), r
+
+
+def test_a_circuit_scene_simulates_and_characterises_as_the_cli(cli):
+    """Through `[circuit]` (scenes/paper-circuit.toml): the run's film voltage, current and
+    energy balance, and the characterisation's cycle, corner and roll-off, as `dea` gives
+    them."""
+    import dea_toolkit as dea
+    from conftest import ROOT
+
+    path = ROOT / "scenes" / "paper-circuit.toml"
+    scene = dea.Scene.load(path)
+    p = str(path)
+    run = scene.simulate(2000.0, 24.1, duration=0.1, sample_rate=1000.0)
+    js = cli("simulate", p, "--amplitude", "2000", "--frequency", "24.1", "--duration", "0.1",
+             "--sample-rate", "1000")
+    js.pop("stats")
+    same(run, js)
+    assert abs(run["circuit"]["energy"]["residual"]) < 1e-7 * run["circuit"]["energy"]["delivered"]
+    c = scene.characterise([0.0, 2000.0], amplitude=2000.0, frequency=24.1)
+    same(c, cli("characterise", p, "--voltages", "0:2000:2", "--amplitude", "2000", "--frequency", "24.1"))
+    assert c["cycle"]["series_loss"] > 100 * c["cycle"]["damping_loss"]
+    assert len(c["circuit"]["roll_off"]) == 5

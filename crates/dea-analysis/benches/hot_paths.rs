@@ -328,10 +328,53 @@ fn membrane_steady(c: &mut Criterion) {
     });
 }
 
+/// The Fig. 6 drive through 10 MΩ (τ = 6.7 ms): the transient with the film's voltage and the
+/// energies as states, and the orbit through the circuit by shooting with its cycle, each
+/// beside the same question without a circuit (the bench `dynamics`' transient).
+fn circuit(c: &mut Criterion) {
+    use dea_analysis::circuit::circuit_orbit;
+    use dea_analysis::forcing::{Sine, SineForcing};
+    use dea_analysis::shooting::ShootingOptions;
+    use dea_dynamics::{Circuit, simulate_circuit};
+    let model = Model::paper();
+    let circuit = Circuit::new(10e6, None, None).unwrap();
+    let drive = Drive::Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    };
+    let sampling = Sampling::Rate {
+        rate: 1e3,
+        duration: 2.0,
+    };
+    let opts = SimulationOptions {
+        solver: SolverOptions {
+            rtol: 1e-8,
+            atol: 1e-14,
+            ..SolverOptions::default()
+        },
+        ..SimulationOptions::default()
+    };
+    c.bench_function(
+        "Fig. 6 transient through 10 MOhm, 2 s at 1 kHz, DOP853 rtol 1e-8",
+        |b| b.iter(|| simulate_circuit(&model, &circuit, &drive, &sampling, &opts).unwrap()),
+    );
+    let forcing = SineForcing::new(Sine {
+        bias: 0.0,
+        amplitude: 2e3,
+        frequency: 24.1,
+    })
+    .unwrap();
+    let s = ShootingOptions::default();
+    c.bench_function("orbit through 10 MOhm by shooting, 2 kV at 24.1 Hz", |b| {
+        b.iter(|| circuit_orbit(&model, &circuit, black_box(&forcing), None, &s).unwrap())
+    });
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default().sample_size(20).measurement_time(Duration::from_secs(3)).warm_up_time(Duration::from_secs(1));
-    targets = statics, dynamics, membrane, membrane_surrogate, membrane_steady
+    targets = statics, dynamics, membrane, membrane_surrogate, membrane_steady, circuit
 }
 criterion_group! {
     name = slow;

@@ -12,7 +12,7 @@
 //! The current limit makes the right-hand side non-smooth where |i| reaches I_max. It is not
 //! smoothed: a run holds one mode at a time (free, or held at +I_max or −I_max), each smooth,
 //! and the switching between them is a root function located by the integrator as an event
-//! ([`run`]); the run then restarts in the other mode from the state there.
+//! ([`simulate_circuit`]); the run then restarts in the other mode from the state there.
 //!
 //! **Model only what a scene requires**: a model without a circuit never meets this module,
 //! and its ODE keeps its two states.

@@ -25,7 +25,7 @@ pub struct CircuitFigures {
     pub time_constant: f64,
     /// 1/(2π τ), in Hz.
     pub corner_frequency: f64,
-    /// With a drive: at each of [`ROLL_OFF_FACTORS`] times the corner, the response with and
+    /// With a drive: at ¼, ½, 1, 2 and 4 times the corner, the response with and
     /// without the circuit.
     pub roll_off: Vec<Result<RollOffPoint, AnalysisError>>,
 }

@@ -4,7 +4,7 @@
 //! the cycle's energy, power, current and the motion's harmonic distortion. Either film
 //! shape: a membrane's capacitance from its meridian, its cycle on its surrogate's orbit.
 //! With a `[circuit]` (the cone's films): the corner frequency, the cycle on the orbit through
-//! the circuit and the roll-off about the corner ([`circuit`]).
+//! the circuit and the roll-off about the corner (the private `circuit` module).
 
 mod circuit;
 
