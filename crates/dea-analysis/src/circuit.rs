@@ -17,9 +17,11 @@ use dea_dynamics::{
 use serde::{Deserialize, Serialize};
 
 use crate::AnalysisError;
+use crate::extremes::sampled_extremes;
 use crate::forcing::{SineDrive, SineForcing};
 use crate::periodic::{PeriodMap, PeriodicModel, fixed_point};
 use crate::shooting::ShootingOptions;
+use crate::spectrum::amplitude_spectrum;
 use crate::viscous::monodromy_moduli;
 
 /// A model with the circuit that drives it: what shooting needs of it.
@@ -242,9 +244,13 @@ pub fn circuit_orbit(
     stats = stats + run.motion.stats;
     let cycle = cycle_of(&run, forcing, n);
     let d = &run.motion.position[..n];
-    let (max, min) = d
-        .iter()
-        .fold((f64::MIN, f64::MAX), |(a, b), x| (a.max(*x), b.min(*x)));
+    // The extremes refined between samples by the cubic Hermite interpolant, as shooting's.
+    #[allow(clippy::cast_precision_loss)]
+    let (max, min) = sampled_extremes(
+        &run.motion.position,
+        &run.motion.velocity,
+        period / n as f64,
+    );
     #[allow(clippy::cast_precision_loss)]
     let mean = d.iter().sum::<f64>() / n as f64;
     Ok(CircuitOrbit {
@@ -304,24 +310,18 @@ fn cycle_of(
 }
 
 /// √(Σ_{m≥2} |X_{mp}|²) / |X_p| of the samples `d` over one period, X_k their discrete
-/// Fourier coefficients, p = `fundamental`; `None` where |X_p| is zero.
-pub(crate) fn distortion(d: &[f64], fundamental: usize) -> Option<f64> {
-    let n = d.len();
-    let magnitude = |k: usize| {
-        let (mut re, mut im) = (0.0, 0.0);
-        for (j, x) in d.iter().enumerate() {
-            #[allow(clippy::cast_precision_loss)]
-            let (s, c) = (std::f64::consts::TAU * (k * j % n) as f64 / n as f64).sin_cos();
-            re += x * c;
-            im -= x * s;
-        }
-        re.hypot(im)
-    };
-    let first = magnitude(fundamental);
-    let rest: f64 = (2..)
-        .map(|m| m * fundamental)
-        .take_while(|k| 2 * k < n)
-        .map(|k| magnitude(k).powi(2))
+/// Fourier coefficients ([`crate::spectrum::amplitude_spectrum`]) below the Nyquist bin,
+/// p = `fundamental`; `None` where |X_p| is zero.
+fn distortion(d: &[f64], fundamental: usize) -> Option<f64> {
+    // The rate is immaterial: bin k is the k-th harmonic of the period the samples span.
+    let (_, magnitude) = amplitude_spectrum(d, 1.0);
+    let below_nyquist = &magnitude[..magnitude.len().min(d.len().div_ceil(2))];
+    let first = below_nyquist.get(fundamental).copied().unwrap_or(0.0);
+    let rest: f64 = below_nyquist
+        .iter()
+        .skip(2 * fundamental)
+        .step_by(fundamental)
+        .map(|m| m * m)
         .sum();
     (first > 0.0).then(|| rest.sqrt() / first)
 }

@@ -58,15 +58,13 @@ pub fn circuit_flow_map<F: ElectricalFilms + Clone>(
     ] {
         check::finite(name, v)?;
     }
-    let films = model.films();
     let field = ForceField::new(model, drive);
-    let energy_unit =
-        films.capacitance_at(field.origin, 0.0)?.capacitance * VOLTAGE_UNIT * VOLTAGE_UNIT;
     let base = CircuitField {
         field: &field,
         circuit,
         mode: CurrentMode::Free,
-        energy_unit,
+        // The variational system carries no energies.
+        energy_unit: 1.0,
     };
     let sys = CircuitVariational(&base);
     let mut x0 = [0.0; VARIATIONAL_STATES];

@@ -134,10 +134,15 @@ impl<F: ElectricalFilms + ?Sized> CircuitField<'_, '_, F> {
 
 /// J v for a Jacobian `j` of the leading three states (rows) and the energies' rows of zero.
 fn product(j: &[[f64; 3]; 3], dir: &[f64], y: &mut [f64]) {
-    for (yi, row) in y.iter_mut().zip(j) {
-        *yi = row[0] * dir[0] + row[1] * dir[1] + row[2] * dir[2];
-    }
+    times(j, &dir[..3], &mut y[..3]);
     y[3..].fill(0.0);
+}
+
+/// y = J x for the 3 × 3 `j` (rows).
+fn times(j: &[[f64; 3]; 3], x: &[f64], y: &mut [f64]) {
+    for (yi, row) in y.iter_mut().zip(j) {
+        *yi = row[0] * x[0] + row[1] * x[1] + row[2] * x[2];
+    }
 }
 
 /// True where the leading three states are finite: a trial stage of a step too long for the
@@ -257,10 +262,7 @@ impl<F: ElectricalFilms + ?Sized> System for CircuitVariational<'_, '_, '_, F> {
         };
         y[..3].copy_from_slice(&c.rates(x, t, &e));
         for col in 1..4 {
-            let (src, dst) = (&x[3 * col..3 * col + 3], 3 * col);
-            for (r, row) in j.iter().enumerate() {
-                y[dst + r] = row[0] * src[0] + row[1] * src[1] + row[2] * src[2];
-            }
+            times(&j, &x[3 * col..3 * col + 3], &mut y[3 * col..3 * col + 3]);
         }
     }
 
@@ -275,10 +277,7 @@ impl<F: ElectricalFilms + ?Sized> System for CircuitVariational<'_, '_, '_, F> {
             return;
         };
         for col in 0..4 {
-            let (src, dst) = (&v[3 * col..3 * col + 3], 3 * col);
-            for (r, row) in j.iter().enumerate() {
-                y[dst + r] = row[0] * src[0] + row[1] * src[1] + row[2] * src[2];
-            }
+            times(&j, &v[3 * col..3 * col + 3], &mut y[3 * col..3 * col + 3]);
         }
     }
 }

@@ -88,10 +88,9 @@ pub(super) fn run_own<S: System, const N: usize>(
         End::Root { time, index, state } if index < ROOTS.len() => {
             Ok((Some(event(field, index, time, state[0], state[1])), stats))
         }
-        End::Reached | End::Root { .. } => Ok((None, stats)),
-        End::Failed { .. } | End::Paused { .. } => {
-            unreachable!("integrate_own returns neither a failure nor a pause")
-        }
+        // Reached, or a switch of the system's mode (none for these systems); integrate_own
+        // returns a failure as its error and never pauses.
+        _ => Ok((None, stats)),
     }
 }
 
