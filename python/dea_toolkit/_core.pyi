@@ -68,7 +68,10 @@ class Scene:
 
         ``method`` is "harmonic-balance" (the default, 8 harmonics) or "shooting"; with
         ``tolerance`` (relative, instead of both) every point meets it and carries its
-        ``error_estimate`` and the method ``chosen``."""
+        ``error_estimate`` and the method ``chosen``. A scene with ``[circuit]`` gives each
+        point's orbit through the circuit with its ``cycle`` (harmonic balance of
+        ``harmonics`` harmonics of f, D and the film's charge as Fourier series, or shooting;
+        a tolerance is refused naming ``method``)."""
     def simulate(
         self,
         amplitude: float,

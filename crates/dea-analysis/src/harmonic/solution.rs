@@ -36,6 +36,12 @@ pub trait HarmonicModel {
         forcing: &SineForcing,
         harmonics: usize,
     ) -> Result<Vec<f64>, AnalysisError>;
+    /// The period of the orbits under `forcing`: by default the forcing's own (1/(2f) without
+    /// a bias, where the force is even in the voltage); a model whose states follow the
+    /// voltage's sign (a circuit's charge) takes 1/f.
+    fn period(&self, forcing: &SineForcing) -> f64 {
+        forcing.period()
+    }
 }
 
 /// Newton's method on `model`'s problem under `forcing` in `ws`, from `guess` or the model's
@@ -48,7 +54,7 @@ pub(crate) fn converge_model<M: HarmonicModel>(
     (tolerance, max_iterations): (f64, usize),
 ) -> Result<Converged, AnalysisError> {
     model.check_forcing(forcing)?;
-    let problem = model.problem(forcing, forcing.period())?;
+    let problem = model.problem(forcing, model.period(forcing))?;
     let guess = match guess {
         Some(g) => g.to_vec(),
         None => model.first_guess(forcing, ws.harmonics())?,

@@ -6,6 +6,7 @@ mod accuracy;
 mod analysis;
 mod characterise;
 mod circuit;
+mod circuit_harmonic;
 mod continuation;
 mod extremes;
 mod failure;

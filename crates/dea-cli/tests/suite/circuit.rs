@@ -241,12 +241,14 @@ fn characterise_through_a_circuit_is_the_librarys_orbit() {
     assert_eq!(json["circuit"]["roll_off"].as_array().unwrap().len(), 5);
 }
 
-/// `dea response` through a circuit: by shooting only (harmonic balance refused by `method`),
-/// each point the library's orbit through the circuit with its cycle.
+/// `dea response` through a circuit: by shooting and by harmonic balance (the default), each
+/// point the library's orbit through the circuit with its cycle; a tolerance refused by
+/// `method`.
 #[test]
 fn response_through_a_circuit_is_the_librarys_orbits() {
-    use dea_analysis::circuit::circuit_response;
+    use dea_analysis::circuit::{CircuitMethod, circuit_response};
     use dea_analysis::forcing::SineDrive;
+    use dea_analysis::harmonic::HarmonicOptions;
     use dea_dynamics::SineVoltages;
     let dir = tempfile::tempdir().unwrap();
     let text = with_circuit("series_resistance = 1e7\nleakage_resistance = 5e8");
@@ -260,6 +262,8 @@ fn response_through_a_circuit_is_the_librarys_orbits() {
             "2000",
             "--frequencies",
             "20:30:3",
+            "--tolerance",
+            "1e-4",
         ]),
         "method",
     );
@@ -295,13 +299,62 @@ fn response_through_a_circuit_is_the_librarys_orbits() {
         &circuit,
         &drive,
         &[20.0, 25.0, 30.0],
-        &options,
+        &CircuitMethod::Shooting(options),
+        &mut |_, _| {},
+    );
+    let out = dea(&[
+        "response",
+        p,
+        "--amplitude",
+        "2000",
+        "--frequencies",
+        "20:30:3",
+        "--harmonics",
+        "16",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let balanced: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let harmonic = circuit_response(
+        &model,
+        &circuit,
+        &drive,
+        &[20.0, 25.0, 30.0],
+        &CircuitMethod::harmonic(
+            HarmonicOptions {
+                harmonics: dea_analysis::harmonic::Harmonics::new(16).unwrap(),
+                ..Default::default()
+            },
+            options,
+        ),
         &mut |_, _| {},
     );
     let points = json["points"].as_array().unwrap();
     assert_eq!(points.len(), 3);
-    for (p, o) in points.iter().zip(&orbits) {
+    assert_eq!(balanced["points"].as_array().unwrap().len(), 3);
+    for ((p, o), (q, h)) in points
+        .iter()
+        .zip(&orbits)
+        .zip(balanced["points"].as_array().unwrap().iter().zip(&harmonic))
+    {
+        let h = h.as_ref().unwrap();
+        assert_eq!(q["method"], "harmonic-balance");
+        assert_eq!(q["amplitude"].as_f64().unwrap(), h.amplitude);
+        assert_eq!(
+            q["cycle"]["average_power"].as_f64().unwrap(),
+            h.cycle.average_power
+        );
+        // The two methods agree on the orbit (16 harmonics of f, rtol 1e-6 shooting).
         let o = o.as_ref().unwrap();
+        assert!(
+            (h.amplitude - o.amplitude).abs() < 1e-4 * o.amplitude,
+            "{} against {}",
+            h.amplitude,
+            o.amplitude
+        );
         assert_eq!(p["amplitude"].as_f64().unwrap(), o.amplitude);
         assert_eq!(
             p["cycle"]["average_power"].as_f64().unwrap(),

@@ -3,8 +3,9 @@
 //! electrical figures (the energy balance, the current's peak and rms, the limit's switches);
 //! `dea response` on such a scene: each frequency's orbit through the circuit with its cycle.
 
-use dea_analysis::circuit::circuit_response;
+use dea_analysis::circuit::{CircuitMethod, circuit_response};
 use dea_analysis::forcing::{Sine, SineDrive};
+use dea_analysis::harmonic::HarmonicOptions;
 use dea_analysis::response::SteadyMethod;
 use dea_analysis::shooting::ShootingOptions;
 use dea_dynamics::{Drive, Sampling, SimulationOptions, SineVoltages, simulate_circuit};
@@ -79,10 +80,11 @@ pub(super) fn simulate_with_circuit(
     })
 }
 
-/// [`super::questions::response`] through the scene's circuit: each frequency's orbit by
-/// shooting with the film's voltage a state (from the last one's), with its cycle's figures.
-/// Harmonic balance and a tolerance are refused by `method`: they do not take the film's
-/// voltage as a state yet. The resonance is the grid's largest amplitude (not refined).
+/// [`super::questions::response`] through the scene's circuit: each frequency's orbit with
+/// the film's voltage a state (from the last one's), by shooting or by harmonic balance of
+/// H harmonics of f (a point where the balance fails is shot), with its cycle's figures. A tolerance is refused by `method`: the ladder
+/// to a tolerance does not take a circuit yet. The resonance is the grid's largest amplitude
+/// (not refined).
 pub(super) fn response_with_circuit(
     scene: &Scene,
     voltages: SineVoltages,
@@ -90,20 +92,30 @@ pub(super) fn response_with_circuit(
     method: SteadyMethod,
     progress: &mut dyn FnMut(usize, usize),
 ) -> Result<Output, AskError> {
-    if method != SteadyMethod::Shooting {
-        return Err(AskError::invalid(
-            "method",
-            method.label(),
-            "shooting with a [circuit]: harmonic balance does not take the film's voltage as a state yet",
-        ));
-    }
-    let (model, circuit) = scene.circuit_model()?;
-    let drive = SineDrive::new(voltages)?;
-    let options = ShootingOptions {
+    let shooting = ShootingOptions {
         solver: scene.solver()?,
         ..ShootingOptions::default()
     };
-    let orbits = circuit_response(&model, &circuit, &drive, frequencies, &options, progress);
+    let through = match method {
+        SteadyMethod::Shooting => CircuitMethod::Shooting(shooting),
+        SteadyMethod::HarmonicBalance(harmonics) => CircuitMethod::harmonic(
+            HarmonicOptions {
+                harmonics,
+                ..HarmonicOptions::default()
+            },
+            shooting,
+        ),
+        SteadyMethod::Tolerance(_) => {
+            return Err(AskError::invalid(
+                "method",
+                method.label(),
+                "shooting or harmonic balance with a [circuit]: the ladder to a tolerance does not take the film's voltage as a state yet",
+            ));
+        }
+    };
+    let (model, circuit) = scene.circuit_model()?;
+    let drive = SineDrive::new(voltages)?;
+    let orbits = circuit_response(&model, &circuit, &drive, frequencies, &through, progress);
     let mut points = Vec::new();
     let mut rows = Vec::new();
     let mut peak: Option<(f64, f64)> = None;
@@ -118,6 +130,8 @@ pub(super) fn response_with_circuit(
                     "frequency": f, "amplitude": o.amplitude, "mean": o.mean,
                     "stable": o.stable, "multipliers": o.multipliers,
                     "cycle": circuit_cycle_json(o),
+                    "method": if o.series.is_some() { "harmonic-balance" } else { "shooting" },
+                    "error_estimate": o.series.as_ref().map(|s| s.error_estimate),
                 }));
                 rows.push(vec![
                     f.to_string(),
@@ -130,6 +144,9 @@ pub(super) fn response_with_circuit(
                     c.rms_current.to_string(),
                     c.series_loss.to_string(),
                     c.film_voltage_swing.to_string(),
+                    o.series
+                        .as_ref()
+                        .map_or_else(String::new, |s| s.error_estimate.to_string()),
                     String::new(),
                 ]);
             }
@@ -139,13 +156,13 @@ pub(super) fn response_with_circuit(
                     "frequency": f, "failure": { "kind": label, "reason": e.to_string() },
                 }));
                 let mut r = vec![f.to_string()];
-                r.extend(std::iter::repeat_n(String::new(), 9));
+                r.extend(std::iter::repeat_n(String::new(), 10));
                 r.push(label.to_string());
                 rows.push(r);
             }
         }
     }
-    let header = "frequency,amplitude,mean,stable,electrical_energy,average_power,peak_current,rms_current,series_loss,film_voltage_swing,failure";
+    let header = "frequency,amplitude,mean,stable,electrical_energy,average_power,peak_current,rms_current,series_loss,film_voltage_swing,error_estimate,failure";
     let csv = csv_table(header, rows.into_iter());
     let json = serde_json::json!({
         "points": points,
@@ -153,10 +170,23 @@ pub(super) fn response_with_circuit(
             "frequency": f, "amplitude": a, "bracketed": false,
             "refined": "no: the grid's largest amplitude through the circuit",
         })),
-        "method": "shooting through the circuit, the film's voltage a state",
+        "method": circuit_method_label(&through),
     });
     Ok(Output {
         json,
         csv: Some(csv.into()),
     })
+}
+
+/// How a circuit's response was found, as its output says.
+fn circuit_method_label(method: &CircuitMethod) -> String {
+    match method {
+        CircuitMethod::Shooting(_) => {
+            "shooting through the circuit, the film's voltage a state".into()
+        }
+        CircuitMethod::Harmonic { options, .. } => format!(
+            "harmonic balance through the circuit, D and the film's charge as Fourier series of {} harmonics of f",
+            options.harmonics
+        ),
+    }
 }

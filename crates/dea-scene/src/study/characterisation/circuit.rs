@@ -3,7 +3,7 @@
 //! voltage a state), and the response's roll-off about the corner.
 
 use dea_analysis::AnalysisError;
-use dea_analysis::circuit::{CircuitOrbit, RollOffPoint, circuit_orbit, roll_off};
+use dea_analysis::circuit::{CircuitMethod, CircuitOrbit, RollOffPoint, circuit_orbit, roll_off};
 use dea_analysis::forcing::SineForcing;
 use dea_analysis::shooting::ShootingOptions;
 use dea_dynamics::{Actuator, Circuit, Model};
@@ -47,7 +47,13 @@ pub(crate) fn circuit_figures(
         time_constant: circuit.time_constant(capacitance),
         corner_frequency: corner,
         roll_off: motion.map_or_else(Vec::new, |(m, f)| {
-            roll_off(m, circuit, f, &frequencies, &ShootingOptions::default())
+            roll_off(
+                m,
+                circuit,
+                f,
+                &frequencies,
+                &CircuitMethod::Shooting(ShootingOptions::default()),
+            )
         }),
     })
 }
@@ -115,7 +121,11 @@ pub(crate) fn circuit_cycle_json(o: &CircuitOrbit) -> Value {
         "mean": o.mean,
         "multipliers": o.multipliers,
         "stable": o.stable,
-        "method": "shooting through the circuit, the film's voltage a state (period 1/f)",
+        "method": if o.series.is_some() {
+            "harmonic balance through the circuit, D and the film's charge as Fourier series (period 1/f)"
+        } else {
+            "shooting through the circuit, the film's voltage a state (period 1/f)"
+        },
     })
 }
 
