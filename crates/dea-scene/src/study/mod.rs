@@ -9,7 +9,7 @@
 //! | `failure-map` | `x`, `y` | 5 |
 //! | `parameter-study` | `parameter`, `values`, `report` (of `reference-position`, `displacement`, `failure`, `natural-frequency`), `voltage` (for `displacement`) | – |
 //! | `transient` | `bias`, `amplitude`, `frequency`; `duration` or `periods`; `sample_rate` or `samples_per_period` (either `actuator.shape`; through a `[circuit]`, the film's voltage, the current and the energy balance too) | 6 |
-//! | `frequency-response` | `bias`, `amplitude`, `frequencies`, `method`, `harmonics` (either `actuator.shape`) | 7b |
+//! | `frequency-response` | `bias`, `amplitude`, `frequencies`, `method`, `harmonics` (either `actuator.shape`; through a `[circuit]`, harmonics of f) | 7b |
 //! | `resonance-study` | `parameter`, `values`, `bias`, `amplitude`, `frequencies` (either `actuator.shape`) | 8 |
 //! | `swept-sine` | `bias`, `amplitude`, `start`, `rate`, `duration`, `sample_rate` | 7c–d |
 //! | `identify-damping` | `data` (a CSV `frequency,amplitude`, or a list of pairs), `bias`, `amplitude`, `degree` | 7a |
@@ -56,6 +56,7 @@ pub mod meridian;
 mod registry;
 mod response;
 
+pub use frequency_response::circuit::CircuitResponse;
 pub use identify_damping::Data;
 pub(crate) use kind::{Kind, Tick};
 pub use limits::{MAX_CELLS, MAX_MAP_CELLS, MAX_SAMPLES};

@@ -21,6 +21,7 @@
 //! | creep | NAME.csv | time (s), displacement (m, D − D0) |
 //! | modes | NAME.csv | bias (V), position (m), frequency (Hz), damped_frequency (Hz), damping_ratio, slowest_relaxation (1/s), status (`overdamped`: no damped frequency or ratio) |
 //! | dynamic-stiffness | NAME.csv | frequency (Hz, of the motion), storage (N/m), loss (N/m), equivalent_damping (N s/m) |
+//! | frequency-response through a `[circuit]` | NAME.csv | frequency (Hz), amplitude (m), mean (m, D itself), stable, electrical_energy (J a period 1/f), average_power (W), peak_current (A), rms_current (A), series_loss (J), film_voltage_swing (V), error_estimate (m, harmonic balance's; empty where shot), status |
 //! | frequency-response of a viscoelastic film | NAME.csv | frequency (Hz), amplitude (m), mean (m, D itself), stable, largest_multiplier, [error_estimate (relative), method,] status |
 //! | pareto-front | NAME.csv | floor (V), each varied key, objective (m), critical_voltage (V), margin_active, dominated, status |
 //! | branch | NAME.csv | parameter (Hz or V), frequency (Hz), amplitude (m), mean, max, min (m, D itself), stable, forward, failure (the limit the cycle crosses, or empty), special (`fold`, `period-doubling`, `neimark-sacker` on the rows of special points, after the branch's points) |

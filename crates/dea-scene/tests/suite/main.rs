@@ -4,6 +4,7 @@
 
 mod branch;
 mod characterisation;
+mod circuit_studies;
 mod design_studies;
 mod engine;
 mod fit;

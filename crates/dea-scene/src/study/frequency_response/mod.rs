@@ -1,14 +1,21 @@
 //! `frequency-response`: the steady amplitude and stability against the drive frequency, with
 //! the refined resonance (Fig. 7b). An elastic film's response is traced through its folds
-//! ([`ResponseCurve`]); a viscoelastic film's orbits carry the branches' internal states.
+//! ([`ResponseCurve`]); a viscoelastic film's orbits carry the branches' internal states; a
+//! scene with a `[circuit]` gives each orbit through it with its cycle ([`circuit`]).
+
+pub(crate) mod circuit;
 
 use dea_analysis::forcing::SineDrive;
 use dea_analysis::response::{ResponseOptions, SteadyMethod};
 use dea_analysis::viscous::{ViscousOrbit, ViscousResponseOptions, viscous_modes, viscous_response};
-use dea_dynamics::{SineVoltages, ViscousModel};
+use dea_analysis::circuit::CircuitMethod;
+use dea_dynamics::{Circuit, Model, SineVoltages, ViscousModel};
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
+use self::circuit::{
+    CircuitResponse, circuit_method, circuit_resonance_json, circuit_response_table, respond,
+};
 use super::drive::{amplitude, bias, invalid, steady_method, steady_scene, with_drive};
 use super::frequencies::{FrequencyPlan, frequencies};
 use super::response::{
@@ -60,6 +67,8 @@ pub enum FrequencyResponseOutcome {
     Elastic(ResponseCurve),
     /// A viscoelastic film's.
     Viscous(ViscousResponse),
+    /// Through the scene's circuit.
+    Circuit(CircuitResponse),
 }
 
 /// A frequency response, checked.
@@ -76,9 +85,42 @@ pub(crate) enum Plan {
         frequencies: FrequencyPlan,
         options: ViscousResponseOptions,
     },
+    Circuit {
+        model: Box<Model>,
+        circuit: Circuit,
+        drive: SineDrive,
+        frequencies: FrequencyPlan,
+        method: CircuitMethod,
+    },
 }
 
 impl FrequencyResponse {
+    fn circuit(&self, scene: &Scene) -> Result<Plan, SceneError> {
+        let s = with_drive(
+            scene,
+            [
+                ("bias", self.bias),
+                ("amplitude", self.amplitude),
+                ("frequency", None),
+            ],
+        )?;
+        let (model, circuit) = s.circuit_model()?;
+        Ok(Plan::Circuit {
+            model: Box::new(model),
+            circuit,
+            drive: SineDrive::new(SineVoltages {
+                bias: bias(&s),
+                amplitude: amplitude(&s, "a frequency response needs Phi_ac")?,
+            })
+            .map_err(invalid)?,
+            frequencies: frequencies(&s, &self.frequencies)?,
+            method: circuit_method(
+                &s,
+                steady_method(self.method, self.harmonics, s.tolerance()?)?,
+            )?,
+        })
+    }
+
     fn viscous(&self, scene: &Scene) -> Result<Plan, SceneError> {
         let s = with_drive(
             scene,
@@ -111,6 +153,9 @@ impl Kind for FrequencyResponse {
     const SHAPES: &'static [FilmShape] = &[FilmShape::Cone, FilmShape::Membrane];
 
     fn plan(&self, scene: &Scene) -> Result<Plan, SceneError> {
+        if scene.circuit()?.is_some() {
+            return self.circuit(scene);
+        }
         if scene.is_viscous() {
             return self.viscous(scene);
         }
@@ -133,9 +178,9 @@ impl Kind for FrequencyResponse {
 
     fn size(plan: &Plan) -> usize {
         match plan {
-            Plan::Elastic { frequencies, .. } | Plan::Viscous { frequencies, .. } => {
-                frequencies.len()
-            }
+            Plan::Elastic { frequencies, .. }
+            | Plan::Viscous { frequencies, .. }
+            | Plan::Circuit { frequencies, .. } => frequencies.len(),
         }
     }
 
@@ -166,6 +211,22 @@ impl Kind for FrequencyResponse {
                     points,
                 })
             }
+            Plan::Circuit {
+                model,
+                circuit,
+                drive,
+                frequencies,
+                method,
+            } => {
+                let grid = super::response::grid(frequencies, model, drive.bias())?;
+                FrequencyResponseOutcome::Circuit(respond(
+                    (model, circuit),
+                    drive,
+                    &grid,
+                    method,
+                    &mut |_, _| tick(1),
+                ))
+            }
         })
     }
 
@@ -178,6 +239,7 @@ impl Kind for FrequencyResponse {
                 vec![t]
             }
             FrequencyResponseOutcome::Viscous(r) => vec![viscous_table(name, r)],
+            FrequencyResponseOutcome::Circuit(r) => vec![circuit_response_table(name, r)],
         }
     }
 
@@ -220,6 +282,28 @@ impl Kind for FrequencyResponse {
                     series,
                 )
             }
+            FrequencyResponseOutcome::Circuit(r) => {
+                charts.add(
+                    "",
+                    format!("{name}: frequency response through the circuit"),
+                    "drive frequency (Hz)",
+                    "amplitude (mm)",
+                    vec![Series::line(
+                        "steady amplitude",
+                        ok_points(&r.points, |f, o| (f, o.amplitude * MM)),
+                    )],
+                )?;
+                charts.add(
+                    "_power",
+                    format!("{name}: the source's average power"),
+                    "drive frequency (Hz)",
+                    "average power (mW)",
+                    vec![Series::line(
+                        "average power",
+                        ok_points(&r.points, |f, o| (f, o.cycle.average_power * 1e3)),
+                    )],
+                )
+            }
         }
     }
 
@@ -238,6 +322,16 @@ impl Kind for FrequencyResponse {
                     "bias": r.bias,
                     "amplitude": r.amplitude,
                     "largest_amplitude": best.map(|(f, a)| json!({ "frequency": f, "amplitude": a })),
+                    "points": failed(bad, n),
+                })
+            }
+            FrequencyResponseOutcome::Circuit(r) => {
+                let (bad, n) = count_err(r.points.iter().map(|p| &p.1));
+                json!({
+                    "method": r.method,
+                    "bias": r.bias,
+                    "amplitude": r.amplitude,
+                    "resonance": circuit_resonance_json(r),
                     "points": failed(bad, n),
                 })
             }
