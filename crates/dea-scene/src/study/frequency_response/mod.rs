@@ -1,7 +1,7 @@
 //! `frequency-response`: the steady amplitude and stability against the drive frequency, with
 //! the refined resonance (Fig. 7b). An elastic film's response is traced through its folds
 //! ([`ResponseCurve`]); a viscoelastic film's orbits carry the branches' internal states; a
-//! scene with a `[circuit]` gives each orbit through it with its cycle ([`circuit`]).
+//! scene with a `[circuit]` gives each orbit through it with its cycle ([`CircuitResponse`]).
 
 pub(crate) mod circuit;
 
