@@ -123,9 +123,32 @@ impl EnvelopeOptions {
     }
 }
 
+/// What the envelope needs of an orbit: its margins, its stability and its stroke. Shooting's
+/// orbit and a circuit's have them.
+pub(crate) trait EnvelopeOrbit {
+    /// The cycle's margins.
+    fn margins(&self) -> &OrbitMargins;
+    /// Whether every multiplier lies inside the unit circle.
+    fn stable(&self) -> bool;
+    /// The peak-to-peak stroke of D, in m.
+    fn stroke(&self) -> f64;
+}
+
+impl EnvelopeOrbit for PeriodicOrbit {
+    fn margins(&self) -> &OrbitMargins {
+        &self.margins
+    }
+    fn stable(&self) -> bool {
+        self.stable
+    }
+    fn stroke(&self) -> f64 {
+        self.max - self.min
+    }
+}
+
 /// Whether an orbit is inside every limit, or which it meets first.
-fn judge(o: &PeriodicOrbit) -> Option<Limit> {
-    let m = &o.margins;
+fn judge(o: &impl EnvelopeOrbit) -> Option<Limit> {
+    let m = o.margins();
     if m.lower_frame.value <= 0.0 {
         Some(Limit::LowerFrame)
     } else if m.upper_frame.value <= 0.0 {
@@ -136,7 +159,7 @@ fn judge(o: &PeriodicOrbit) -> Option<Limit> {
         } else {
             Limit::LossOfTension
         })
-    } else if !o.stable {
+    } else if !o.stable() {
         Some(Limit::Unstable)
     } else {
         None
@@ -149,9 +172,9 @@ fn judge(o: &PeriodicOrbit) -> Option<Limit> {
 /// before a converged orbit crosses the frame turns on the integrator's last digits; at
 /// 22.5 Hz the paper's design stops 3.2 µm below the frame either way). The reach is twice the
 /// change of the stroke over the step, the stroke taken as growing in proportion to Φac.
-fn frame_in_reach(good: &PeriodicOrbit, phi: f64, step: f64) -> Option<Limit> {
-    let reach = 2.0 * (good.max - good.min) * step / phi;
-    let m = &good.margins;
+fn frame_in_reach(good: &impl EnvelopeOrbit, phi: f64, step: f64) -> Option<Limit> {
+    let reach = 2.0 * good.stroke() * step / phi;
+    let m = good.margins();
     if m.upper_frame.value <= reach {
         Some(Limit::UpperFrame)
     } else if m.lower_frame.value <= reach {
@@ -225,8 +248,9 @@ fn envelope_at<F: SteadyFilms + Sync>(
     static_voltage: f64,
     options: &EnvelopeOptions,
 ) -> Result<EnvelopePoint, AnalysisError> {
-    let tol = options.tolerance * static_voltage;
-    let orbit_at = |phi: f64, guess: Option<[f64; 2]>| -> Result<PeriodicOrbit, AnalysisError> {
+    let orbit_at = |phi: f64,
+                    guess: Option<&PeriodicOrbit>|
+     -> Result<PeriodicOrbit, AnalysisError> {
         let forcing = SineDrive::new(SineVoltages {
             bias,
             amplitude: phi,
@@ -234,14 +258,50 @@ fn envelope_at<F: SteadyFilms + Sync>(
         .at(frequency)?;
         match guess {
             // Continued from the last orbit: past the static failure voltage too.
-            Some(g) => orbit_past_static_failure(model, &forcing, Some(g), &options.shooting),
+            Some(g) => orbit_past_static_failure(model, &forcing, Some(g.start), &options.shooting),
             None => periodic_orbit(model, &forcing, None, &options.shooting),
         }
     };
+    let continued = continue_amplitude(
+        orbit_at,
+        (room, options.tolerance * static_voltage),
+        options,
+    )?;
+    Ok(continued.point(frequency))
+}
+
+/// Where Φac's continuation ended: the last orbit inside every limit, at `amplitude` (V), and
+/// the limit met past it.
+pub(crate) struct Continued<O> {
+    pub(crate) amplitude: f64,
+    pub(crate) orbit: O,
+    pub(crate) limit: Limit,
+}
+
+impl<O: EnvelopeOrbit> Continued<O> {
+    /// The envelope's point at `frequency`.
+    pub(crate) fn point(&self, frequency: f64) -> EnvelopePoint {
+        EnvelopePoint {
+            frequency,
+            amplitude_limit: self.amplitude,
+            limit: self.limit,
+            stroke: self.orbit.stroke(),
+            margins: *self.orbit.margins(),
+        }
+    }
+}
+
+/// Φac continued up from a small drive by `orbit_at` (the orbit at Φac from the last one, or
+/// from rest), in steps of `options.first_step` of `room` (V: the static failure voltage less
+/// |Φdc|, or what the source needs for the film to see it), each step that meets a limit
+/// halved until it is no longer than `tol` (V), up to [`SEARCH_BOUND`] times `room`.
+pub(crate) fn continue_amplitude<O: EnvelopeOrbit>(
+    orbit_at: impl Fn(f64, Option<&O>) -> Result<O, AnalysisError>,
+    (room, tol): (f64, f64),
+    options: &EnvelopeOptions,
+) -> Result<Continued<O>, AnalysisError> {
     // One trial: inside every limit (the orbit), or the limit met.
-    let trial = |phi: f64,
-                 guess: Option<[f64; 2]>|
-     -> Result<Result<PeriodicOrbit, Limit>, AnalysisError> {
+    let trial = |phi: f64, guess: Option<&O>| -> Result<Result<O, Limit>, AnalysisError> {
         match orbit_at(phi, guess) {
             Ok(o) => Ok(match judge(&o) {
                 None => Ok(o),
@@ -266,7 +326,7 @@ fn envelope_at<F: SteadyFilms + Sync>(
         if phi <= good_phi {
             break Limit::SearchBound;
         }
-        match trial(phi, Some(good.start))? {
+        match trial(phi, Some(&good))? {
             Ok(o) => {
                 good_phi = phi;
                 good = o;
@@ -281,11 +341,9 @@ fn envelope_at<F: SteadyFilms + Sync>(
             Err(_) => step *= 0.5,
         }
     };
-    Ok(EnvelopePoint {
-        frequency,
-        amplitude_limit: good_phi,
+    Ok(Continued {
+        amplitude: good_phi,
+        orbit: good,
         limit,
-        stroke: good.max - good.min,
-        margins: good.margins,
     })
 }

@@ -83,7 +83,24 @@ pub fn orbit_margins(
     time: &[f64],
     position: &[f64],
 ) -> Result<OrbitMargins, AnalysisError> {
-    if time.is_empty() || position.is_empty() {
+    let n = time.len().min(position.len());
+    let voltage: Vec<f64> = time[..n].iter().map(|&t| drive.voltage(t)).collect();
+    film_voltage_margins(films, &time[..n], &position[..n], &voltage)
+}
+
+/// [`orbit_margins`] of a cycle whose film sees `voltage` (V) at each sample rather than a
+/// drive's: a film behind a driving circuit.
+///
+/// # Errors
+/// No samples; a film that cannot be evaluated at a sample.
+pub fn film_voltage_margins(
+    films: &impl Films,
+    time: &[f64],
+    position: &[f64],
+    voltage: &[f64],
+) -> Result<OrbitMargins, AnalysisError> {
+    let n = time.len().min(position.len()).min(voltage.len());
+    if n == 0 {
         return Err(dea_numerics::ParameterError::count(
             "samples",
             0,
@@ -114,10 +131,9 @@ pub fn orbit_margins(
             };
         }
     };
-    let n = time.len().min(position.len());
-    let film = film_margins(films, drive, &time[..n], &position[..n])?;
-    for (i, (&t, &d)) in time.iter().zip(position).enumerate() {
-        let phi = drive.voltage(t);
+    let film = film_margins(films, &position[..n], &voltage[..n])?;
+    for i in 0..n {
+        let (t, d, phi) = (time[i], position[i], voltage[i]);
         keep(&mut m.lower_frame, d, t, d, phi);
         keep(&mut m.upper_frame, l0 - d, t, d, phi);
         if let Some([lt, eb]) = film[i] {
@@ -134,16 +150,15 @@ pub fn orbit_margins(
 /// minima of each margin among those.
 fn film_margins(
     films: &impl Films,
-    drive: &Drive,
-    time: &[f64],
     position: &[f64],
+    voltage: &[f64],
 ) -> Result<Vec<Option<[f64; 2]>>, AnalysisError> {
-    let n = time.len();
+    let n = position.len();
     let stride = films.margin_stride().max(1);
     let mut out: Vec<Option<[f64; 2]>> = vec![None; n];
     let at = |i: usize, out: &mut Vec<Option<[f64; 2]>>| -> Result<(), AnalysisError> {
         if out[i].is_none() {
-            let phi = drive.voltage(time[i]);
+            let phi = voltage[i];
             let c = films.critical_voltages(position[i], phi)?;
             out[i] = Some([c.loss_of_tension - phi.abs(), c.breakdown - phi.abs()]);
         }

@@ -29,7 +29,6 @@ use dea_dynamics::{
     Actuator, Circuit, Drive, DynamicsError, EnergyBalance, Films, Model, SolverOptions,
     circuit_flow_map,
 };
-use dea_numerics::ParameterError;
 
 use super::orbit::{CircuitModel, CircuitOrbit};
 use super::{CircuitSeries, PeriodSamples, cycle_of};
@@ -39,6 +38,7 @@ use crate::harmonic::{
     Block, HarmonicModel, HarmonicOptions, HarmonicProblem, HarmonicWorkspace, Rates,
     check_workspace, converge_model, film_block, finish,
 };
+use crate::margins::film_voltage_margins;
 use crate::viscous::monodromy_moduli;
 
 /// The volts of the charge's unit: a kilovolt on C(D0).
@@ -145,14 +145,9 @@ impl HarmonicModel for CircuitModel<'_> {
     /// The films' static failure above the drive's peak, and no current limit: the balance's
     /// flow is smooth.
     fn check_forcing(&self, forcing: &SineForcing) -> Result<(), AnalysisError> {
-        if let Some(limit) = self.circuit.current_limit {
-            return Err(DynamicsError::Circuit(ParameterError::new(
-                "current_limit",
-                limit,
-                "absent for harmonic balance: the flow is not smooth across the limit's switches",
-            ))
-            .into());
-        }
+        self.circuit.without_limit(
+            "absent for harmonic balance: the flow is not smooth across the limit's switches",
+        )?;
         forcing.check_below_failure(self.model.actuator())
     }
 
@@ -253,6 +248,11 @@ pub fn circuit_harmonic_balance(
         current: &sampled[1],
         film_voltage: &sampled[2],
     };
+    #[allow(clippy::cast_precision_loss)]
+    let times: Vec<f64> = (0..ws.fine.n)
+        .map(|j| period * j as f64 / ws.fine.n as f64)
+        .collect();
+    let margins = film_voltage_margins(model.actuator(), &times, &sampled[3], &sampled[2])?;
     let film_voltage = coefficients_on(&ws.fine, &sampled[2]);
     Ok(CircuitOrbit {
         frequency,
@@ -265,6 +265,7 @@ pub fn circuit_harmonic_balance(
         iterations: s.iterations,
         residual: s.error_estimate / problem.block.length_scale,
         cycle: cycle_of(&samples, &energy, &magnitudes, forcing),
+        margins,
         stats: map.stats,
         series: Some(CircuitSeries {
             position: position.to_vec(),
@@ -279,7 +280,7 @@ pub fn circuit_harmonic_balance(
     })
 }
 
-/// Φs, the source's current and v at the samples of the error-estimate grid, and the energies
+/// Φs, the source's current, v and D at the samples of the error-estimate grid, and the energies
 /// over the period by the trapezoidal sums there (the stored energies' changes zero on a
 /// periodic series).
 fn sample_period(
@@ -287,7 +288,7 @@ fn sample_period(
     p: &CircuitProblem<'_>,
     position: &[f64],
     charge: &[f64],
-) -> Result<([Vec<f64>; 3], EnergyBalance), DynamicsError> {
+) -> Result<([Vec<f64>; 4], EnergyBalance), DynamicsError> {
     let grid = &ws.fine;
     let period = p.block.period;
     let omega = TAU / period;
@@ -295,11 +296,7 @@ fn sample_period(
     let dt = period / grid.n as f64;
     let rs = p.circuit.series_resistance;
     let g = p.circuit.leakage_conductance();
-    let mut out = [
-        Vec::with_capacity(grid.n),
-        Vec::with_capacity(grid.n),
-        Vec::with_capacity(grid.n),
-    ];
+    let mut out: [Vec<f64>; 4] = std::array::from_fn(|_| Vec::with_capacity(grid.n));
     let (mut delivered, mut damping, mut series, mut leakage) = (0.0, 0.0, 0.0, 0.0);
     for j in 0..grid.n {
         let [d, speed, _] = grid.state(position, omega, j);
@@ -315,6 +312,7 @@ fn sample_period(
         out[0].push(source);
         out[1].push(i);
         out[2].push(v);
+        out[3].push(d);
     }
     let energy = EnergyBalance {
         delivered,

@@ -14,6 +14,7 @@ use super::{CircuitCycle, CircuitSeries, PeriodSamples, cycle_of};
 use crate::AnalysisError;
 use crate::extremes::sampled_extremes;
 use crate::forcing::SineForcing;
+use crate::margins::{OrbitMargins, film_voltage_margins};
 use crate::periodic::{PeriodMap, PeriodicModel, fixed_point};
 use crate::shooting::ShootingOptions;
 use crate::spectrum::amplitude_spectrum;
@@ -157,6 +158,9 @@ pub struct CircuitOrbit {
     pub residual: f64,
     /// The cycle's electrical figures.
     pub cycle: CircuitCycle,
+    /// The cycle's margins to the frames and to the active film's failure at the film's own
+    /// voltage (not the source's).
+    pub margins: OrbitMargins,
     /// The cost.
     pub stats: RunStats,
     /// Harmonic balance's series and error figures; none for shooting.
@@ -181,13 +185,26 @@ pub fn circuit_orbit(
     options.validate()?;
     let films = model.actuator();
     forcing.check_below_failure(films)?;
-    let frequency = forcing.frequency();
-    let period = 1.0 / frequency;
-    let drive = forcing.to_drive();
     let x0 = match guess {
         Some(g) => g,
         None => [forcing.rms_position(films)?, 0.0, forcing.bias()],
     };
+    orbit_from(model, circuit, forcing, x0, options)
+}
+
+/// [`circuit_orbit`] from `x0` (D, Ḋ, v), the drive's peak unchecked against the static
+/// failure: the film behind a circuit sees less than the source, and the orbit's margins at
+/// its own voltage judge it (the envelope's continuation).
+pub(crate) fn orbit_from(
+    model: &Model,
+    circuit: &Circuit,
+    forcing: &SineForcing,
+    x0: [f64; 3],
+    options: &ShootingOptions,
+) -> Result<CircuitOrbit, AnalysisError> {
+    let frequency = forcing.frequency();
+    let period = 1.0 / frequency;
+    let drive = forcing.to_drive();
     let driven = CircuitModel { model, circuit };
     let mut stats = RunStats::default();
     let found = fixed_point(
@@ -218,6 +235,12 @@ pub fn circuit_orbit(
         film_voltage: &run.film_voltage[..n],
     };
     let cycle = cycle_of(&samples, &run.energy, below_nyquist, forcing);
+    let margins = film_voltage_margins(
+        model.actuator(),
+        &run.motion.time[..n],
+        &run.motion.position[..n],
+        &run.film_voltage[..n],
+    )?;
     let d = &run.motion.position[..n];
     // The extremes refined between samples by the cubic Hermite interpolant, as shooting's.
     #[allow(clippy::cast_precision_loss)]
@@ -239,6 +262,7 @@ pub fn circuit_orbit(
         iterations: found.iterations,
         residual: found.residual,
         cycle,
+        margins,
         stats,
         series: None,
     })

@@ -231,3 +231,63 @@ proptest! {
         prop_assert!(c.series_loss > 0.0 && c.leakage_loss > 0.0 && c.damping_loss > 0.0);
     }
 }
+
+/// The envelope through a circuit: a fast one leaves the direct envelope, and through 10 MΩ
+/// the source may pass the static failure voltage where the film, behind the circuit, stays
+/// below it; its limit is then met on the film's own voltage.
+#[test]
+fn the_envelope_through_a_circuit() {
+    use dea_analysis::circuit::circuit_envelope;
+    use dea_analysis::envelope::{EnvelopeOptions, Limit, envelope};
+    let m = Model::paper();
+    let options = EnvelopeOptions::default();
+    // Above the 2f resonance, where the limit is the film's on the orbit. (Just below it, at
+    // 23 Hz, the upper frame ends both, 1.5 % apart at 100 kΩ: the motional current through
+    // the resistance damps the block, and the stroke there is most sensitive to damping.)
+    let freqs = [30.0, 40.0];
+    let direct = envelope(&m, 0.0, &freqs, &options).unwrap();
+    // τ = 67 µs: ωτ = 0.013 at 30 Hz (a faster circuit is as close, and stiffer to shoot).
+    let fast = Circuit::new(1e5, None, None).unwrap();
+    let through = circuit_envelope(&m, &fast, 0.0, &freqs, &options).unwrap();
+    let static_voltage = 12.51e3;
+    for (d, t) in direct.iter().zip(&through) {
+        let (d, t) = (d.as_ref().unwrap(), t.as_ref().unwrap());
+        assert_eq!(d.limit, t.limit, "{} Hz", d.frequency);
+        // Both located to 1e-4 of the static failure voltage; the film's gain, 1 − 8e-5 at
+        // 30 Hz, shifts the rest.
+        assert!(
+            (d.amplitude_limit - t.amplitude_limit).abs() < 5e-4 * static_voltage,
+            "{} Hz: {} vs {}",
+            d.frequency,
+            d.amplitude_limit,
+            t.amplitude_limit
+        );
+    }
+    let slow = Circuit::new(1e7, None, None).unwrap();
+    let behind = circuit_envelope(&m, &slow, 0.0, &[30.0], &options).unwrap();
+    let b = behind[0].as_ref().unwrap();
+    let d = direct[0].as_ref().unwrap();
+    assert!(
+        b.amplitude_limit > d.amplitude_limit,
+        "{} vs {}",
+        b.amplitude_limit,
+        d.amplitude_limit
+    );
+    // At the limit the film's peak voltage is the margin's, below the source's amplitude.
+    let margin = match b.limit {
+        Limit::ElectricalBreakdown => b.margins.breakdown,
+        Limit::LossOfTension => b.margins.loss_of_tension,
+        other => panic!("{other:?}"),
+    };
+    assert!(
+        margin.value >= 0.0 && margin.value < 2e-3 * static_voltage,
+        "{margin:?}"
+    );
+    assert!(
+        margin.voltage.abs() < 0.9 * b.amplitude_limit,
+        "{margin:?} at {}",
+        b.amplitude_limit
+    );
+    let limited = Circuit::new(1e7, None, Some(1e-4)).unwrap();
+    assert!(circuit_envelope(&m, &limited, 0.0, &[30.0], &options).is_err());
+}

@@ -97,8 +97,6 @@ fn analyses_without_a_circuit_yet_refuse_one_by_name() {
     let dir = tempfile::tempdir().unwrap();
     let p = scene_file(&dir, "rc.toml", &with_circuit("series_resistance = 1e7"));
     let p = p.to_str().unwrap();
-    let out = dea(&["envelope", p, "--frequencies", "20:30:3"]);
-    refused(&out, "circuit");
     refused(
         &dea(&[
             "branch",
@@ -117,6 +115,47 @@ fn analyses_without_a_circuit_yet_refuse_one_by_name() {
         .replace("[actuator]\n", "[actuator]\nshape = \"membrane\"\n");
     let m = scene_file(&dir, "rc-membrane.toml", &membrane);
     refused(&dea(&["failure", m.to_str().unwrap()]), "actuator.shape");
+}
+
+/// `dea envelope` through a circuit is the library's `circuit_envelope`, and says so; a
+/// current limit is refused naming `circuit.current_limit`.
+#[test]
+fn the_envelope_through_a_circuit_is_the_librarys() {
+    use dea_analysis::circuit::circuit_envelope;
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_circuit("series_resistance = 1e7");
+    let p = scene_file(&dir, "rc.toml", &text);
+    let out = dea(&["envelope", p.to_str().unwrap(), "--frequencies", "30:30:1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(json["through_circuit"]["series_resistance"], 1e7);
+    let (model, circuit) = Scene::from_toml(&text).unwrap().circuit_model().unwrap();
+    let direct = circuit_envelope(&model, &circuit, 0.0, &[30.0], &Default::default()).unwrap();
+    let d = direct[0].as_ref().unwrap();
+    let point = &json["points"][0];
+    assert_eq!(
+        point["amplitude_limit"].as_f64().unwrap(),
+        d.amplitude_limit
+    );
+    assert_eq!(point["limit"], d.limit.name());
+    let limited = scene_file(
+        &dir,
+        "limited.toml",
+        &with_circuit("series_resistance = 1e7\ncurrent_limit = 1e-4"),
+    );
+    refused(
+        &dea(&[
+            "envelope",
+            limited.to_str().unwrap(),
+            "--frequencies",
+            "30:30:1",
+        ]),
+        "circuit.current_limit",
+    );
 }
 
 #[test]

@@ -1,7 +1,7 @@
 //! The flow map of a circuit's motion and voltage over a span, with its Jacobian in the start
 //! (the monodromy matrix over a period), for shooting: [`circuit_flow_map`].
 
-use dea_numerics::{ParameterError, check};
+use dea_numerics::check;
 use serde::{Deserialize, Serialize};
 
 use crate::circuit::system::{CircuitField, CircuitVariational, VARIATIONAL_STATES};
@@ -40,14 +40,10 @@ pub fn circuit_flow_map<F: ElectricalFilms + Clone>(
     solver: &SolverOptions,
 ) -> Result<CircuitFlowMap, DynamicsError> {
     circuit.validate()?;
-    if let Some(limit) = circuit.current_limit {
-        return Err(DynamicsError::Circuit(ParameterError::new(
-            "current_limit",
-            limit,
-            "absent for a flow map (shooting, periodic orbits): the flow is not smooth across \
-             the limit's switches",
-        )));
-    }
+    circuit.without_limit(
+        "absent for a flow map (shooting, periodic orbits): the flow is not smooth across the \
+         limit's switches",
+    )?;
     check_solver(solver.method)?;
     check::positive("duration", duration)?;
     check_run(model, drive, solver, start_time, start_time + duration)?;

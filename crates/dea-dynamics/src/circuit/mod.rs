@@ -82,6 +82,22 @@ impl Circuit {
         Ok(())
     }
 
+    /// Refuses a current limit for an analysis whose flow must be smooth (a flow map, a
+    /// periodic orbit): `analysis` names it in the requirement.
+    ///
+    /// # Errors
+    /// [`DynamicsError::Circuit`] naming `current_limit` where the circuit has one.
+    pub fn without_limit(&self, analysis: &'static str) -> Result<(), DynamicsError> {
+        match self.current_limit {
+            Some(limit) => Err(DynamicsError::Circuit(dea_numerics::ParameterError::new(
+                "current_limit",
+                limit,
+                analysis,
+            ))),
+            None => Ok(()),
+        }
+    }
+
     /// 1/Rl, in S: zero without a leakage resistance.
     #[must_use]
     pub fn leakage_conductance(&self) -> f64 {

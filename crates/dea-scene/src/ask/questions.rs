@@ -4,7 +4,6 @@
 
 use dea_analysis::accuracy::simulate_to_tolerance;
 use dea_analysis::bifurcation::{BifurcationOptions, bifurcation_diagram};
-use dea_analysis::envelope::{EnvelopeOptions, envelope as envelope_of};
 use dea_analysis::failure::{ActuatorPath, FailureOptions, MembranePath, failure_report};
 use dea_analysis::films::{FilmRuns, SteadyFilms};
 use dea_analysis::forcing::Sine;
@@ -235,9 +234,8 @@ fn response_of<F: SteadyFilms>(
 
 /// `dea envelope`: the safe operating envelope at `frequencies` (Hz) under a bias (V).
 pub fn envelope(scene: &Scene, bias: f64, frequencies: &[f64]) -> Result<Output, AskError> {
-    let model = scene.model()?;
     let f = frequencies;
-    let e = envelope_of(&model, bias, f, &EnvelopeOptions::default())?;
+    let e = crate::study::envelope::scene_envelope(scene, bias, f)?;
     let mut points = Vec::new();
     let mut rows = Vec::new();
     for (freq, p) in f.iter().zip(&e) {
@@ -267,7 +265,14 @@ pub fn envelope(scene: &Scene, bias: f64, frequencies: &[f64]) -> Result<Output,
         }
     }
     Ok(Output {
-        json: serde_json::json!({ "bias": bias, "points": points }),
+        json: {
+            let mut v = serde_json::json!({ "bias": bias, "points": points });
+            if let Some(c) = scene.circuit()? {
+                v["through_circuit"] =
+                    serde_json::json!({ "series_resistance": c.series_resistance });
+            }
+            v
+        },
         csv: Some(csv_table("frequency,amplitude_limit,limit,stroke", rows.into_iter()).into()),
     })
 }

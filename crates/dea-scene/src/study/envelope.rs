@@ -1,12 +1,16 @@
 //! `envelope`: the safe operating envelope, the largest Φac inside every limit at each drive
-//! frequency under a bias, beside the static failure voltage that bounds it.
+//! frequency under a bias, beside the static failure voltage that bounds it; through a
+//! scene's `[circuit]`, the source's amplitude with the limits met at the film's own voltage.
 
+use dea_analysis::AnalysisError;
+use dea_analysis::circuit::circuit_envelope;
 use dea_analysis::envelope::{EnvelopeOptions, EnvelopePoint, envelope};
 use dea_analysis::failure::{FailureOptions, failure};
+use dea_dynamics::Model;
 use serde::{Deserialize, Serialize};
 use serde_json::{Value, json};
 
-use super::drive::{bias, with_drive};
+use super::drive::{bias, invalid, with_drive};
 use super::frequencies::{FrequencyPlan, frequencies};
 use super::response::grid;
 use super::{Frequencies, Kind, Tick};
@@ -36,6 +40,8 @@ pub struct EnvelopeOutcome {
     pub bias: f64,
     /// The first failure voltage of the static path, in V.
     pub static_failure: f64,
+    /// Through the scene's circuit: its series resistance, in Ω.
+    pub series_resistance: Option<f64>,
     /// Each frequency with its limit.
     pub points: Vec<(f64, Answer<EnvelopePoint>)>,
 }
@@ -56,7 +62,7 @@ impl Kind for Envelope {
             scene,
             [("bias", self.bias), ("amplitude", None), ("frequency", None)],
         )?;
-        s.model()?;
+        motion_of(&s)?;
         Ok(Plan {
             frequencies: frequencies(&s, &self.frequencies)?,
             scene: Box::new(s),
@@ -68,14 +74,15 @@ impl Kind for Envelope {
     }
 
     fn run(plan: &Plan, tick: Tick<'_>) -> Answer<EnvelopeOutcome> {
-        let model = plan.scene.model()?;
+        let (model, circuit) = motion_of(&plan.scene)?;
         let b = bias(&plan.scene);
         let f = grid(&plan.frequencies, &model, b)?;
-        let e = envelope(&model, b, &f, &EnvelopeOptions::default())?;
+        let e = scene_envelope(&plan.scene, b, &f)?;
         tick(f.len());
         Ok(EnvelopeOutcome {
             bias: b,
             static_failure: failure(model.actuator(), &FailureOptions::default())?.voltage,
+            series_resistance: circuit.map(|c| c.series_resistance),
             points: f
                 .into_iter()
                 .zip(e)
@@ -145,7 +152,7 @@ impl Kind for Envelope {
                 .iter()
                 .map(|(_, p)| p.as_ref().map_or_else(|e| e.label(), |p| p.limit.name())),
         );
-        json!({
+        let mut v = json!({
             "bias": outcome.bias,
             "static_failure_voltage": outcome.static_failure,
             "lowest": lowest.map(|p| json!({
@@ -153,6 +160,38 @@ impl Kind for Envelope {
                 "limit": p.limit.name(), "stroke": p.stroke })),
             "limits": limits,
             "points": failed(bad, n),
-        })
+        });
+        // Only through a circuit: an envelope without one reads as it always did.
+        if let Some(r) = outcome.series_resistance {
+            v["through_circuit"] = json!({ "series_resistance": r });
+        }
+        v
     }
+}
+
+/// The scene's model and, where it has one, its circuit.
+fn motion_of(s: &Scene) -> Result<(Model, Option<dea_dynamics::Circuit>), SceneError> {
+    Ok(match s.circuit()? {
+        Some(_) => {
+            let (model, circuit) = s.circuit_model()?;
+            (model, Some(circuit))
+        }
+        None => (s.model()?, None),
+    })
+}
+
+/// The envelope of the scene's model at `frequencies` (Hz) under a bias (V): through its
+/// circuit where it has one (`dea envelope` shares it).
+pub(crate) fn scene_envelope(
+    s: &Scene,
+    bias: f64,
+    frequencies: &[f64],
+) -> Result<Vec<Result<EnvelopePoint, AnalysisError>>, SceneError> {
+    let options = EnvelopeOptions::default();
+    Ok(match motion_of(s)? {
+        (model, Some(circuit)) => {
+            circuit_envelope(&model, &circuit, bias, frequencies, &options).map_err(invalid)?
+        }
+        (model, None) => envelope(&model, bias, frequencies, &options).map_err(invalid)?,
+    })
 }
