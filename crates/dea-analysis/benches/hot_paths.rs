@@ -329,11 +329,13 @@ fn membrane_steady(c: &mut Criterion) {
 }
 
 /// The Fig. 6 drive through 10 MΩ (τ = 6.7 ms): the transient with the film's voltage and the
-/// energies as states, and the orbit through the circuit by shooting with its cycle, each
-/// beside the same question without a circuit (the bench `dynamics`' transient).
+/// energies as states, and the orbit through the circuit by shooting and by harmonic balance
+/// (8 harmonics of f, its multipliers from one variational run) with its cycle, each beside
+/// the same question without a circuit (the bench `dynamics`' transient).
 fn circuit(c: &mut Criterion) {
-    use dea_analysis::circuit::circuit_orbit;
+    use dea_analysis::circuit::{CircuitMethod, circuit_harmonic_balance, circuit_orbit};
     use dea_analysis::forcing::{Sine, SineForcing};
+    use dea_analysis::harmonic::{HarmonicOptions, HarmonicWorkspace};
     use dea_analysis::shooting::ShootingOptions;
     use dea_dynamics::{Circuit, simulate_circuit};
     let model = Model::paper();
@@ -369,6 +371,27 @@ fn circuit(c: &mut Criterion) {
     c.bench_function("orbit through 10 MOhm by shooting, 2 kV at 24.1 Hz", |b| {
         b.iter(|| circuit_orbit(&model, &circuit, black_box(&forcing), None, &s).unwrap())
     });
+    let h = HarmonicOptions::default();
+    let CircuitMethod::Harmonic { stability, .. } = CircuitMethod::harmonic(h, s) else {
+        unreachable!("CircuitMethod::harmonic is the harmonic method")
+    };
+    let mut ws = HarmonicWorkspace::new(h.harmonics).unwrap();
+    c.bench_function(
+        "orbit through 10 MOhm by harmonic balance (8 harmonics of f), 2 kV at 24.1 Hz",
+        |b| {
+            b.iter(|| {
+                circuit_harmonic_balance(
+                    &mut ws,
+                    &model,
+                    &circuit,
+                    black_box(&forcing),
+                    None,
+                    (&h, &stability),
+                )
+                .unwrap()
+            })
+        },
+    );
 }
 
 criterion_group! {

@@ -77,6 +77,13 @@ pub trait PeriodicModel {
         let _ = forcing;
         Ok(())
     }
+
+    /// The period of the orbits under `forcing`: by default the forcing's own (1/(2f) without
+    /// a bias, where the force is even in the voltage); a model whose states follow the
+    /// voltage's sign (a circuit's film voltage) takes 1/f.
+    fn period(&self, forcing: &crate::forcing::SineForcing) -> f64 {
+        forcing.period()
+    }
 }
 
 /// How Newton's method on a period map is run.

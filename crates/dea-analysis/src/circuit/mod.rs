@@ -17,11 +17,15 @@
 //! factor, each loss, and the harmonic distortion of D. A circuit with a current limit is
 //! refused here (its flow is not smooth across the switches; a transient serves it).
 
+mod branch;
 mod envelope;
 mod harmonic;
 mod orbit;
 mod response;
 
+pub use branch::{
+    CircuitBranch, CircuitBranchOptions, CircuitBranchPoint, CircuitSpecial, circuit_branch,
+};
 pub use envelope::circuit_envelope;
 pub use harmonic::{CircuitProblem, circuit_harmonic_balance};
 pub use orbit::{CircuitModel, CircuitOrbit, circuit_orbit};

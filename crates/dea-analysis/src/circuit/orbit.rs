@@ -122,6 +122,11 @@ impl PeriodicModel for CircuitModel<'_> {
         ))
     }
 
+    /// 1/f: the film's voltage changes sign with the drive's.
+    fn period(&self, forcing: &SineForcing) -> f64 {
+        1.0 / forcing.frequency()
+    }
+
     /// The slower of the block's 2M/ζ and the circuit's electrical time constant at D0.
     fn decay_time(&self, frequency: f64) -> f64 {
         let a = self.model.actuator();

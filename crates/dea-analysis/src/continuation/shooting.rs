@@ -71,10 +71,20 @@ impl DriveFamily {
     /// The period of the branch's orbits at scaled p: the forcing's, except in Φdc, where it
     /// is 1/f so that it does not jump at Φdc = 0.
     pub fn period(&self, p: f64) -> Result<f64, AnalysisError> {
+        self.period_of(p, SineForcing::period)
+    }
+
+    /// [`DriveFamily::period`] for a model whose orbits under a forcing take `own` (1/f for a
+    /// circuit's even without a bias).
+    pub fn period_of(
+        &self,
+        p: f64,
+        own: impl FnOnce(&SineForcing) -> f64,
+    ) -> Result<f64, AnalysisError> {
         let forcing = self.forcing(p)?;
         Ok(match self.parameter {
             DriveParameter::Bias => 1.0 / forcing.frequency(),
-            _ => forcing.period(),
+            _ => own(&forcing),
         })
     }
 }
@@ -174,7 +184,7 @@ impl<'m, M: PeriodicModel> ShootingBranch<'m, M> {
         if self.family.parameter != DriveParameter::Frequency {
             self.model.check_forcing(&forcing)?;
         }
-        let period = self.family.period(p)? * f64::from(self.periods);
+        let period = self.family.period_of(p, |f| self.model.period(f))? * f64::from(self.periods);
         let x = self.state(u);
         let map = self
             .model

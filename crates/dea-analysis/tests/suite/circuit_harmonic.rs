@@ -291,3 +291,71 @@ fn the_envelope_through_a_circuit() {
     let limited = Circuit::new(1e7, None, Some(1e-4)).unwrap();
     assert!(circuit_envelope(&m, &limited, 0.0, &[30.0], &options).is_err());
 }
+
+/// A branch in f through a circuit: each of its points is the orbit through the circuit that
+/// shooting finds from scratch there, and its resonance lies within a grid step of the fine
+/// grid's largest amplitude, at least as high.
+#[test]
+fn a_branch_through_a_circuit_is_its_orbits() {
+    use dea_analysis::circuit::{CircuitBranchOptions, circuit_branch};
+    use dea_analysis::continuation::shooting::DriveParameter;
+    let m = Model::paper();
+    let circuit = Circuit::new(1e7, None, None).unwrap();
+    let drive = forcing(0.0, 2000.0, 22.0).drive();
+    let b = circuit_branch(
+        &m,
+        &circuit,
+        &drive,
+        22.0,
+        DriveParameter::Frequency,
+        (22.0, 25.0),
+        &CircuitBranchOptions::default(),
+    )
+    .unwrap();
+    assert!(b.points.len() > 10, "{}", b.points.len());
+    assert!(
+        matches!(b.end, dea_analysis::continuation::BranchEnd::Bound { parameter } if (parameter - 25.0).abs() < 1e-9),
+        "{:?}",
+        b.end
+    );
+    for p in b.points.iter().step_by(b.points.len() / 4) {
+        let alone = circuit_orbit(
+            &m,
+            &circuit,
+            &forcing(0.0, 2000.0, p.parameter),
+            None,
+            &ShootingOptions::default(),
+        )
+        .unwrap();
+        assert!(
+            (p.orbit.amplitude / alone.amplitude - 1.0).abs() < 1e-7,
+            "{} Hz: {} vs {}",
+            p.parameter,
+            p.orbit.amplitude,
+            alone.amplitude
+        );
+    }
+    let peak = b.resonance.unwrap();
+    assert!(peak.bracketed);
+    let grid: Vec<f64> = (0..=30).map(|k| 22.0 + 0.1 * f64::from(k)).collect();
+    let on_grid = dea_analysis::circuit::circuit_response(
+        &m,
+        &circuit,
+        &drive,
+        &grid,
+        &CircuitMethod::Shooting(ShootingOptions::default()),
+        &mut |_, _| {},
+    );
+    let (k, best) = on_grid
+        .iter()
+        .enumerate()
+        .map(|(k, o)| (k, o.as_ref().unwrap().amplitude))
+        .max_by(|a, b| a.1.total_cmp(&b.1))
+        .unwrap();
+    assert!(peak.amplitude >= best * (1.0 - 1e-9), "{peak:?} vs {best}");
+    assert!(
+        (peak.frequency - grid[k]).abs() <= 0.1 + 1e-9,
+        "{peak:?} vs {}",
+        grid[k]
+    );
+}
