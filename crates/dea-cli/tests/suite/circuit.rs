@@ -93,28 +93,83 @@ fn bad_circuit_values_exit_2_naming_the_key() {
 }
 
 #[test]
-fn analyses_without_a_circuit_yet_refuse_one_by_name() {
+fn a_membrane_with_a_circuit_is_refused_naming_the_shape() {
     let dir = tempfile::tempdir().unwrap();
-    let p = scene_file(&dir, "rc.toml", &with_circuit("series_resistance = 1e7"));
-    let p = p.to_str().unwrap();
-    refused(
-        &dea(&[
-            "branch",
-            p,
-            "--from",
-            "20",
-            "--to",
-            "30",
-            "--amplitude",
-            "2000",
-        ]),
-        "circuit",
-    );
     // A membrane's films have no capacitance in motion yet.
     let membrane = with_circuit("series_resistance = 1e7")
         .replace("[actuator]\n", "[actuator]\nshape = \"membrane\"\n");
     let m = scene_file(&dir, "rc-membrane.toml", &membrane);
     refused(&dea(&["failure", m.to_str().unwrap()]), "actuator.shape");
+}
+
+/// `dea branch` through a circuit is the library's `circuit_branch` by shooting; harmonic
+/// balance (the default) is refused naming `method`.
+#[test]
+fn a_branch_through_a_circuit_is_the_librarys() {
+    use dea_analysis::circuit::{CircuitBranchOptions, circuit_branch};
+    use dea_analysis::continuation::shooting::DriveParameter;
+    use dea_analysis::forcing::SineDrive;
+    use dea_dynamics::SineVoltages;
+    let dir = tempfile::tempdir().unwrap();
+    let text = with_circuit("series_resistance = 1e7");
+    let p = scene_file(&dir, "rc.toml", &text);
+    let p = p.to_str().unwrap();
+    let args = [
+        "branch",
+        p,
+        "--from",
+        "23",
+        "--to",
+        "24.5",
+        "--amplitude",
+        "2000",
+    ];
+    refused(&dea(&args), "method");
+    let mut shooting = args.to_vec();
+    shooting.extend(["--method", "shooting"]);
+    let out = dea(&shooting);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let scene = Scene::from_toml(&text).unwrap();
+    let (model, circuit) = scene.circuit_model().unwrap();
+    let drive = SineDrive::new(SineVoltages {
+        bias: 0.0,
+        amplitude: 2000.0,
+    })
+    .unwrap();
+    let options = CircuitBranchOptions {
+        shooting: dea_analysis::shooting::ShootingOptions {
+            solver: scene.solver().unwrap(),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let b = circuit_branch(
+        &model,
+        &circuit,
+        &drive,
+        23.0,
+        DriveParameter::Frequency,
+        (23.0, 24.5),
+        &options,
+    )
+    .unwrap();
+    let points = json["points"].as_array().unwrap();
+    assert_eq!(points.len(), b.points.len());
+    assert!(!points.is_empty());
+    for (j, p) in points.iter().zip(&b.points) {
+        assert_eq!(j["amplitude"].as_f64().unwrap(), p.orbit.amplitude);
+        assert_eq!(j["parameter"].as_f64().unwrap(), p.parameter);
+    }
+    let r = b.resonance.unwrap();
+    assert_eq!(
+        json["resonance"]["frequency"].as_f64().unwrap(),
+        r.frequency
+    );
 }
 
 /// `dea envelope` through a circuit is the library's `circuit_envelope`, and says so; a

@@ -92,6 +92,15 @@ pub fn branch(s: &Scene, a: &BranchArgs) -> Result<Output, AskError> {
             f
         }
     };
+    if s.circuit()?.is_some() {
+        return super::circuit::branch_with_circuit(
+            s,
+            &drive,
+            frequency,
+            (a.parameter, from, to),
+            method,
+        );
+    }
     let ((branch, resonance), surrogate) = trace(
         &Motion::of(s)?,
         &drive,

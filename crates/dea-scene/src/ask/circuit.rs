@@ -1,16 +1,21 @@
 //! `dea simulate` on a scene with a `[circuit]`: the run with the film's voltage as a state,
 //! its samples with the film's voltage, the source's current and the charge, and its
 //! electrical figures (the energy balance, the current's peak and rms, the limit's switches);
-//! `dea response` on such a scene: each frequency's orbit through the circuit with its cycle.
+//! `dea response` on such a scene: each frequency's orbit through the circuit with its cycle;
+//! `dea branch` on one: the branch through the circuit by shooting.
 
+use dea_analysis::circuit::{CircuitBranchOptions, circuit_branch};
+use dea_analysis::continuation::shooting::DriveParameter;
 use dea_analysis::forcing::{Sine, SineDrive};
 use dea_analysis::response::SteadyMethod;
+use dea_analysis::shooting::ShootingOptions;
 use dea_dynamics::{Drive, Sampling, SimulationOptions, SineVoltages, simulate_circuit};
 
 use super::output::{Csv, csv_table, to_json};
 use super::{AskError, Output};
 use crate::SceneError;
 use crate::scene::Scene;
+use crate::study::characterisation::circuit_cycle_json;
 use crate::study::frequency_response::circuit::{
     circuit_method, circuit_points_json, circuit_resonance_json, circuit_response_table, respond,
 };
@@ -104,5 +109,84 @@ pub(super) fn response_with_circuit(
     Ok(Output {
         json,
         csv: Some(csv.into()),
+    })
+}
+
+/// [`super::branch::branch`] through the scene's circuit: the branch by shooting on (D, Ḋ, v)
+/// over 1/f ([`circuit_branch`]), each point with its cycle, and a branch in f's resonance.
+/// Harmonic balance is refused naming `method`: its continuation takes no internal state yet.
+pub(super) fn branch_with_circuit(
+    scene: &Scene,
+    drive: &SineDrive,
+    frequency: f64,
+    (parameter, from, to): (DriveParameter, f64, f64),
+    method: SteadyMethod,
+) -> Result<Output, AskError> {
+    if method != SteadyMethod::Shooting {
+        return Err(AskError::invalid(
+            "method",
+            method.label(),
+            "shooting with a [circuit] (--method shooting): harmonic balance's continuation does not take the film's charge as a state yet",
+        ));
+    }
+    let (model, circuit) = scene.circuit_model()?;
+    let options = CircuitBranchOptions {
+        shooting: ShootingOptions {
+            solver: scene.solver()?,
+            ..ShootingOptions::default()
+        },
+        ..CircuitBranchOptions::default()
+    };
+    let b = circuit_branch(
+        &model,
+        &circuit,
+        drive,
+        frequency,
+        parameter,
+        (from, to),
+        &options,
+    )?;
+    let mut table = crate::tables::Table::new(
+        "branch",
+        &[
+            "parameter",
+            "amplitude",
+            "mean",
+            "stable",
+            "forward",
+            "average_power",
+            "rms_current",
+            "film_voltage_swing",
+        ],
+    );
+    let number = crate::tables::number;
+    for p in &b.points {
+        let (o, c) = (&p.orbit, &p.orbit.cycle);
+        table.rows.push(vec![
+            number(p.parameter),
+            number(o.amplitude),
+            number(o.mean),
+            o.stable.to_string(),
+            p.forward.to_string(),
+            number(c.average_power),
+            number(c.rms_current),
+            number(c.film_voltage_swing),
+        ]);
+    }
+    let json = serde_json::json!({
+        "parameter": to_json(&b.parameter)?,
+        "points": b.points.iter().map(|p| serde_json::json!({
+            "parameter": p.parameter, "forward": p.forward, "amplitude": p.orbit.amplitude,
+            "mean": p.orbit.mean, "stable": p.orbit.stable, "multipliers": p.orbit.multipliers,
+            "cycle": circuit_cycle_json(&p.orbit),
+        })).collect::<Vec<_>>(),
+        "special": to_json(&b.special)?,
+        "resonance": to_json(&b.resonance)?,
+        "end": to_json(&b.end)?,
+        "method": "shooting through the circuit, the film's voltage a state (period 1/f)",
+    });
+    Ok(Output {
+        json,
+        csv: Some(table.csv().into()),
     })
 }
