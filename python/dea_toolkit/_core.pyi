@@ -87,7 +87,10 @@ class Scene:
         each sample and ``circuit`` (the energy balance, the current's peak and rms, the
         current limit's switches); it takes no ``tolerance``."""
     def envelope(self, frequencies: Sequence[float], bias: float = 0.0) -> Result:
-        """The safe operating envelope at ``frequencies`` (Hz): amplitude_limit (V), limit, stroke (m)."""
+        """The safe operating envelope at ``frequencies`` (Hz): amplitude_limit (V), limit, stroke (m).
+
+        Through a scene's ``[circuit]`` the amplitude is the source's, the limits met at the
+        film's own voltage (``through_circuit`` in the result)."""
     def branch(
         self,
         start: float,
@@ -99,7 +102,10 @@ class Scene:
         method: str = "harmonic-balance",
         harmonics: int = 8,
     ) -> Result:
-        """A branch of periodic orbits traced by continuation (Hz, or V for amplitude and bias)."""
+        """A branch of periodic orbits traced by continuation (Hz, or V for amplitude and bias).
+
+        Through a scene's ``[circuit]``, by ``method="shooting"`` only (harmonic balance is
+        refused naming ``method``), each point with its ``cycle``."""
     def fit(
         self,
         data: Union[str, "PathLike[str]"],
