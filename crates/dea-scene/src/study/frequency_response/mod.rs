@@ -94,8 +94,17 @@ pub(crate) enum Plan {
     },
 }
 
+/// What a response's plan reads from the scene beside its model: the scene with the study's
+/// drive fields written in, the drive, the grid and the steady-state method.
+struct Asked {
+    scene: Scene,
+    drive: SineDrive,
+    frequencies: FrequencyPlan,
+    method: SteadyMethod,
+}
+
 impl FrequencyResponse {
-    fn circuit(&self, scene: &Scene) -> Result<Plan, SceneError> {
+    fn asked(&self, scene: &Scene) -> Result<Asked, SceneError> {
         let s = with_drive(
             scene,
             [
@@ -104,45 +113,37 @@ impl FrequencyResponse {
                 ("frequency", None),
             ],
         )?;
-        let (model, circuit) = s.circuit_model()?;
-        Ok(Plan::Circuit {
-            model: Box::new(model),
-            circuit,
+        Ok(Asked {
             drive: SineDrive::new(SineVoltages {
                 bias: bias(&s),
                 amplitude: amplitude(&s, "a frequency response needs Phi_ac")?,
             })
             .map_err(invalid)?,
             frequencies: frequencies(&s, &self.frequencies)?,
-            method: circuit_method(
-                &s,
-                steady_method(self.method, self.harmonics, s.tolerance()?)?,
-            )?,
+            method: steady_method(self.method, self.harmonics, s.tolerance()?)?,
+            scene: s,
+        })
+    }
+
+    fn circuit(&self, scene: &Scene) -> Result<Plan, SceneError> {
+        let a = self.asked(scene)?;
+        let (model, circuit) = a.scene.circuit_model()?;
+        Ok(Plan::Circuit {
+            model: Box::new(model),
+            circuit,
+            method: circuit_method(&a.scene, a.method)?,
+            drive: a.drive,
+            frequencies: a.frequencies,
         })
     }
 
     fn viscous(&self, scene: &Scene) -> Result<Plan, SceneError> {
-        let s = with_drive(
-            scene,
-            [
-                ("bias", self.bias),
-                ("amplitude", self.amplitude),
-                ("frequency", None),
-            ],
-        )?;
+        let a = self.asked(scene)?;
         Ok(Plan::Viscous {
-            model: Box::new(s.viscous_model()?),
-            drive: SineDrive::new(SineVoltages {
-                bias: bias(&s),
-                amplitude: amplitude(&s, "a frequency response needs Phi_ac")?,
-            })
-            .map_err(invalid)?,
-            frequencies: frequencies(&s, &self.frequencies)?,
-            options: s.viscous_response_options(steady_method(
-                self.method,
-                self.harmonics,
-                s.tolerance()?,
-            )?)?,
+            model: Box::new(a.scene.viscous_model()?),
+            options: a.scene.viscous_response_options(a.method)?,
+            drive: a.drive,
+            frequencies: a.frequencies,
         })
     }
 }
